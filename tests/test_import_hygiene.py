@@ -48,9 +48,8 @@ def _imported(code: str) -> set[str]:
             {"pinocchio"},
         ),
         (
-            # the SOHE pen is refused (exit 1: the uniform board's wire goes slack at the wrap); the SOHE path up
-            # to that refusal must not import more than the BOHE one
-            "from graspopt.cli import main; rc = main(['plan', 'problems/stu_fountain_pen.toml', '--json']); assert rc == 1",
+            # the SOHE pen (tendon-shaped wrap of the graded board): the SOHE path must not import more than the BOHE one
+            "from graspopt.cli import main; rc = main(['plan', 'problems/stu_fountain_pen.toml', '--json']); assert rc == 0",
             {"pinocchio"},
         ),
     ],

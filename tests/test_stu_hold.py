@@ -119,17 +119,38 @@ def test_plan_hold_state_is_the_nonlinear_hold_at_its_stroke(soccer):
     assert plan.details["winding_vacuum_kpa"] <= plan.values["vacuum_kpa"] + 1e-9
 
 
-def test_sohe_wrap_is_not_held_by_the_tendon():
-    """At the SOHE wrap's own wire length the wire goes slack (the board's springs straighten the root
-    bend), so only the cups would hold the finger there: the formation check refuses it."""
+def test_sohe_arc_wrap_is_not_held_by_the_tendon():
+    """The paper's eq. (4) arc (only l_x2 bent, the rest straight) on the graded board: at the arc's own wire
+    length the wire goes slack (the distal joints, 2.9x stiffer but not rigid, curl too and the root opens),
+    so only the cups would hold the finger there: the formation check refuses it."""
     prob = graspopt.load_problem(ROOT / "problems" / "stu_fountain_pen.toml")
     model = stu_model(prob.gripper)
-    wrap, st = statics_at_wrap(prob.gripper, prob.object.radius, "sohe", model)
+    wrap, st = statics_at_wrap(prob.gripper, prob.object.radius, "sohe", model, sohe_shape="arc")
     g = np.array([0.0, 0.0, prob.object.mass * G])
     s_wrap = float(np.max(st.D.T @ st.q))
     h = nonlinear_hold(model, st, wrap.center, s_wrap, g)
     assert h.slack.all() and np.all(h.lam == 0.0)
-    assert float(np.min(h.wire_length)) > s_wrap + 1e-3  # more than 1 mm of slack
+    assert float(np.min(h.wire_length)) > s_wrap + 1e-4  # more than 0.1 mm of slack
     assert h.w[:, 2].min() < 0  # the cups pull (only suction holds the finger in the wrap)
     with pytest.raises(Infeasible, match="not a shape the tendon holds"):
         formation_vacuum(model, st, wrap.center, s_wrap + 0.007, g, 0.4, np.pi * 0.005**2, mode="sohe")
+
+
+def test_sohe_tendon_wrap_is_held_by_the_tendon():
+    """The default SOHE wrap (the tendon's own shape of the graded board) at its wire length: the wire is taut,
+    with the tension the free finger needs, λ = k_j q_j / d at any joint (k_j, d written out from the gripper's
+    keys), up to the pen's weight (9 g) that the cups now carry; the cups push, none pulls."""
+    prob = graspopt.load_problem(ROOT / "problems" / "stu_fountain_pen.toml")
+    grip = prob.gripper
+    model = stu_model(grip)
+    wrap, st = statics_at_wrap(grip, prob.object.radius, "sohe", model)
+    g = np.array([0.0, 0.0, prob.object.mass * G])
+    s_wrap = float(np.max(st.D.T @ st.q))
+    h = nonlinear_hold(model, st, wrap.center, s_wrap, g)
+    assert not h.slack.any()
+    L = grip.length / grip.segments
+    k_tip = grip.board_modulus * grip.board_width * grip.board_thickness**3 / 12 / L
+    q_tip = wrap.q[model.joint_index(f"right_j{grip.segments - 1}")]
+    lam_free = k_tip * q_tip / grip.tendon_moment_arm
+    assert h.lam == pytest.approx([lam_free, lam_free], rel=0.05)
+    assert np.all(h.w[:, 2] > -1e-9)

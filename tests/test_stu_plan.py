@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 from pathlib import Path
@@ -13,6 +14,7 @@ import graspopt
 from graspopt.cli import main
 from graspopt.errors import Infeasible, InvalidInput
 from graspopt.io.specs.grippers import STUHandSpec
+from graspopt.kinematics.model import stu_model
 from graspopt.kinematics.wrap import wrap_bohe, wrap_sohe
 from graspopt.mechanics import stu
 
@@ -103,15 +105,55 @@ def test_wrap_general_radius_angles_and_symmetry():
     assert np.all(w.q[:n_straight] == 0)
 
 
-def test_sohe_wrap_cups_touch_the_pen():
+@pytest.mark.parametrize("shape", ["arc", "tendon"])
+def test_sohe_wrap_cups_touch_the_pen(shape):
     spec = STUHandSpec(root_bend_length=0.007)
-    w = wrap_sohe(spec, 0.0045)
+    w = wrap_sohe(spec, 0.0045, shape=shape)
     assert w.cup_names == ("right_cup_0a", "right_cup_0b", "left_cup_0a", "left_cup_0b")
     assert w.gap < 1e-12  # solved on the chain: the cup normals pass through the centre
     # fingertip normals point toward the palm (-z): the push ejects toward the palm
     assert all(f.normal[2] < 0 for f in w.frames)
-    g = stu.HandGeometry.from_spec(spec)
-    assert w.bend == pytest.approx(stu.sohe_bend_for_radius(g, 0.0045), abs=5e-3)  # chain vs arc
+    if shape == "arc":  # the paper's eq. (4) geometry, on the chain, against its closed form
+        g = stu.HandGeometry.from_spec(spec)
+        assert w.bend == pytest.approx(stu.sohe_bend_for_radius(g, 0.0045), abs=5e-3)  # chain vs arc
+
+
+def test_sohe_tendon_wrap_is_the_free_fingers_equilibrium():
+    """The default SOHE wrap is the shape one tendon gives the graded board with no contact force:
+    k_j q_j is the same at every joint (= λ d), with k_j = E b h_j³ / (12 L) written out here from the
+    gripper's keys (root 0.7 mm over the first ceil(l_x2 / L) joints, the rest 1 mm)."""
+    spec = STUHandSpec(root_bend_length=0.007)
+    w = wrap_sohe(spec, 0.0045)
+    model = stu_model(spec)
+    q = np.array([w.q[model.joint_index(f"right_j{j}")] for j in range(spec.segments)])
+    L = spec.length / spec.segments
+    n_root = math.ceil(0.007 / L - 1e-9)
+    h = np.where(np.arange(spec.segments) < n_root, spec.root_board_thickness, spec.board_thickness)
+    assert spec.root_board_thickness == pytest.approx(0.7e-3) and spec.board_thickness == pytest.approx(1e-3)
+    k = spec.board_modulus * spec.board_width * h**3 / 12 / L
+    torque = k * q
+    assert np.ptp(torque) < 1e-12 * torque.max()
+    assert w.bend == pytest.approx(q[:n_root].sum(), rel=1e-12)
+
+
+def test_sohe_pen_needs_a_graded_board_and_does_better_with_a_thinner_root():
+    """Paper 3: the joints' stiffness is configured (the board's thickness) so that the finger root moves before
+    the fingertip, and the hand "performs better". On the pen (SOHE): with a uniform 1 mm board the tendon curls
+    the finger evenly through more than a half turn before the tips reach the pen, and no hold state exists
+    (refused); with a thinner root the same pen needs less vacuum and less wire tension."""
+    base = graspopt.load_problem(ROOT / "problems" / "stu_fountain_pen.toml")
+
+    def plan(h_root_m):
+        grip = dataclasses.replace(base.gripper, root_board_thickness=h_root_m)
+        return graspopt.plan(dataclasses.replace(base, gripper=grip))
+
+    w = wrap_sohe(dataclasses.replace(base.gripper, root_board_thickness=1.0e-3), base.object.radius)
+    assert w.q.sum() / 2 > math.pi  # one finger's total turn [rad]
+    with pytest.raises(Infeasible):
+        plan(1.0e-3)
+    thick, thin = plan(0.7e-3).values, plan(0.4e-3).values
+    assert thin["vacuum_kpa"] < thick["vacuum_kpa"]
+    assert thin["tendon_tension_n"] < thick["tendon_tension_n"]
 
 
 def test_plan_soccer_ball_is_bohe():
@@ -172,13 +214,23 @@ def test_plan_contact_forces_balance_the_object():
         assert d["planned_force_n"] > d["first_slip_force_n"]
 
 
-def test_plan_fountain_pen_is_refused_with_its_reason(capsys):
-    """The SOHE pen: at the wrap's wire length the wire of a uniform board goes slack (the board's springs
-    move the finger off the root-bend wrap), so no tendon state holds that wrap: exit 1, one line."""
+def test_plan_fountain_pen_is_sohe_on_the_graded_board(capsys):
+    """The SOHE pen plans (exit 0) with the complete model, and the plan's joint stiffness is the graded board's:
+    E b h³ / (12 L) for h = 0.7 mm over the root bend's ceil(7 mm / 2 mm) = 4 joints, 1 mm beyond (written out)."""
     rc = main(["plan", str(ROOT / "problems" / "stu_fountain_pen.toml"), "--json"])
-    err = capsys.readouterr().err.strip()
-    assert rc == 1
-    assert err.count("\n") == 0 and "SOHE wrap is not a shape the tendon holds" in err and "slack" in err
+    out = json.loads(capsys.readouterr().out)
+    assert rc == 0
+    v = out["values"]
+    assert v["mode"] == "sohe" and v["moment_balance"] is True and v["cup_model"] == "point"
+    assert 0 < v["tendon_tension_n"] <= 40.0 and 0 < v["vacuum_kpa"] <= 80.0
+    assert v["resistible_force_n"] == pytest.approx(1.5 * 2.0, rel=1e-5)
+    fs = out["details"]["finger_statics"]
+    k = dict(zip(fs["joint_names"], fs["joint_stiffness_nm_per_rad"], strict=True))
+    E, b, L = 3.0e9, 0.020, 0.100 / 50
+    for side in ("right", "left"):
+        for j in range(50):
+            h = 0.7e-3 if j < 4 else 1.0e-3
+            assert k[f"{side}_j{j}"] == pytest.approx(E * b * h**3 / 12 / L, rel=1e-12)
 
 
 def test_sohe_closed_forms_against_the_socp_under_their_assumption():

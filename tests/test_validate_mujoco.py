@@ -131,26 +131,35 @@ def test_soccer_ball_lateral_holds_and_settles_at_the_planned_tension():
     assert res.model_slip_n["F2"] == pytest.approx(res.directions[0].sim_slip_force_n, rel=0.05)
 
 
-def test_fountain_pen_is_refused_and_mujoco_agrees_it_cannot_be_formed(capsys):
-    """The SOHE pen: the geometric wrap (root bend, straight tips, eqs. 4-5) is not a shape the uniform PVC
-    board takes under its tendon, so released at the wrap the board springs drag the tip cups along the pen.
-    The planner refuses it (exit 1, a one-line reason: the wire is slack at the wrap). Independently, MuJoCo loses the pen
-    during settling even at the gripper's largest vacuum (80 kPa) with the planner's own stroke."""
+def test_fountain_pen_holds_in_mujoco_and_the_papers_arc_cannot_be_formed(capsys):
+    """The SOHE pen on the graded board (root 0.7 mm over l_x2, 1 mm beyond): the plan's wrap is the tendon's
+    own shape, and MuJoCo holds the pen in both of the paper's directions at 0.9 x the planned force (measured
+    F1 1.08, F2 0.98). The paper's arc wrap (root bend, straight tips, eqs. 4-5) is not a shape the board takes
+    under its tendon: the formation check refuses it and, independently, MuJoCo loses the pen during settling
+    even at the gripper's largest vacuum (80 kPa) wound to the arc's wire length + 7 mm."""
     from graspopt.errors import Infeasible
+    from graspopt.kinematics.model import stu_model
     from graspopt.kinematics.urdf import STUGeometry, stu_hand_urdf
+    from graspopt.mechanics.stu_hold import formation_vacuum
     from graspopt.mechanics.stu_statics import statics_at_wrap
     from graspopt.validation.mujoco_stu import HandState, simulate_directions
 
+    rc = main(["validate", "problems/stu_fountain_pen.toml", "--json"])
+    out = json.loads(capsys.readouterr().out)
+    assert rc == 0 and out["ok"] is True and out["engine"] == "mujoco"
+    assert {d["name"] for d in out["directions"]} == {"F1", "F2"}
+    for d in out["directions"]:
+        assert d["sim_slip_force_n"] >= 0.9 * d["planned_force_n"], d
+        assert d["planned_force_n"] >= 3.0 * (1 - 1e-6)  # 1.5 x 2 N, the file's requirement
     prob = graspopt.load_problem("problems/stu_fountain_pen.toml")
-    with pytest.raises(Infeasible, match="not a shape the tendon holds") as e:
-        graspopt.plan(prob)
-    assert e.value.group == "hold"
-    assert main(["validate", "problems/stu_fountain_pen.toml", "--direction", "F1"]) == 1
-    err = capsys.readouterr().err.strip()
-    assert err.count("\n") == 0 and "not a shape the tendon holds" in err and "slack" in err
-    # MuJoCo on the wrap at 80 kPa, wound to a generous stroke (the wrap's wire length + 7 mm)
     g, o = prob.gripper, prob.object
-    wrap, st = statics_at_wrap(g, o.radius, "sohe")
+    wrap, st = statics_at_wrap(g, o.radius, "sohe", sohe_shape="arc")
+    weight = np.array([0.0, 0.0, o.mass * 9.80665])
+    s_arc = float(np.max(st.D.T @ st.q))
+    with pytest.raises(Infeasible, match="not a shape the tendon holds") as e:
+        formation_vacuum(stu_model(g), st, wrap.center, s_arc + 0.007, weight, o.friction, math.pi * g.cup_radius**2)
+    assert e.value.group == "hold"
+    # MuJoCo on the arc wrap at 80 kPa, wound to a generous stroke (the arc's wire length + 7 mm)
     names = list(st.joint_names)
     state = HandState(
         urdf=stu_hand_urdf(STUGeometry.from_spec(g)),

@@ -192,6 +192,8 @@ class STUGeometry:
     root_bend_length: float = ROOT_BEND_LENGTH_MM * 1e-3
     board_thickness: float = 1.0e-3
     board_width: float = 0.020
+    #: board thickness of the root joints' segments (:attr:`root_joints`); ``None``: ``board_thickness``
+    root_board_thickness: float | None = None
 
     @property
     def segment_length(self) -> float:
@@ -211,6 +213,10 @@ class STUGeometry:
             v = getattr(self, k)
             if not (math.isfinite(v) and v > 0):
                 raise InvalidInput(f"STUGeometry.{k} = {v!r}: expected a finite value > 0 (SI)", key=k)
+        h_r = self.root_board_thickness
+        if h_r is not None and not (math.isfinite(h_r) and h_r > 0):
+            raise InvalidInput(f"STUGeometry.root_board_thickness = {h_r!r}: expected a finite value > 0 (SI)",
+                               key="root_board_thickness")
         if not self.theta < math.pi:
             raise InvalidInput(f"STUGeometry.theta = {self.theta!r}: expected in (0, pi) rad", key="theta")
         if not (isinstance(self.segments, int) and self.segments >= 1):
@@ -240,6 +246,7 @@ class STUGeometry:
             root_bend_length=spec.root_bend_length,
             board_thickness=spec.board_thickness,
             board_width=spec.board_width,
+            root_board_thickness=spec.root_board_thickness,
         )
 
     @property
@@ -247,6 +254,12 @@ class STUGeometry:
         """Joints in the root bend (at root distance < l_x2), at least 1 and fewer than ``segments``."""
         n = math.ceil(self.root_bend_length / self.segment_length - 1e-9)
         return min(max(n, 1), self.segments - 1) if self.segments > 1 else 1
+
+    def segment_thickness(self, k: int) -> float:
+        """Board thickness [m] of segment ``k`` (whose joint ``j{k}`` is at its start): the root joints'
+        segments have ``root_board_thickness``, the rest ``board_thickness``."""
+        h_r = self.root_board_thickness
+        return h_r if (h_r is not None and k < self.root_joints) else self.board_thickness
 
     def joint_upper_limits(self) -> list[float]:
         """Upper limits [rad] per joint of one finger: the root joints share π, the distal ones π.
@@ -294,10 +307,9 @@ def stu_hand_urdf(geom: STUGeometry | None = None) -> str:
     base = box_inertia(RHO_ABS * bx * by * bz, bx, by, bz, (0.0, 0.0, -0.01))
     out.append(_link("base_link", base, f'<box size="{_f(bx)} {_f(by)} {_f(bz)}"/>', _origin((0, 0, -0.01))))
     upper = g.joint_upper_limits()
-    # a segment: the PVC board (width b, thickness h, length L) plus the silicone skin on its inner face
-    b, h = g.board_width, g.board_thickness
-    m_b, m_s = RHO_PVC * b * h * L, RHO_SILICONE * b * SKIN_THICKNESS * L
-    y_s = h / 2 + SKIN_THICKNESS / 2  # skin centre from the board's mid-plane, toward the inner side
+    # a segment: the PVC board (width b, thickness h_k, length L) plus the silicone skin on its inner face
+    b = g.board_width
+    m_s = RHO_SILICONE * b * SKIN_THICKNESS * L
     ri = g.cup_radius - CUP_WALL
     m_cup = RHO_SILICONE * math.pi * (g.cup_radius**2 - ri**2) * CUP_HEIGHT
     cups_by_segment: dict[int, list[tuple[int, float]]] = {}
@@ -314,6 +326,9 @@ def stu_hand_urdf(geom: STUGeometry | None = None) -> str:
         parent = root
         for k in range(g.segments):
             seg = f"{side}_seg{k}"
+            h = g.segment_thickness(k)
+            m_b = RHO_PVC * b * h * L
+            y_s = h / 2 + SKIN_THICKNESS / 2  # skin centre from the board's mid-plane, toward the inner side
             out.append(
                 _link(
                     seg,

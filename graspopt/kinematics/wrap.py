@@ -7,7 +7,9 @@ toward the axis at root distance ``a`` [m].
 - **BOHE** (paper 3, eq. 1): the root stays straight up to the tangent point P at ``a = l - l_x`` and
   the last ``l_x`` conforms to the object, ``ψ(a) = max(0, a - (l - l_x)) / R``.
 - **SOHE** (eq. 4): only the root length ``l_x2`` bends, uniformly by the bend angle γ,
-  ``ψ(a) = γ min(a, l_x2) / l_x2``; the straight rest carries the fingertip cups onto the object.
+  ``ψ(a) = γ min(a, l_x2) / l_x2``; the straight rest carries the fingertip cups onto the object
+  (``shape="arc"``). By default the SOHE wrap is the shape the tendon gives the (graded) board,
+  joint angles in proportion to the joints' compliance (``shape="tendon"``, :func:`sohe_shape`).
 
 A rigid segment cannot follow a curve everywhere, so each segment takes the curve's direction at one
 *sample point*: the cup's root distance if the segment carries a cup, else its midpoint. The joint
@@ -36,7 +38,7 @@ from graspopt.errors import InvalidInput
 from graspopt.kinematics.model import ContactFrame, RobotModel, stu_model
 from graspopt.kinematics.urdf import STUGeometry
 
-__all__ = ["Wrap", "wrap_bohe", "wrap_sohe", "wrap_object", "turn_samples", "joint_angles"]
+__all__ = ["Wrap", "wrap_bohe", "wrap_sohe", "sohe_shape", "wrap_object", "turn_samples", "joint_angles"]
 
 SIDES = ("right", "left")
 
@@ -160,14 +162,35 @@ def wrap_bohe(spec: Any, radius: float, model: RobotModel | None = None) -> Wrap
     return Wrap("bohe", radius, q, center, tuple(frames), _angles(frames), l_x, None, _gap(frames, center, radius))
 
 
-def wrap_sohe(spec: Any, radius: float, model: RobotModel | None = None) -> Wrap:
-    """SOHE wrap: the root ``l_x2`` (``spec.root_bend_length``) bends by γ so that the fingertip cups
-    (set 0) touch an axis-centred object of ``radius`` [m].
+def sohe_shape(geom: STUGeometry) -> np.ndarray:
+    """Joint-angle shape (N,) of a finger closed by its tendon alone, scaled so its root joints sum to 1.
 
-    γ is solved on the chain: scanning from ``theta/2`` (distal parts parallel) toward closing, the
-    first γ at which the cup normal line meets the axis one radius away (Brent's method on the FK). Raises
-    :class:`InvalidInput` if no bend does (outside the SOHE range of
-    :func:`graspopt.mechanics.stu.select_mode`).
+    One tendon puts the same torque ``λ d`` on every joint, so a free finger closes with ``q_j = λ d / k_j``:
+    in proportion to each joint's compliance, ``∝ 1 / h_j³`` for a board of one modulus and width
+    (:meth:`STUGeometry.segment_thickness`). A uniform board curls evenly; a thin root bends first.
+    """
+    h = np.array([geom.segment_thickness(k) for k in range(geom.segments)])
+    shape = (geom.board_thickness / h) ** 3
+    return shape / shape[: geom.root_joints].sum()
+
+
+def wrap_sohe(spec: Any, radius: float, model: RobotModel | None = None, shape: str = "tendon") -> Wrap:
+    """SOHE wrap: the fingers close until the fingertip cups (set 0) touch an axis-centred object of
+    ``radius`` [m].
+
+    ``shape`` is how the finger closes, up to one scale γ that is solved on the chain:
+
+    - ``"tendon"`` (default): the shape a tendon alone gives the board, :func:`sohe_shape` (with a
+      graded board, ``root_board_thickness``, mostly the root ``l_x2`` bends). The wrap is then the finger's
+      own unloaded equilibrium at first touch, so the grasp forms from it with zero cup force.
+    - ``"arc"``: the paper's eq. (4) geometry, only the root ``l_x2`` (``spec.root_bend_length``) bends,
+      uniformly by γ, the rest straight. The tendon holds this shape only with an infinitely stiff distal
+      board; it is the reference of the closed forms (5), (14)-(18).
+
+    γ (``Wrap.bend``: the root joints' total turn) is found scanning from an open finger toward closing:
+    the first γ at which the cup normal line meets the axis one radius away (Brent's method on the FK).
+    Raises :class:`InvalidInput` if no bend within the joint limits does (outside the SOHE range of
+    :func:`graspopt.mechanics.stu.select_mode`, or a board that cannot curl that far, e.g. a uniform one).
     """
     geom = _geometry(spec)
     lx2 = float(getattr(spec, "root_bend_length", 0.0))
@@ -177,21 +200,30 @@ def wrap_sohe(spec: Any, radius: float, model: RobotModel | None = None) -> Wrap
         )
     if not (math.isfinite(radius) and radius > 0):
         raise InvalidInput(f"wrap radius = {radius!r} m: expected > 0", key="radius_mm", value=radius)
+    if shape not in ("tendon", "arc"):
+        raise InvalidInput(f"SOHE wrap shape = {shape!r}: expected 'tendon' or 'arc'", key="shape", value=shape)
     model = model or stu_model(geom)
-    mids = (np.arange(geom.segments) + 0.5) * geom.segment_length
     names = [f"{side}_cup_0{tag}" for side in SIDES for tag in ("a", "b")]
+    hi = model.upper_limits()[[model.joint_index(f"right_j{j}") for j in range(geom.segments)]]
+    h = geom.theta / 2
+    if shape == "arc":
+        mids = (np.arange(geom.segments) + 0.5) * geom.segment_length
+        per = joint_angles(np.minimum(mids, lx2) / lx2)
+        lo = h
+    else:
+        per = sohe_shape(geom)
+        lo = 0.0
+    scale = float(np.min(hi[per > 0] / per[per > 0]))
+    limit = min(h + math.pi / 2, scale) if shape == "arc" else scale
 
     def config(gamma: float) -> np.ndarray:
-        psi = gamma * np.minimum(mids, lx2) / lx2
-        return _q_full(model, geom, joint_angles(psi))
+        return _q_full(model, geom, gamma * per)
 
     def miss(gamma: float) -> float:  # lateral offset of the point one radius along the cup normal
         f = model.contact_frames(config(gamma), ["right_cup_0a"])[0]
         return float(f.position[1] + radius * f.normal[1])
 
-    h = geom.theta / 2
-    limit = min(h + math.pi / 2, float(model.upper_limits().max()) * lx2 / geom.segment_length)
-    grid = np.linspace(h, limit, 64)
+    grid = np.linspace(lo, limit * (1 - 1e-12), 64)
     vals = [miss(g) for g in grid]
     for g0, g1, v0, v1 in zip(grid[:-1], grid[1:], vals[:-1], vals[1:], strict=True):
         if v0 == 0.0 or v0 * v1 < 0:
@@ -199,8 +231,9 @@ def wrap_sohe(spec: Any, radius: float, model: RobotModel | None = None) -> Wrap
             break
     else:
         raise InvalidInput(
-            f"SOHE wrap: no root bend in [{h:.4g}, {limit:.4g}] rad brings the fingertip cups onto an object of "
-            f"radius {radius * 1e3:.4g} mm (outside the SOHE range)",
+            f"SOHE wrap ({shape}): no root bend in [{lo:.4g}, {limit:.4g}] rad within the joint limits brings the "
+            f"fingertip cups onto an object of radius {radius * 1e3:.4g} mm (outside the SOHE range, or a board "
+            "too uniform to curl that far: expected a thinner root_board_thickness_mm)",
             key="radius_mm",
             value=radius * 1e3,
         )
@@ -211,10 +244,12 @@ def wrap_sohe(spec: Any, radius: float, model: RobotModel | None = None) -> Wrap
     return Wrap("sohe", radius, q, center, tuple(frames), _angles(frames), None, gamma, _gap(frames, center, radius))
 
 
-def wrap_object(spec: Any, radius: float, mode: str, model: RobotModel | None = None) -> Wrap:
-    """:func:`wrap_bohe` or :func:`wrap_sohe` by ``mode`` (``"bohe"`` / ``"sohe"``)."""
+def wrap_object(
+    spec: Any, radius: float, mode: str, model: RobotModel | None = None, sohe_shape: str = "tendon"
+) -> Wrap:
+    """:func:`wrap_bohe` or :func:`wrap_sohe` (its ``shape`` = ``sohe_shape``) by ``mode`` (``"bohe"`` / ``"sohe"``)."""
     if mode == "bohe":
         return wrap_bohe(spec, radius, model)
     if mode == "sohe":
-        return wrap_sohe(spec, radius, model)
+        return wrap_sohe(spec, radius, model, shape=sohe_shape)
     raise InvalidInput(f"wrap mode = {mode!r}: expected 'bohe' or 'sohe'", key="mode", value=mode)

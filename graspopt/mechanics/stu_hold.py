@@ -262,6 +262,9 @@ def cone_margin(hold: HoldState, mu: float, vacuum: float, cup_area: float) -> n
 #: successive linearisation: at most this many re-linearisations, until the stroke changes by <= the tolerance [m]
 RELINEARISE_MAX = 20
 RELINEARISE_TOL_M = 1e-9
+#: the hold states of the successive linearisation are solved this much tighter than ``nonlinear_hold``'s default,
+#: so that their own error does not move the chosen stroke by more than ``RELINEARISE_TOL_M``
+RELINEARISE_HOLD_TOL = 1e-8
 
 
 @dataclass(frozen=True)
@@ -293,8 +296,10 @@ def successive_linearisation(
     ``choose(maps) -> (vacuum [Pa], stroke [m])`` is the planner's (or a study's) choice on linear maps
     (:func:`~graspopt.mechanics.stu_statics.statics_maps`). Start at the wrap; then repeat: the nonlinear
     hold at the chosen stroke, the maps linearised there, a new choice; until the stroke changes by at most
-    ``RELINEARISE_TOL_M`` (the vacuum follows). The iteration contracts by about two orders of magnitude per
-    step on the shipped BOHE files (2-4 steps to 1 nm). Raises :class:`Infeasible` (``"hold"``) when it does
+    ``RELINEARISE_TOL_M`` (the vacuum follows). The plain iteration contracts by about two orders of magnitude
+    per step on the shipped BOHE files (2-4 steps to 1 nm) but only by about -0.5 on the SOHE pen, so once two
+    iterates exist a secant step on ``choose(s) - s`` is taken when it is no longer than a few plain steps.
+    Raises :class:`Infeasible` (``"hold"``) when it does
     not settle, or what ``choose`` raises.
     """
     from graspopt.mechanics.stu_statics import statics_maps
@@ -303,14 +308,23 @@ def successive_linearisation(
     maps = statics_maps(st0, directions, gravity, **kw)
     vacuum, stroke = choose(maps)
     hold = None
+    prev: tuple[float, float] | None = None  # (stroke, its fixed-point residual) of the last iterate
     for it in range(1, RELINEARISE_MAX + 1):
-        hold = nonlinear_hold(model, st0, center, stroke, gravity, start=hold, **kw)
+        hold = nonlinear_hold(model, st0, center, stroke, gravity, start=hold, tol=RELINEARISE_HOLD_TOL, **kw)
         maps = statics_maps(hold.statics, directions, gravity, **kw)
         v_new, s_new = choose(maps)
-        done = abs(s_new - stroke) <= RELINEARISE_TOL_M
-        vacuum, stroke = v_new, s_new
-        if done:
-            return LinearisedState(maps=maps, hold=hold, vacuum=vacuum, stroke=stroke, iterations=it)
+        g = s_new - stroke
+        if abs(g) <= RELINEARISE_TOL_M:
+            return LinearisedState(maps=maps, hold=hold, vacuum=v_new, stroke=s_new, iterations=it)
+        # secant on g(s) = choose(s) - s: the plain iteration s <- choose(s) contracts only by about -0.5 per
+        # step on the SOHE pen (it alternates); a secant step lands on the fixed point in a few steps
+        nxt = s_new
+        if prev is not None and prev[1] != g:
+            sec = stroke - g * (stroke - prev[0]) / (g - prev[1])
+            if abs(sec - stroke) <= 4.0 * abs(g):  # a step no longer than a few plain steps: trust it
+                nxt = sec
+        prev = (stroke, g)
+        vacuum, stroke = v_new, nxt
     raise Infeasible(
         f"the grasp state does not settle: after {RELINEARISE_MAX} re-linearisations at the hold state the spool "
         f"stroke still changes by more than {RELINEARISE_TOL_M * 1e9:g} nm",

@@ -95,9 +95,15 @@ class FingerParameters:
     tendon_arm: float = 4.0e-3
     tension_max: float = 40.0
     contact_stiffness: float = 1.0e4
+    #: board thickness over the root bend (the first ``root_joints`` joints of each finger); ``None``:
+    #: a uniform board of ``board_thickness``
+    root_board_thickness: float | None = None
 
     def __post_init__(self) -> None:
-        for k in ("board_modulus", "board_thickness", "board_width", "tendon_arm", "tension_max", "contact_stiffness"):
+        keys = ["board_modulus", "board_thickness", "board_width", "tendon_arm", "tension_max", "contact_stiffness"]
+        if self.root_board_thickness is not None:
+            keys.append("root_board_thickness")
+        for k in keys:
             v = getattr(self, k)
             if not (isinstance(v, int | float) and math.isfinite(v) and v > 0):
                 raise InvalidInput(f"FingerParameters.{k} = {v!r}: expected a finite value > 0 (SI)", key=k, value=v)
@@ -112,6 +118,7 @@ class FingerParameters:
             tendon_arm=spec.tendon_moment_arm,
             tension_max=spec.tendon_tension_max,
             contact_stiffness=spec.contact_stiffness,
+            root_board_thickness=getattr(spec, "root_board_thickness", None),
         )
 
     @property
@@ -119,9 +126,19 @@ class FingerParameters:
         """``E I`` [N m²] of the board, ``I = b h³ / 12``."""
         return self.board_modulus * self.board_width * self.board_thickness**3 / 12.0
 
-    def joint_stiffness(self, segment_length: float) -> float:
-        """``k = E I / L`` [N m/rad] of one joint between segments of length ``L`` [m]."""
-        return self.bending_stiffness / segment_length
+    def joint_stiffness(self, segment_length: float, thickness: float | None = None) -> float:
+        """``k = E b h³ / (12 L)`` [N m/rad] of one joint between segments of length ``L`` [m], for a board
+        of ``thickness`` h [m] (default ``board_thickness``)."""
+        h = self.board_thickness if thickness is None else thickness
+        return self.board_modulus * self.board_width * h**3 / 12.0 / segment_length
+
+    def finger_stiffness(self, segments: int, segment_length: float, root_joints: int) -> np.ndarray:
+        """Joint stiffness [N m/rad] of one finger's joints ``j0 .. j{segments-1}``: the first ``root_joints``
+        of ``root_board_thickness`` (if set), the rest of ``board_thickness``."""
+        k = np.full(segments, self.joint_stiffness(segment_length))
+        if self.root_board_thickness is not None:
+            k[: min(root_joints, segments)] = self.joint_stiffness(segment_length, self.root_board_thickness)
+        return k
 
 
 @dataclass(frozen=True)
@@ -158,9 +175,12 @@ class FingerStatics:
 
 
 def finger_statics(
-    model: Any, wrap: Any, params: FingerParameters, cup_radius: float, segment_length: float
+    model: Any, wrap: Any, params: FingerParameters, cup_radius: float, segment_length: float, root_joints: int = 0
 ) -> FingerStatics:
     """Collect ``FingerStatics`` for a :class:`graspopt.kinematics.wrap.Wrap` on the Pinocchio ``model``.
+
+    Joint ``{side}_j{i}`` gets :meth:`FingerParameters.finger_stiffness`'s ``i``-th stiffness (the first
+    ``root_joints`` joints of each finger are the root bend's).
 
     The contact frames are the wrap's cup frames (normal into the object, projected on the finger
     plane as in :func:`graspopt.mechanics.stu.wrap_contact_set`); Jacobians are Pinocchio's.
@@ -174,7 +194,14 @@ def finger_statics(
         for jn in names:
             if jn.startswith(f"{side}_j"):
                 D[model.joint_index(jn), i] = params.tendon_arm
-    k = np.full(nq, params.joint_stiffness(segment_length))
+    k = np.zeros(nq)
+    for jn in names:
+        side, _, idx = jn.partition("_j")
+        if side in SIDES and idx.isdigit():
+            n_seg = sum(1 for other in names if other.startswith(f"{side}_j"))
+            k[model.joint_index(jn)] = params.finger_stiffness(n_seg, segment_length, root_joints)[int(idx)]
+    if np.any(k <= 0):
+        raise InvalidInput("finger statics: the model has joints outside the two fingers' chains", key="model")
     J, R, r = [], [], []
     for f in wrap.frames:
         J.append(model.frame_jacobian(wrap.q, f.name, "local_world_aligned"))
@@ -196,15 +223,22 @@ def finger_statics(
     )
 
 
-def statics_at_wrap(spec: Any, radius: float, mode: str, model: Any = None) -> tuple[Any, FingerStatics]:
+def statics_at_wrap(
+    spec: Any, radius: float, mode: str, model: Any = None, sohe_shape: str = "tendon"
+) -> tuple[Any, FingerStatics]:
     """The geometric wrap of an ``STUHandSpec`` around ``radius`` [m] in ``mode`` and its finger statics
-    (the gripper's own :class:`FingerParameters`); ``model`` defaults to the hand generated for ``spec``."""
+    (the gripper's own :class:`FingerParameters`); ``model`` defaults to the hand generated for ``spec``;
+    ``sohe_shape`` as in :func:`graspopt.kinematics.wrap.wrap_sohe`."""
     from graspopt.kinematics.model import stu_model
     from graspopt.kinematics.wrap import wrap_object
 
     model = model or stu_model(spec)
-    wrap = wrap_object(spec, radius, mode, model)
-    st = finger_statics(model, wrap, FingerParameters.from_spec(spec), spec.cup_radius, spec.length / spec.segments)
+    wrap = wrap_object(spec, radius, mode, model, sohe_shape=sohe_shape)
+    from graspopt.kinematics.urdf import STUGeometry
+
+    geom = STUGeometry.from_spec(spec)
+    st = finger_statics(model, wrap, FingerParameters.from_spec(spec), geom.cup_radius, geom.segment_length,
+                        geom.root_joints)
     return wrap, st
 
 

@@ -103,7 +103,7 @@ def wrap_from_statics(
     c = np.asarray(center, dtype=float)
     params = FingerParameters.from_spec(spec)
     N = geom.segments
-    k = params.joint_stiffness(geom.segment_length)
+    k = ca.DM(params.finger_stiffness(N, geom.segment_length, geom.root_joints))
     d = params.tendon_arm
     idx = [model.joint_index(f"right_j{j}") for j in range(N)]
     lidx = [model.joint_index(f"left_j{j}") for j in range(N)]
@@ -117,7 +117,7 @@ def wrap_from_statics(
     p = ca.reshape(fk(ca.mtimes(ca.DM(S), q)), 3, len(points))
     dy, dz = p[1, :] - c[1], p[2, :] - c[2]
     g = (dy * dy + dz * dz).T / radius**2 - 1.0  # scaled: dimensionless
-    f = 0.5 * k * ca.sumsqr(q) - tension * d * ca.sum1(q)
+    f = 0.5 * ca.dot(k, q * q) - tension * d * ca.sum1(q)
     hi = model.upper_limits()[idx]
     opts = {
         "ipopt.print_level": 0,

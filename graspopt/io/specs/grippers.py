@@ -10,6 +10,10 @@ from graspopt.io.schema import Spec, integer, quantity, spec, text
 #: the one default of ``root_bend_length_mm`` (l_x2 of paper 3 eq. 4, which the paper does not give):
 #: a round 7 mm, for which eq. (5) gives R^SOHE = 3.99 mm (the paper states "4 mm")
 ROOT_BEND_LENGTH_MM = 7.0
+#: the default board thickness over that root bend [mm] (chosen: the paper grades the board's thickness
+#: "so that the finger-root moves prior to the fingertip" but gives no value; see
+#: graspopt.mechanics.stu_statics for what this choice was checked against)
+ROOT_BOARD_THICKNESS_MM = 0.7
 
 
 @spec("gripper", "fluid-gripper")
@@ -113,6 +117,15 @@ class STUHandSpec(Spec):
     )
     board_thickness: float = quantity(
         "board_thickness_mm", "mm", lo=0, lo_open=True, hi=20, default=1.0, doc="PVC board thickness (chosen)"
+    )
+    root_board_thickness: float = quantity(
+        "root_board_thickness_mm",
+        "mm",
+        lo=0,
+        lo_open=True,
+        hi=20,
+        default=ROOT_BOARD_THICKNESS_MM,
+        doc="PVC board thickness over the root bend (root_bend_length_mm): thinner, so the root bends first",
     )
     board_width: float = quantity(
         "board_width_mm", "mm", lo=0, lo_open=True, hi=200, default=20.0, doc="PVC board (finger) width"

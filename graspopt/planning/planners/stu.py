@@ -18,8 +18,9 @@ Steps (paper 3, issue 10):
    at the wrap, then at the nonlinear hold state (Pinocchio FK, Jacobians, frames and lever arms there)
    that the chosen state produces, re-solved until the stroke changes by <= 1 nm, so the certificate is
    taken where the hand is. **Formation**: the wire must hold the wrap at the wrap's own wire length
-   (else :class:`~graspopt.errors.Infeasible`, group ``"hold"``: the SOHE root-bend wrap, which a uniform
-   board under one tendon does not take), and every state of the winding from there to the stroke must
+   (else :class:`~graspopt.errors.Infeasible`, group ``"hold"``: e.g. the paper's eq. (4) root-bend arc
+   with a finite distal stiffness; the default SOHE wrap is the tendon's own shape of the graded board,
+   :func:`graspopt.kinematics.wrap.sohe_shape`, which it holds), and every state of the winding from there to the stroke must
    keep the cups in their friction cones, which bounds the vacuum from below (``winding_vacuum_kpa``).
 4. **State** (:mod:`graspopt.planning.stu_socp`, ``min_vacuum``): the least vacuum, and the stroke,
    with which the hand resists ``safety_factor x required_force_n`` in every direction of the task's
@@ -46,7 +47,8 @@ Plan interface (read by ``graspopt validate``, the runner and the studies; SI un
     ({direction name: N}, at 1 mm of slide), ``worst_direction`` (names),
     ``required_force_n``, ``safety_factor``, ``radius_mm``, the closed forms ``f1_max_n``, ``f2_max_n``
     (``None`` without a real value), ``f1_max_socp_n``, ``f2_max_socp_n``, ``normal_force_n``, and the
-    shape (``l_x_mm``, ``cup_sets_in_contact`` BOHE; ``root_bend_rad``, ``alpha_rad`` SOHE).
+    shape (``l_x_mm``, ``cup_sets_in_contact`` BOHE; ``root_bend_rad`` (the wrap's root joints' total turn),
+    ``root_bend_arc_rad`` (eq. 4's γ, the closed forms' wrap), ``alpha_rad`` SOHE).
 ``plan.si``
     ``vacuum_pa``, ``tendon_tension``, ``tendon_stroke``, ``q`` (= ``finger_q_rad``), ``hold_q`` (the
     elastic hold state ``q_w + δq``: cups pressed in by their compliance), ``object_center_m``.
@@ -164,8 +166,14 @@ def paper_references(wrap, hand, mode: str, mu: float, fn: float, vacuum: float,
         set_phi = wrap.angles[0 : len(wrap.angles) // 2 : 2]  # right finger, one angle per cup set
         shape = {"l_x_mm": wrap.wrap_length * 1e3, "cup_sets_in_contact": int(set_phi.size)}
     else:
-        set_phi = np.array([stu.sohe_alpha(hand, wrap.bend) / 2])
-        shape = {"root_bend_rad": wrap.bend, "alpha_rad": float(2 * set_phi[0]), "cup_sets_in_contact": 1}
+        gamma_arc = stu.sohe_bend_for_radius(hand, wrap.radius)  # the forms' own eq. (4) wrap, not the tendon's
+        set_phi = np.array([stu.sohe_alpha(hand, gamma_arc) / 2])
+        shape = {
+            "root_bend_rad": wrap.bend,
+            "root_bend_arc_rad": gamma_arc,
+            "alpha_rad": float(2 * set_phi[0]),
+            "cup_sets_in_contact": 1,
+        }
     f1 = stu.f1_max(mu, fn, vacuum, cup_area, set_phi)
     f2 = stu.f2_max(mu, fn, vacuum, cup_area, set_phi)
     cs = stu.planar_contacts(set_phi, mu=mu, fn=fn, vacuum_area=2 * cup_area, radius=wrap.radius)
