@@ -220,7 +220,7 @@ def test_plan_fountain_pen_is_sohe_on_the_graded_board(capsys):
     rc = main(["plan", str(ROOT / "problems" / "stu_fountain_pen.toml"), "--json"])
     out = json.loads(capsys.readouterr().out)
     assert rc == 0
-    v = out["values"]
+    v = out
     assert v["mode"] == "sohe" and v["moment_balance"] is True and v["cup_model"] == "point"
     assert 0 < v["tendon_tension_n"] <= 40.0 and 0 < v["vacuum_kpa"] <= 80.0
     assert v["resistible_force_n"] == pytest.approx(1.5 * 2.0, rel=1e-5)
