@@ -209,13 +209,19 @@ def test_cli_bad_input_is_one_line(capsys, tmp_path):
 # ---------------------------------------------------------------- acceptance campaign (slow)
 
 
-SHIPPED = ["stu_soccer_ball", "stu_melon"]  # the pen is refused by the planner (its own test above)
+SHIPPED = ["stu_soccer_ball", "stu_melon", "stu_fountain_pen"]
+N_BOHE, N_SOHE = 20, 6  # seeded random objects of each mode
 
 
-def random_problems(n: int, seed: int = 10):
-    """``n`` seeded objects inside the hand's range that the planner can hold: BOHE spheres with radius
-    in [R_min^BOHE + 2 mm, R_max^BOHE - 15 mm] of the shipped hand, mass 50–600 g, friction 0.4–0.8,
-    the soccer ball's task (the paper's F1/F2 set, 2 N x 1.5). Draws the planner rejects are skipped."""
+def random_problems(n: int, seed: int = 10, mode: str = "bohe"):
+    """``n`` seeded objects inside the hand's range that the planner can hold.
+
+    - ``"bohe"``: spheres with radius in [R_min^BOHE + 2 mm, R_max^BOHE - 15 mm] of the shipped hand, mass
+      50–600 g, friction 0.4–0.8, the soccer ball's task (the paper's F1/F2 set, 2 N x 1.5);
+    - ``"sohe"``: cylinders with radius in [R^SOHE + 0.3 mm, 8 mm], mass 3–30 g, friction 0.3–0.6, the pen's
+      task (point cups, 2 N x 1.5).
+
+    Draws the planner rejects are skipped."""
     import copy
     import tomllib
 
@@ -223,17 +229,21 @@ def random_problems(n: int, seed: int = 10):
     from graspopt.io.problem import parse_problem
     from graspopt.mechanics import stu
 
-    with open("problems/stu_soccer_ball.toml", "rb") as fh:
+    base_file = "problems/stu_soccer_ball.toml" if mode == "bohe" else "problems/stu_fountain_pen.toml"
+    with open(base_file, "rb") as fh:
         base = tomllib.load(fh)
-    hand = stu.HandGeometry.from_spec(graspopt.load_problem("problems/stu_soccer_ball.toml").gripper)
-    lo, hi = stu.r_min_bohe(hand) * 1e3 + 2.0, stu.r_max_bohe(hand) * 1e3 - 15.0
+    hand = stu.HandGeometry.from_spec(graspopt.load_problem(base_file).gripper)
+    if mode == "bohe":
+        lo, hi, masses, mus = stu.r_min_bohe(hand) * 1e3 + 2.0, stu.r_max_bohe(hand) * 1e3 - 15.0, (50, 600), (0.4, 0.8)
+    else:
+        lo, hi, masses, mus = stu.r_sohe(hand) * 1e3 + 0.3, 8.0, (3, 30), (0.3, 0.6)
     rng = np.random.default_rng(seed)
     out = []
     while len(out) < n:
         data = copy.deepcopy(base)
-        r_mm, m_g, mu = float(rng.uniform(lo, hi)), float(rng.uniform(50, 600)), float(rng.uniform(0.4, 0.8))
+        r_mm, m_g, mu = float(rng.uniform(lo, hi)), float(rng.uniform(*masses)), float(rng.uniform(*mus))
         data["object"].update(radius_mm=round(r_mm, 2), mass_g=round(m_g, 1), friction=round(mu, 3))
-        data["name"] = f"random R={r_mm:.1f} mm m={m_g:.0f} g mu={mu:.2f}"
+        data["name"] = f"random {mode} R={r_mm:.1f} mm m={m_g:.0f} g mu={mu:.2f}"
         prob = parse_problem(data, name=data["name"])
         try:
             plan = graspopt.plan(prob)
@@ -243,9 +253,10 @@ def random_problems(n: int, seed: int = 10):
     return out
 
 
-def campaign(n_random: int = 20, rate: float = FAST_RATE):
-    """(rows, ratios) over the shipped STU files and ``n_random`` seeded objects (see :func:`random_problems`)."""
-    items = [(f, graspopt.load_problem(f"problems/{f}.toml"), None) for f in SHIPPED] + random_problems(n_random)
+def campaign(n_bohe: int = N_BOHE, n_sohe: int = N_SOHE, rate: float = FAST_RATE):
+    """(rows, ratios) over the shipped STU files and seeded objects of each mode (see :func:`random_problems`)."""
+    items = [(f, graspopt.load_problem(f"problems/{f}.toml"), None) for f in SHIPPED]
+    items += random_problems(n_bohe) + random_problems(n_sohe, seed=11, mode="sohe")
     rows, ratios = [], []
     for name, prob, plan in items:
         res = validate(prob, plan, rate=rate)
@@ -268,7 +279,7 @@ def test_ramp_rate_does_not_change_the_hand_result():
 
 @pytest.fixture(scope="module")
 def campaign_rows():
-    rows, ratios = campaign(20)
+    rows, ratios = campaign()
     for r in rows:
         print(r)
     print("ratio quantiles (min, q1, median, q3, max):", np.round(np.quantile(ratios, [0, 0.25, 0.5, 0.75, 1]), 3))
@@ -277,15 +288,15 @@ def campaign_rows():
 
 @pytest.mark.slow
 def test_acceptance_every_direction_holds_at_0_9(campaign_rows):
-    """Issue 10: every direction of the BOHE files and of 20 seeded random objects holds at 0.9 x plan
-    (the SOHE pen is refused by the planner, tested above)."""
-    bohe = campaign_rows
-    assert len({r[0] for r in bohe}) == 22
-    low = [r for r in bohe if r[4] is None or r[4] < 0.9]
+    """Issue 10: every direction of the three STU files and of the 26 seeded random objects (20 BOHE, 6 SOHE)
+    holds at 0.9 x plan."""
+    rows = campaign_rows
+    assert len({r[0] for r in rows}) == len(SHIPPED) + N_BOHE + N_SOHE
+    low = [r for r in rows if r[4] is None or r[4] < 0.9]
     assert not low, low
 
 
 @pytest.mark.slow
 def test_acceptance_median_ratio_at_most_1_5(campaign_rows):
-    bohe = [r[4] for r in campaign_rows]
-    assert statistics.median(bohe) <= 1.5
+    ratios = [r[4] for r in campaign_rows]
+    assert statistics.median(ratios) <= 1.5
