@@ -9,27 +9,27 @@
   </link>
   <joint name="right_root_mount" type="fixed"><parent link="base_link"/><child link="right_root"/><origin xyz="0.0 0.0175 0.0" rpy="-1.0465 0.0 0.0"/></joint>
   <link name="right_seg0">
-    <inertial><origin xyz="0.0 -0.0006806930693069306 0.001" rpy="0.0 0.0 0.0"/><mass value="0.00012120000000000002"/><inertia ixx="1.0434282178217822e-10" ixy="0" ixz="0" iyy="4.080400000000001e-09" iyz="0" izz="4.103942821782179e-09"/></inertial>
-    <visual><origin xyz="0.0 0.0 0.001" rpy="0.0 0.0 0.0"/><geometry><box size="0.02 0.001 0.002"/></geometry></visual>
-    <collision><origin xyz="0.0 0.0 0.001" rpy="0.0 0.0 0.0"/><geometry><box size="0.02 0.001 0.002"/></geometry></collision>
+    <inertial><origin xyz="0.0 -0.0006938073394495415 0.001" rpy="0.0 0.0 0.0"/><mass value="0.00010464"/><inertia ixx="7.83223871559633e-11" ixy="0" ixz="0" iyy="3.5228800000000006e-09" iyz="0" izz="3.5314423871559637e-09"/></inertial>
+    <visual><origin xyz="0.0 0.0 0.001" rpy="0.0 0.0 0.0"/><geometry><box size="0.02 0.0007 0.002"/></geometry></visual>
+    <collision><origin xyz="0.0 0.0 0.001" rpy="0.0 0.0 0.0"/><geometry><box size="0.02 0.0007 0.002"/></geometry></collision>
   </link>
   <joint name="right_j0" type="revolute"><parent link="right_root"/><child link="right_seg0"/><origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/><axis xyz="1.0 0 0"/><limit lower="0" upper="0.7853981633974483" velocity="10" effort="10"/></joint>
   <link name="right_seg1">
-    <inertial><origin xyz="0.0 -0.0006806930693069306 0.001" rpy="0.0 0.0 0.0"/><mass value="0.00012120000000000002"/><inertia ixx="1.0434282178217822e-10" ixy="0" ixz="0" iyy="4.080400000000001e-09" iyz="0" izz="4.103942821782179e-09"/></inertial>
-    <visual><origin xyz="0.0 0.0 0.001" rpy="0.0 0.0 0.0"/><geometry><box size="0.02 0.001 0.002"/></geometry></visual>
-    <collision><origin xyz="0.0 0.0 0.001" rpy="0.0 0.0 0.0"/><geometry><box size="0.02 0.001 0.002"/></geometry></collision>
+    <inertial><origin xyz="0.0 -0.0006938073394495415 0.001" rpy="0.0 0.0 0.0"/><mass value="0.00010464"/><inertia ixx="7.83223871559633e-11" ixy="0" ixz="0" iyy="3.5228800000000006e-09" iyz="0" izz="3.5314423871559637e-09"/></inertial>
+    <visual><origin xyz="0.0 0.0 0.001" rpy="0.0 0.0 0.0"/><geometry><box size="0.02 0.0007 0.002"/></geometry></visual>
+    <collision><origin xyz="0.0 0.0 0.001" rpy="0.0 0.0 0.0"/><geometry><box size="0.02 0.0007 0.002"/></geometry></collision>
   </link>
   <joint name="right_j1" type="revolute"><parent link="right_seg0"/><child link="right_seg1"/><origin xyz="0.0 0.0 0.002" rpy="0.0 0.0 0.0"/><axis xyz="1.0 0 0"/><limit lower="0" upper="0.7853981633974483" velocity="10" effort="10"/></joint>
   <link name="right_seg2">
-    <inertial><origin xyz="0.0 -0.0006806930693069306 0.001" rpy="0.0 0.0 0.0"/><mass value="0.00012120000000000002"/><inertia ixx="1.0434282178217822e-10" ixy="0" ixz="0" iyy="4.080400000000001e-09" iyz="0" izz="4.103942821782179e-09"/></inertial>
-    <visual><origin xyz="0.0 0.0 0.001" rpy="0.0 0.0 0.0"/><geometry><box size="0.02 0.001 0.002"/></geometry></visual>
-    <collision><origin xyz="0.0 0.0 0.001" rpy="0.0 0.0 0.0"/><geometry><box size="0.02 0.001 0.002"/></geometry></collision>
+    <inertial><origin xyz="0.0 -0.0006938073394495415 0.001" rpy="0.0 0.0 0.0"/><mass value="0.00010464"/><inertia ixx="7.83223871559633e-11" ixy="0" ixz="0" iyy="3.5228800000000006e-09" iyz="0" izz="3.5314423871559637e-09"/></inertial>
+    <visual><origin xyz="0.0 0.0 0.001" rpy="0.0 0.0 0.0"/><geometry><box size="0.02 0.0007 0.002"/></geometry></visual>
+    <collision><origin xyz="0.0 0.0 0.001" rpy="0.0 0.0 0.0"/><geometry><box size="0.02 0.0007 0.002"/></geometry></collision>
   </link>
   <joint name="right_j2" type="revolute"><parent link="right_seg1"/><child link="right_seg2"/><origin xyz="0.0 0.0 0.002" rpy="0.0 0.0 0.0"/><axis xyz="1.0 0 0"/><limit lower="0" upper="0.7853981633974483" velocity="10" effort="10"/></joint>
   <link name="right_seg3">
-    <inertial><origin xyz="0.0 -0.0006806930693069306 0.001" rpy="0.0 0.0 0.0"/><mass value="0.00012120000000000002"/><inertia ixx="1.0434282178217822e-10" ixy="0" ixz="0" iyy="4.080400000000001e-09" iyz="0" izz="4.103942821782179e-09"/></inertial>
-    <visual><origin xyz="0.0 0.0 0.001" rpy="0.0 0.0 0.0"/><geometry><box size="0.02 0.001 0.002"/></geometry></visual>
-    <collision><origin xyz="0.0 0.0 0.001" rpy="0.0 0.0 0.0"/><geometry><box size="0.02 0.001 0.002"/></geometry></collision>
+    <inertial><origin xyz="0.0 -0.0006938073394495415 0.001" rpy="0.0 0.0 0.0"/><mass value="0.00010464"/><inertia ixx="7.83223871559633e-11" ixy="0" ixz="0" iyy="3.5228800000000006e-09" iyz="0" izz="3.5314423871559637e-09"/></inertial>
+    <visual><origin xyz="0.0 0.0 0.001" rpy="0.0 0.0 0.0"/><geometry><box size="0.02 0.0007 0.002"/></geometry></visual>
+    <collision><origin xyz="0.0 0.0 0.001" rpy="0.0 0.0 0.0"/><geometry><box size="0.02 0.0007 0.002"/></geometry></collision>
   </link>
   <joint name="right_j3" type="revolute"><parent link="right_seg2"/><child link="right_seg3"/><origin xyz="0.0 0.0 0.002" rpy="0.0 0.0 0.0"/><axis xyz="1.0 0 0"/><limit lower="0" upper="0.7853981633974483" velocity="10" effort="10"/></joint>
   <link name="right_seg4">
@@ -347,27 +347,27 @@
   </link>
   <joint name="left_root_mount" type="fixed"><parent link="base_link"/><child link="left_root"/><origin xyz="0.0 -0.0175 0.0" rpy="1.0465 0.0 0.0"/></joint>
   <link name="left_seg0">
-    <inertial><origin xyz="0.0 0.0006806930693069306 0.001" rpy="0.0 0.0 0.0"/><mass value="0.00012120000000000002"/><inertia ixx="1.0434282178217822e-10" ixy="0" ixz="0" iyy="4.080400000000001e-09" iyz="0" izz="4.103942821782179e-09"/></inertial>
-    <visual><origin xyz="0.0 0.0 0.001" rpy="0.0 0.0 0.0"/><geometry><box size="0.02 0.001 0.002"/></geometry></visual>
-    <collision><origin xyz="0.0 0.0 0.001" rpy="0.0 0.0 0.0"/><geometry><box size="0.02 0.001 0.002"/></geometry></collision>
+    <inertial><origin xyz="0.0 0.0006938073394495415 0.001" rpy="0.0 0.0 0.0"/><mass value="0.00010464"/><inertia ixx="7.83223871559633e-11" ixy="0" ixz="0" iyy="3.5228800000000006e-09" iyz="0" izz="3.5314423871559637e-09"/></inertial>
+    <visual><origin xyz="0.0 0.0 0.001" rpy="0.0 0.0 0.0"/><geometry><box size="0.02 0.0007 0.002"/></geometry></visual>
+    <collision><origin xyz="0.0 0.0 0.001" rpy="0.0 0.0 0.0"/><geometry><box size="0.02 0.0007 0.002"/></geometry></collision>
   </link>
   <joint name="left_j0" type="revolute"><parent link="left_root"/><child link="left_seg0"/><origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/><axis xyz="-1.0 0 0"/><limit lower="0" upper="0.7853981633974483" velocity="10" effort="10"/></joint>
   <link name="left_seg1">
-    <inertial><origin xyz="0.0 0.0006806930693069306 0.001" rpy="0.0 0.0 0.0"/><mass value="0.00012120000000000002"/><inertia ixx="1.0434282178217822e-10" ixy="0" ixz="0" iyy="4.080400000000001e-09" iyz="0" izz="4.103942821782179e-09"/></inertial>
-    <visual><origin xyz="0.0 0.0 0.001" rpy="0.0 0.0 0.0"/><geometry><box size="0.02 0.001 0.002"/></geometry></visual>
-    <collision><origin xyz="0.0 0.0 0.001" rpy="0.0 0.0 0.0"/><geometry><box size="0.02 0.001 0.002"/></geometry></collision>
+    <inertial><origin xyz="0.0 0.0006938073394495415 0.001" rpy="0.0 0.0 0.0"/><mass value="0.00010464"/><inertia ixx="7.83223871559633e-11" ixy="0" ixz="0" iyy="3.5228800000000006e-09" iyz="0" izz="3.5314423871559637e-09"/></inertial>
+    <visual><origin xyz="0.0 0.0 0.001" rpy="0.0 0.0 0.0"/><geometry><box size="0.02 0.0007 0.002"/></geometry></visual>
+    <collision><origin xyz="0.0 0.0 0.001" rpy="0.0 0.0 0.0"/><geometry><box size="0.02 0.0007 0.002"/></geometry></collision>
   </link>
   <joint name="left_j1" type="revolute"><parent link="left_seg0"/><child link="left_seg1"/><origin xyz="0.0 0.0 0.002" rpy="0.0 0.0 0.0"/><axis xyz="-1.0 0 0"/><limit lower="0" upper="0.7853981633974483" velocity="10" effort="10"/></joint>
   <link name="left_seg2">
-    <inertial><origin xyz="0.0 0.0006806930693069306 0.001" rpy="0.0 0.0 0.0"/><mass value="0.00012120000000000002"/><inertia ixx="1.0434282178217822e-10" ixy="0" ixz="0" iyy="4.080400000000001e-09" iyz="0" izz="4.103942821782179e-09"/></inertial>
-    <visual><origin xyz="0.0 0.0 0.001" rpy="0.0 0.0 0.0"/><geometry><box size="0.02 0.001 0.002"/></geometry></visual>
-    <collision><origin xyz="0.0 0.0 0.001" rpy="0.0 0.0 0.0"/><geometry><box size="0.02 0.001 0.002"/></geometry></collision>
+    <inertial><origin xyz="0.0 0.0006938073394495415 0.001" rpy="0.0 0.0 0.0"/><mass value="0.00010464"/><inertia ixx="7.83223871559633e-11" ixy="0" ixz="0" iyy="3.5228800000000006e-09" iyz="0" izz="3.5314423871559637e-09"/></inertial>
+    <visual><origin xyz="0.0 0.0 0.001" rpy="0.0 0.0 0.0"/><geometry><box size="0.02 0.0007 0.002"/></geometry></visual>
+    <collision><origin xyz="0.0 0.0 0.001" rpy="0.0 0.0 0.0"/><geometry><box size="0.02 0.0007 0.002"/></geometry></collision>
   </link>
   <joint name="left_j2" type="revolute"><parent link="left_seg1"/><child link="left_seg2"/><origin xyz="0.0 0.0 0.002" rpy="0.0 0.0 0.0"/><axis xyz="-1.0 0 0"/><limit lower="0" upper="0.7853981633974483" velocity="10" effort="10"/></joint>
   <link name="left_seg3">
-    <inertial><origin xyz="0.0 0.0006806930693069306 0.001" rpy="0.0 0.0 0.0"/><mass value="0.00012120000000000002"/><inertia ixx="1.0434282178217822e-10" ixy="0" ixz="0" iyy="4.080400000000001e-09" iyz="0" izz="4.103942821782179e-09"/></inertial>
-    <visual><origin xyz="0.0 0.0 0.001" rpy="0.0 0.0 0.0"/><geometry><box size="0.02 0.001 0.002"/></geometry></visual>
-    <collision><origin xyz="0.0 0.0 0.001" rpy="0.0 0.0 0.0"/><geometry><box size="0.02 0.001 0.002"/></geometry></collision>
+    <inertial><origin xyz="0.0 0.0006938073394495415 0.001" rpy="0.0 0.0 0.0"/><mass value="0.00010464"/><inertia ixx="7.83223871559633e-11" ixy="0" ixz="0" iyy="3.5228800000000006e-09" iyz="0" izz="3.5314423871559637e-09"/></inertial>
+    <visual><origin xyz="0.0 0.0 0.001" rpy="0.0 0.0 0.0"/><geometry><box size="0.02 0.0007 0.002"/></geometry></visual>
+    <collision><origin xyz="0.0 0.0 0.001" rpy="0.0 0.0 0.0"/><geometry><box size="0.02 0.0007 0.002"/></geometry></collision>
   </link>
   <joint name="left_j3" type="revolute"><parent link="left_seg2"/><child link="left_seg3"/><origin xyz="0.0 0.0 0.002" rpy="0.0 0.0 0.0"/><axis xyz="-1.0 0 0"/><limit lower="0" upper="0.7853981633974483" velocity="10" effort="10"/></joint>
   <link name="left_seg4">

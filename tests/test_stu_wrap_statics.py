@@ -55,7 +55,7 @@ def test_no_penetration_and_contacts(soccer):
     d = np.linalg.norm((sw.positions - sw.center)[:, 1:], axis=1)
     assert np.all(d >= sw.radius * (1 - 1e-7))
     assert sw.contacts and np.all(sw.normal_forces >= 0)
-    # the finding: a uniform board under one tendon presses the ball at the tangent point P (root side)
+    # the finding: the board under one tendon presses the ball at the tangent point P (root side)
     # and at the tip; the cups in between lie within a few mm of the surface without force
     assert "right_tip" in sw.contacts
     assert max(sw.contact_angles) == pytest.approx(prob.gripper.theta / 2, abs=0.02)  # P: theta/2 (eq. 7)

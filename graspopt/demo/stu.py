@@ -109,10 +109,10 @@ def run(out_dir: Path) -> DemoResult:
     for fname, mode in expect.items():
         try:
             plan = graspopt.plan(graspopt.load_problem(root / fname))
-        except Infeasible as e:  # the SOHE pen: its wrap is not a shape the tendon holds (issue 10 finding)
+        except Infeasible as e:  # every shipped STU file plans (the pen on the graded board, issue 10)
             res.lines.append(f"{fname}: refused ({e.group}): {e}")
             plans[fname] = {"mode": mode, "refused": str(e)}
-            res.ok &= mode == "sohe" and e.group == "hold"
+            res.ok = False
             continue
         v = plan.values
         f2 = "n/a" if v["f2_max_n"] is None else f"{v['f2_max_n']:.2f}"

@@ -7,8 +7,8 @@ compliant cups, forces *and* moments about the centre) and the statics SOCP
 (:mod:`graspopt.planning.stu_socp`): the largest force resisted along both the paper's F1 and F2 in
 one grasp state, the stroke chosen, at the study's vacuum, without gravity (the paper's F1 includes
 the weight), on statics linearised at the hold state (successive linearisation,
-:mod:`graspopt.mechanics.stu_hold`) and only where the grasp can be formed at the study's vacuum (a
-SOHE root-bend wrap, which the tendon of a uniform board does not hold, holds 0 N). Cups have the ring model where the object is at least as wide as a cup and the point
+:mod:`graspopt.mechanics.stu_hold`) and only where the grasp can be formed at the study's vacuum (the SOHE wrap is the tendon's own shape of the graded board,
+:func:`graspopt.kinematics.wrap.sohe_shape`; where it does not reach the object, 0 N). Cups have the ring model where the object is at least as wide as a cup and the point
 model where it is not (a cup wider than the object has no rim lying flat on it; the pen problem file
 makes the same choice). The least over the objects is the value at the smallest ``mu`` (a larger
 friction cone only enlarges the feasible set). A case that cannot hold (or whose wrap does not exist)

@@ -21,7 +21,7 @@ import math
 from dataclasses import dataclass
 
 from graspopt.errors import InvalidInput
-from graspopt.io.specs.grippers import ROOT_BEND_LENGTH_MM
+from graspopt.io.specs.grippers import ROOT_BEND_LENGTH_MM, ROOT_BOARD_THICKNESS_MM
 
 __all__ = ["FluidGripperGeometry", "STUGeometry", "fluid_gripper_urdf", "stu_hand_urdf"]
 
@@ -193,7 +193,7 @@ class STUGeometry:
     board_thickness: float = 1.0e-3
     board_width: float = 0.020
     #: board thickness of the root joints' segments (:attr:`root_joints`); ``None``: ``board_thickness``
-    root_board_thickness: float | None = None
+    root_board_thickness: float | None = ROOT_BOARD_THICKNESS_MM * 1e-3
 
     @property
     def segment_length(self) -> float:

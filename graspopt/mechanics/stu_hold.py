@@ -351,8 +351,8 @@ def formation_vacuum(
     (:func:`winding_path`); every state on the way must keep each cup inside its friction cone,
     ``‖f_t‖ <= μ (f_n + P S)``, which bounds P from below (the statics do not depend on P: suction is
     internal to a cup). Raises :class:`Infeasible` (``"hold"``) when the wire is slack at the wrap's own
-    length: the tendon does not hold that wrap (only the cups would), e.g. the SOHE root-bend wrap of a
-    uniform board, which a single tendon curls evenly.
+    length: the tendon does not hold that wrap (only the cups would), e.g. the paper's SOHE arc (eq. 4: root
+    bend, straight tips) on a board whose distal part bends too (``wrap_sohe(shape="arc")``).
     """
     kw = dict(moment_balance=moment_balance, ring=ring)
     s_wrap = float(np.max(st0.D.T @ st0.q))
@@ -363,8 +363,8 @@ def formation_vacuum(
         raise Infeasible(
             f"the {name} is not a shape the tendon holds: at the wrap's wire length the board's springs move the "
             f"finger off it and the wire goes {slack_mm:.3g} mm slack, so only the cups would keep the finger in the "
-            f"wrap (net pull up to {max(0.0, -float(first.w[:, 2].min())):.3g} N per cup); a uniform board under one "
-            "tendon curls evenly and cannot form this wrap",
+            f"wrap (net pull up to {max(0.0, -float(first.w[:, 2].min())):.3g} N per cup); one tendon closes every "
+            "joint in proportion to its compliance and does not form this shape",
             group="hold",
         )
     path = winding_path(model, st0, center, stroke, gravity, **kw)

@@ -57,7 +57,11 @@ Which numbers are measured, which chosen (gripper keys of ``[gripper]``, SI here
 - ``board_modulus`` 3.0 GPa: rigid (unplasticised) PVC, tensile modulus 2.4-4.1 GPa in handbook data
   (e.g. the Polymer Handbook / MatWeb's uPVC class); taken mid-range.
 - ``board_thickness`` 1.0 mm, ``board_width`` 20 mm: chosen (the paper gives neither; it varies the
-  thickness to tune the joints). ``tendon_arm`` 4 mm: chosen (guides a few mm above the board).
+  thickness to tune the joints). ``root_board_thickness`` 0.7 mm over the root bend's joints (the first
+  ``ceil(l_x2 / L)``): chosen, the paper grades the board "so that the finger-root moves prior to the
+  fingertip" without values. The range in which all three shipped STU files plan is about 0.6-0.8 mm (the
+  pen's SOHE needs <= 0.8 mm, the melon's ±y limit >= 0.6 mm); 0.7 mm is its middle, not a fit to a number,
+  and MuJoCo (not used to choose it) holds all three at 0.9 x plan, as it does the pen at 0.4 mm. ``tendon_arm`` 4 mm: chosen (guides a few mm above the board).
 - ``contact_stiffness`` (k_n) 10 N/mm: estimated, silicone E ≈ 1 MPa on a cup lip of about 30 mm²
   and 3 mm height (E A / h ≈ 10 N/mm); nothing here was tuned to a result.
 """
