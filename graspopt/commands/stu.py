@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 
+from graspopt._validate import positive
 from graspopt.commands._common import add_json, as_problem_keys, emit, flag_keys, stderr
 from graspopt.errors import InvalidInput
 from graspopt.io.specs.grippers import ROOT_BEND_LENGTH_MM
@@ -94,8 +95,7 @@ def _hand(args):
         ("--l-end-mm", args.l_end_mm),
         ("--root-bend-length-mm", args.root_bend_length_mm),
     ):
-        if not (math.isfinite(v) and v > 0):
-            raise InvalidInput(f"{flag} = {v:g}: expected a finite number > 0", key=flag, value=v)
+        positive(v, flag)
     # the ranges and cross-checks of [gripper] kind = "stu-hand" in problem files
     keys = flag_keys(args, ("s_mm", "theta_rad", "length_mm", "l_end_mm", "root_bend_length_mm"))
     keys["cup_sets"] = ("cup_sets", 1)  # cups are not part of the range/forces geometry: one set fits any finger

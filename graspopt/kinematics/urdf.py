@@ -20,6 +20,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from graspopt._validate import positive
 from graspopt.errors import InvalidInput
 from graspopt.io.specs.grippers import ROOT_BEND_LENGTH_MM, ROOT_BOARD_THICKNESS_MM
 
@@ -109,10 +110,14 @@ class FluidGripperGeometry:
     force_max: float = 20.0
 
     def __post_init__(self) -> None:
-        for k in ("fingertip_radius", "initial_gap", "stroke_max", "speed_max", "force_max"):
-            v = getattr(self, k)
-            if not (math.isfinite(v) and v > 0):
-                raise InvalidInput(f"FluidGripperGeometry.{k} = {v!r}: expected a finite value > 0 (SI)", key=k)
+        for k, unit in (
+            ("fingertip_radius", "mm"),
+            ("initial_gap", "mm"),
+            ("stroke_max", "mm"),
+            ("speed_max", "mm_per_s"),
+            ("force_max", "N"),
+        ):
+            positive(getattr(self, k), k, unit, owner="FluidGripperGeometry")
         if 2 * self.stroke_max > self.initial_gap:
             raise InvalidInput(
                 f"FluidGripperGeometry: 2 * stroke_max = {2 * self.stroke_max:g} m exceeds initial_gap = "
@@ -210,13 +215,9 @@ class STUGeometry:
 
     def __post_init__(self) -> None:
         for k in ("s", "theta", "length", "l_end", "cup_pitch", "cup_radius", "root_bend_length", "board_thickness"):
-            v = getattr(self, k)
-            if not (math.isfinite(v) and v > 0):
-                raise InvalidInput(f"STUGeometry.{k} = {v!r}: expected a finite value > 0 (SI)", key=k)
-        h_r = self.root_board_thickness
-        if h_r is not None and not (math.isfinite(h_r) and h_r > 0):
-            raise InvalidInput(f"STUGeometry.root_board_thickness = {h_r!r}: expected a finite value > 0 (SI)",
-                               key="root_board_thickness")
+            positive(getattr(self, k), k, "rad" if k == "theta" else "mm", owner="STUGeometry")
+        if self.root_board_thickness is not None:
+            positive(self.root_board_thickness, "root_board_thickness", "mm", owner="STUGeometry")
         if not self.theta < math.pi:
             raise InvalidInput(f"STUGeometry.theta = {self.theta!r}: expected in (0, pi) rad", key="theta")
         if not (isinstance(self.segments, int) and self.segments >= 1):

@@ -306,7 +306,7 @@ def successive_linearisation(
 
     kw = dict(moment_balance=moment_balance, ring=ring)
     maps = statics_maps(st0, directions, gravity, **kw)
-    vacuum, stroke = choose(maps)
+    _, stroke = choose(maps)
     hold = None
     prev: tuple[float, float] | None = None  # (stroke, its fixed-point residual) of the last iterate
     for it in range(1, RELINEARISE_MAX + 1):
@@ -324,7 +324,7 @@ def successive_linearisation(
             if abs(sec - stroke) <= 4.0 * abs(g):  # a step no longer than a few plain steps: trust it
                 nxt = sec
         prev = (stroke, g)
-        vacuum, stroke = v_new, nxt
+        stroke = nxt
     raise Infeasible(
         f"the grasp state does not settle: after {RELINEARISE_MAX} re-linearisations at the hold state the spool "
         f"stroke still changes by more than {RELINEARISE_TOL_M * 1e9:g} nm",

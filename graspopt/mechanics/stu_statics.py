@@ -68,12 +68,12 @@ Which numbers are measured, which chosen (gripper keys of ``[gripper]``, SI here
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
+from graspopt._validate import positive
 from graspopt.errors import InvalidInput
 
 __all__ = [
@@ -104,13 +104,18 @@ class FingerParameters:
     root_board_thickness: float | None = None
 
     def __post_init__(self) -> None:
-        keys = ["board_modulus", "board_thickness", "board_width", "tendon_arm", "tension_max", "contact_stiffness"]
+        units = {
+            "board_modulus": "GPa",
+            "board_thickness": "mm",
+            "board_width": "mm",
+            "tendon_arm": "mm",
+            "tension_max": "N",
+            "contact_stiffness": "N_per_mm",
+        }
         if self.root_board_thickness is not None:
-            keys.append("root_board_thickness")
-        for k in keys:
-            v = getattr(self, k)
-            if not (isinstance(v, int | float) and math.isfinite(v) and v > 0):
-                raise InvalidInput(f"FingerParameters.{k} = {v!r}: expected a finite value > 0 (SI)", key=k, value=v)
+            units["root_board_thickness"] = "mm"
+        for k, unit in units.items():
+            positive(getattr(self, k), k, unit, owner="FingerParameters")
 
     @classmethod
     def from_spec(cls, spec: Any) -> FingerParameters:
@@ -241,8 +246,9 @@ def statics_at_wrap(
     from graspopt.kinematics.urdf import STUGeometry
 
     geom = STUGeometry.from_spec(spec)
-    st = finger_statics(model, wrap, FingerParameters.from_spec(spec), geom.cup_radius, geom.segment_length,
-                        geom.root_joints)
+    st = finger_statics(
+        model, wrap, FingerParameters.from_spec(spec), geom.cup_radius, geom.segment_length, geom.root_joints
+    )
     return wrap, st
 
 
