@@ -7,6 +7,7 @@ import math
 from dataclasses import dataclass
 from urllib.parse import parse_qs, urlsplit
 
+from graspopt._validate import positive
 from graspopt.errors import InvalidInput
 
 __all__ = ["AnalogScale", "PRESSURE_SCALE", "VACUUM_SCALE", "ModbusConfig", "split32", "join32", "DEFAULT_STEPS_PER_M"]
@@ -76,10 +77,8 @@ class ModbusConfig:
     io_rate: float | None = None  # [Hz] if set, sample t = I/O counter / io_rate (device clock)
 
     def __post_init__(self) -> None:
-        if not (self.period > 0 and math.isfinite(self.period)):
-            raise InvalidInput(f"period = {self.period!r}: expected > 0 s", key="period", value=self.period)
-        if not self.timeout > 0:
-            raise InvalidInput(f"timeout = {self.timeout!r}: expected > 0 s", key="timeout", value=self.timeout)
+        positive(self.period, "period", "s")
+        positive(self.timeout, "timeout", "s")
         if not 0 < self.port < 65536:
             raise InvalidInput(f"port = {self.port!r}: expected 1..65535", key="port", value=self.port)
         if any(d not in (1, -1) for d in self.directions):

@@ -53,6 +53,7 @@ from dataclasses import dataclass, field
 
 from scipy import optimize
 
+from graspopt._validate import positive
 from graspopt.errors import InvalidInput
 from graspopt.mechanics.fluid_fingertip import DEFAULT_BULK_MODULUS, DEFAULT_RADIUS, FluidFingertip, SheetEdgeContact
 
@@ -145,8 +146,7 @@ class ElasticFingertip(Fingertip):
     radius: float = DEFAULT_RADIUS
 
     def __post_init__(self) -> None:
-        if not (math.isfinite(self.k) and self.k > 0):
-            raise InvalidInput(f"ElasticFingertip.k = {self.k!r}: expected > 0 N/m", key="k", value=self.k)
+        positive(self.k, "k", "N_per_mm", owner="ElasticFingertip")
 
     def force(self, indentation: float) -> float:
         return self.k * max(float(indentation), 0.0)

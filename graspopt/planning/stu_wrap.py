@@ -31,6 +31,7 @@ from typing import Any
 
 import numpy as np
 
+from graspopt._validate import nonneg
 from graspopt.errors import InvalidInput, SolverFailed
 
 __all__ = ["StaticsWrap", "wrap_from_statics", "compare_with_geometric"]
@@ -90,8 +91,7 @@ def wrap_from_statics(
     from graspopt.mechanics import stu
     from graspopt.mechanics.stu_statics import FingerParameters
 
-    if not (math.isfinite(tension) and tension >= 0):
-        raise InvalidInput(f"tension = {tension!r} N: expected >= 0", key="tendon_tension_n", value=tension)
+    nonneg(tension, "tendon_tension_n", "N")
     geom = STUGeometry.from_spec(spec)
     model = model or stu_model(geom)
     if center is None or mode is None:

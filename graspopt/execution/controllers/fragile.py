@@ -42,8 +42,9 @@ from dataclasses import dataclass, field
 from enum import StrEnum
 from typing import Any
 
+from graspopt._validate import nonneg, positive
 from graspopt.detection import CP, SP, DetectorConfig, SPCPDetector
-from graspopt.errors import DriverError, InvalidInput, SafetyStop
+from graspopt.errors import DriverError, SafetyStop
 from graspopt.execution.driver import Driver, Sample
 from graspopt.execution.safety import StopReason, is_timeout
 
@@ -85,12 +86,9 @@ class FragileGraspParams:
         return 2.0 * self.hold_area * min(self.friction * pressure, self.hold_shear)  # type: ignore[operator]
 
     def __post_init__(self) -> None:
-        for name, lo in (("speed", 0.0), ("stroke_limit", 0.0)):
-            v = getattr(self, name)
-            if not (math.isfinite(v) and v > lo):
-                raise InvalidInput(f"FragileGraspParams.{name} = {v!r}: expected > 0", key=name, value=v)
-        if not (math.isfinite(self.hold) and self.hold >= 0):
-            raise InvalidInput(f"FragileGraspParams.hold = {self.hold!r}: expected >= 0 s", key="hold")
+        positive(self.speed, "speed", "mm_per_s", owner="FragileGraspParams")
+        positive(self.stroke_limit, "stroke_limit", "mm", owner="FragileGraspParams")
+        nonneg(self.hold, "hold", "s", owner="FragileGraspParams")
 
 
 @dataclass

@@ -48,6 +48,7 @@ from dataclasses import dataclass
 from enum import StrEnum
 from typing import Any
 
+from graspopt._validate import positive
 from graspopt.errors import InvalidInput
 from graspopt.execution.controllers.base import TickController
 from graspopt.execution.driver import Driver, Sample
@@ -99,19 +100,17 @@ class SheetGraspParams:
     plateau_min_rise: float = 50.0  # [Pa] per window (the soft bag rises ~0.1 kPa per window before buckling)
 
     def __post_init__(self) -> None:
-        for name in (
-            "soft_pressure",
-            "stiff_pressure",
-            "approach_speed",
-            "contact_rise",
-            "buckle_drop",
-            "stroke_max",
-            "release_speed",
-            "position_tol",
+        for name, unit in (
+            ("soft_pressure", "kPa"),
+            ("stiff_pressure", "kPa"),
+            ("approach_speed", "mm_per_s"),
+            ("contact_rise", "kPa"),
+            ("buckle_drop", "kPa"),
+            ("stroke_max", "mm"),
+            ("release_speed", "mm_per_s"),
+            ("position_tol", "mm"),
         ):
-            v = getattr(self, name)
-            if not (math.isfinite(v) and v > 0):
-                raise InvalidInput(f"{name} = {v!r}: expected > 0 (SI units)", key=name, value=v)
+            positive(getattr(self, name), name, unit)
         if self.stiff_pressure <= self.soft_pressure:
             raise InvalidInput(
                 f"stiff_pressure = {self.stiff_pressure} Pa must exceed soft_pressure = {self.soft_pressure} Pa",
@@ -119,8 +118,8 @@ class SheetGraspParams:
             )
         if self.baseline_samples < 2 or self.loss_ticks < 1:
             raise InvalidInput("baseline_samples must be >= 2 and loss_ticks >= 1", key="baseline_samples")
-        if self.target_stroke is not None and not (math.isfinite(self.target_stroke) and self.target_stroke > 0):
-            raise InvalidInput(f"target_stroke = {self.target_stroke!r}: expected > 0 m", key="target_stroke")
+        if self.target_stroke is not None:
+            positive(self.target_stroke, "target_stroke", "mm")
         if self.plateau_window < 2 or not 0.0 < self.plateau_fraction < 1.0:
             raise InvalidInput("plateau_window must be >= 2 and plateau_fraction in (0, 1)", key="plateau_window")
 

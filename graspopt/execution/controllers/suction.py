@@ -32,6 +32,7 @@ from dataclasses import dataclass
 from enum import StrEnum
 from typing import Any
 
+from graspopt._validate import positive
 from graspopt.errors import InvalidInput
 from graspopt.execution.controllers.base import GraspResult, TickController
 from graspopt.execution.driver import Driver, Sample
@@ -57,13 +58,6 @@ class SuctionState(StrEnum):
     STOPPED = "stopped"
 
 
-def _check(name: str, value: float, lo: float, unit: str, *, lo_open: bool = True) -> None:
-    ok = math.isfinite(value) and (value > lo if lo_open else value >= lo)
-    if not ok:
-        op = ">" if lo_open else ">="
-        raise InvalidInput(f"{name} = {value!r}: expected {op} {lo} {unit}", key=name, value=value)
-
-
 @dataclass(frozen=True)
 class SuctionGraspParams:
     """Parameters of :class:`SuctionGrasp` (SI). The lead maps a Plan's values into these."""
@@ -80,18 +74,18 @@ class SuctionGraspParams:
     hold_time: float = 1.0  # [s] after lift before "grasped"
 
     def __post_init__(self) -> None:
-        _check("close_stroke", self.close_stroke, 0.0, "m")
         for name, unit in (
-            ("close_speed", "m/s"),
+            ("close_stroke", "mm"),
+            ("close_speed", "mm_per_s"),
             ("close_timeout", "s"),
-            ("position_tol", "m"),
-            ("vacuum_level", "Pa"),
-            ("seal_threshold", "Pa"),
+            ("position_tol", "mm"),
+            ("vacuum_level", "kPa"),
+            ("seal_threshold", "kPa"),
             ("seal_timeout", "s"),
-            ("loss_threshold", "Pa"),
+            ("loss_threshold", "kPa"),
             ("hold_time", "s"),
         ):
-            _check(name, getattr(self, name), 0.0, unit)
+            positive(getattr(self, name), name, unit)
         if self.seal_threshold > self.vacuum_level:
             raise InvalidInput(
                 f"seal_threshold = {self.seal_threshold} Pa exceeds vacuum_level = {self.vacuum_level} Pa: "
@@ -174,8 +168,7 @@ def suction_params_from_plan(
     ``min(v, 0.9·seal)`` while holding: the plan no longer certifies the hold. ``overrides`` set any field.
     """
     v = float(plan.values["vacuum_kpa"]) * 1e3
-    if not (math.isfinite(v) and v > 0):
-        raise InvalidInput(f"plan {plan.problem!r}: vacuum_kpa = {v / 1e3!r}: expected > 0", key="vacuum_kpa")
+    positive(v, "vacuum_kpa", "kPa", owner=f"plan {plan.problem!r}")
     level = min(margin * v, vacuum_max)
     seal = 0.95 * level
     kw: dict[str, Any] = {
