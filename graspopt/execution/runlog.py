@@ -63,7 +63,11 @@ def plan_stop_reason(error: BaseException) -> str:
     """The stop reason of a run whose plan refused: ``insufficient_hold`` when the grasp could not carry
     the object's weight x safety factor (the same reason the controller gives at the stop), else
     ``plan_failed`` (the constraint group that failed is kept as ``plan_group``)."""
-    return "insufficient_hold" if getattr(error, "group", None) == "insufficient_hold" else "plan_failed"
+    from graspopt.execution.safety import StopReason
+
+    if getattr(error, "group", None) == StopReason.INSUFFICIENT_HOLD:
+        return StopReason.INSUFFICIENT_HOLD
+    return StopReason.PLAN_FAILED
 
 
 def write_failure_log(

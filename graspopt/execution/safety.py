@@ -87,6 +87,8 @@ class StopReason(StrEnum):
     TIMEOUT = "timeout"
     DRIVER_FAULT = "driver_fault"
     DRIVER_ERROR = "driver_fault"  # the former name (an alias of DRIVER_FAULT)
+    INSUFFICIENT_HOLD = "insufficient_hold"  # the grasp cannot carry the object (fragile hold check)
+    PLAN_FAILED = "plan_failed"  # the plan refused before any motion
 
 
 def is_timeout(err: BaseException) -> bool:

@@ -243,7 +243,7 @@ class FragileGrasp:
                     f"the grasp at the change point resists about {est:.3g} N (p = {s.pressure / 1e3:.2f} kPa), "
                     f"below the required {self.params.hold_required:.3g} N (weight x safety factor)"
                 )
-                self._finish(FragileState.STOPPED, "insufficient_hold", s.t, "hold_check", msg)
+                self._finish(FragileState.STOPPED, StopReason.INSUFFICIENT_HOLD, s.t, "hold_check", msg)
             return self.state
         if max(s.position) >= self.params.stroke_limit:
             drv.stop()
@@ -273,7 +273,7 @@ class FragileGrasp:
             self._safe_stop()
             msg = f"still running after {budget:.3g} s of driver time"
             self._finish(FragileState.STOPPED, StopReason.TIMEOUT, math.nan, "time_budget", msg)
-        if self.result.stop_reason == "insufficient_hold":
+        if self.result.stop_reason == StopReason.INSUFFICIENT_HOLD:
             self.result.stop_position = self.result.final_position
         if self.state is FragileState.DONE:
             # the stop ends where the decelerating fingers came to rest
