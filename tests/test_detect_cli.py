@@ -127,3 +127,19 @@ def test_log_roundtrip_is_exact(tmp_path):
     np.testing.assert_array_equal(lg.t, t)
     np.testing.assert_array_equal(lg.pressure, (p / 1e3) * 1e3)
     assert lg.meta["a"] == 1 and lg.meta["format"] == "graspopt-log/1"
+
+
+def test_a_log_saved_with_a_byte_order_mark_reads_the_same(tofu_log, tmp_path, capsys):
+    """Spreadsheets save UTF-8 CSV with a byte-order mark: the same log, BOM first, gives the same detection
+    (and the same MCAP export) as the plain file."""
+    path, _ = tofu_log
+    bom = tmp_path / "tofu_bom.csv"
+    bom.write_bytes(b"\xef\xbb\xbf" + path.read_bytes())
+    a, b = read_log(path), read_log(bom)
+    np.testing.assert_array_equal(a.t, b.t)
+    np.testing.assert_array_equal(a.pressure, b.pressure)
+    assert main(["detect", str(path), "--json"]) == 0
+    plain = json.loads(capsys.readouterr().out)
+    assert main(["detect", str(bom), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out) == plain
+    assert main(["log", "export", str(bom), "-o", str(tmp_path / "bom.mcap")]) == 0

@@ -150,7 +150,7 @@ def read_log(path: str | Path, *, require_pressure: bool = True) -> RunLog:
     ``require_pressure=False`` reads a log without ``pressure_kpa`` (its ``pressure`` is then all NaN)."""
     p = Path(path)
     try:
-        text = p.read_text()
+        text = p.read_text(encoding="utf-8-sig")  # a byte-order mark (spreadsheets write one) is not data
     except (OSError, UnicodeDecodeError) as e:
         raise InvalidInput(f"{p}: cannot read log ({e})", file=str(p)) from None
     try:

@@ -63,9 +63,11 @@ _I = {"type": "integer", "description": "data row of the CSV log (0-based)"}
 
 def _columns(path: Path) -> dict[str, np.ndarray]:
     """The log's numeric columns in file units, parsed from the CSV text (validated by :func:`read_log`)."""
-    header = [h.strip() for h in path.read_text().split("\n", 1)[0].split(",")]
+    header = [h.strip() for h in path.read_text(encoding="utf-8-sig").split("\n", 1)[0].split(",")]
     use = [c for c in (*REQUIRED, *OPTIONAL) if c in header]
-    data = np.loadtxt(path, delimiter=",", skiprows=1, usecols=[header.index(c) for c in use], ndmin=2)
+    data = np.loadtxt(
+        path, delimiter=",", skiprows=1, usecols=[header.index(c) for c in use], ndmin=2, encoding="utf-8-sig"
+    )
     return {c: data[:, j] for j, c in enumerate(use)}
 
 
