@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import logging
 import math
 import os
 from dataclasses import dataclass
@@ -30,6 +31,8 @@ from graspopt.detection import DetectorConfig, detect
 from graspopt.mechanics.fluid_fingertip import FluidFingertip
 from graspopt.mechanics.fragile_class import physics_of, sample_members
 from graspopt.mechanics.objects import FragileObject, FragilePlantModel, simulate_compression
+
+log = logging.getLogger(__name__)
 
 __all__ = ["PLAN_RATE", "N_MEMBERS", "THRESHOLDS", "MODEL_VERSION", "EARLY_FRACTION", "Table", "member_table"]
 
@@ -245,5 +248,6 @@ def _save(path: Path, t: Table) -> Path:
 
 
 if __name__ == "__main__":  # python -m graspopt.planning.fragile_robust: refresh the shipped tables
+    logging.basicConfig(level=logging.INFO, format="%(message)s")
     for p in precompute():
-        print(p)
+        log.info("wrote %s", p)
