@@ -8,6 +8,7 @@ tendon does not hold, is refused (MuJoCo's side of that is in test_validate_mujo
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -52,19 +53,27 @@ def test_hold_state_is_an_equilibrium_recomputed_from_pinocchio(soccer):
         fin += model.frame_jacobian(h.q, name)[:3].T @ F
         total += F
         moment += np.cross(a0[i] + h.u[:3] - c, F)
-    assert np.max(np.abs(fin)) < 0.05 * 1e-6  # N m (tolerance 1e-6 N per 50 mm lever)
+    # the finger cannot bend outward (URDF lower limits q >= 0): a joint at 0 may carry the limit's reaction
+    # fin_j >= 0 (the limit pushes it closed); every other joint balances exactly
+    at_limit = h.q <= 1e-12
+    assert at_limit.sum() >= 4  # the straight root, pushed outward by the ball at P, rests on its limits
+    assert np.max(np.abs(fin[~at_limit])) < 0.05 * 1e-6  # N m (tolerance 1e-6 N per 50 mm lever)
+    assert fin[at_limit].min() > -0.05 * 1e-6 and np.all(h.q >= -1e-12)
     assert np.max(np.abs(total)) < 1e-6 and np.max(np.abs(moment)) < 0.05 * 1e-6
     assert float(np.max(st.D.T @ h.q)) == pytest.approx(0.0032, abs=1e-9)  # the locked spool
     assert h.lam.min() > 0 and not h.slack.any()
 
 
 def test_small_displacements_agree_with_the_wrap_linearisation(soccer):
-    """Soccer ball: the hold is 0.03 rad from the wrap; the linear model at the wrap predicts it within
-    1e-3 rad and the tension within 1 % (the regime where the wrap's Jacobians are right)."""
+    """Soccer ball: the hold is 0.03 rad from the wrap; the linear model at the wrap (with the hold's joints at
+    their limits held there) predicts it within 1e-3 rad and the tension within 1 % (the regime where the
+    wrap's Jacobians are right). Without the limits it would bend the root 5.7 mrad outward."""
     prob, model, wrap, st = soccer
     g = np.array([0.0, 0.0, 0.42 * G])
     h = nonlinear_hold(model, st, wrap.center, 0.0032, g)
-    lin = statics_maps(st, np.eye(3), g).state(0.0032, 0.0, None)
+    free = statics_maps(st, np.eye(3), g).state(0.0032, 0.0, None)
+    assert (st.q + free["dq"]).min() < -1e-3  # the limits matter here
+    lin = statics_maps(replace(st, locked=h.statics.locked), np.eye(3), g).state(0.0032, 0.0, None)
     assert np.max(np.abs(st.q + lin["dq"] - h.q)) < 1e-3
     np.testing.assert_allclose(lin["lam"], h.lam, rtol=0.01)
     # and the maps linearised at the hold reproduce it at the same stroke (the fixed point's consistency)
@@ -106,9 +115,13 @@ def test_plan_hold_state_is_the_nonlinear_hold_at_its_stroke(soccer):
         J = model.frame_jacobian(q, name, "local_world_aligned")
         rhs = rhs + J[:3].T @ F + J[3:].T @ tau
         moment += np.cross(a0[i] + du - (wrap.center + du), F) + tau
-    lam, *_ = np.linalg.lstsq(st.D, rhs, rcond=None)  # finger balance K q - D lam + sum J^T [F; tau] = 0
+    # finger balance K q - D lam + sum J^T [F; tau] = r, with r = 0 on free joints and r >= 0 on joints resting
+    # on their lower limit (q = 0: the finger cannot bend outward)
+    free = q > 1e-12
+    lam, *_ = np.linalg.lstsq(st.D[free], rhs[free], rcond=None)
     # Newton's tolerance 1e-6 N per 50 mm lever (seen: 8e-10 N m left over, tension and du to ~1e-9 rel)
-    assert np.max(np.abs(rhs - st.D @ lam)) < 0.05 * 1e-6
+    assert np.max(np.abs(rhs - st.D @ lam)[free]) < 0.05 * 1e-6
+    assert (~free).sum() >= 4 and (rhs - st.D @ lam)[~free].min() > -0.05 * 1e-6 and q.min() >= -1e-12
     assert np.max(np.abs(moment)) < 0.05 * 1e-6
     assert plan.values["tendon_tension_n"] == pytest.approx(float(np.max(lam)), rel=1e-6)
     assert float(np.max(st.D.T @ q)) == pytest.approx(plan.si["tendon_stroke"], abs=1e-9)  # the locked spool, 1 nm

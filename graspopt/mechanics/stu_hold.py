@@ -10,7 +10,7 @@ re-linearises there, so the plan's certificate is taken where the hand actually 
 (joint angles, the object's displacement ``u = (δc, ω)`` with a finite rotation vector ω, the two
 wire tensions)::
 
-    finger   K q - D λ + Σ_c J_c(q)ᵀ [F_c; τ_c] = 0
+    finger   K q - D λ + Σ_c J_c(q)ᵀ [F_c; τ_c] = r,   r >= 0 = q  or  r = 0 <= q    (per joint: the lower limit)
     object   Σ_c F_c + g + t d = 0,    Σ_c (a_c - c) × F_c + τ_c = 0      (moments: moment_balance)
     tendon   Dᵀ q = s, λ >= 0   or   λ = 0, Dᵀ q > s                     (a locked spool; a wire cannot push)
 
@@ -22,6 +22,11 @@ wire tensions)::
   cup); the ring model adds ``τ_c = R_c K_rot R_cᵀ (θ_L(q) - ω)``, ``θ_L`` the link's rotation vector
   from ``q_w``;
 - ``K_c``, ``K``, ``D`` are those of :mod:`graspopt.mechanics.stu_statics`.
+- ``r`` the lower joint limits' reactions: the finger cannot bend outward (``q >= 0``, the URDF's limits, which
+  MuJoCo enforces too). A straight root (BOHE: every joint before the tangent point P is at 0 in the wrap) is
+  pushed outward by the object where the tendon's torque does not hold it; the limit then holds those joints.
+  ``HoldState.statics.locked`` marks them, and :func:`~graspopt.mechanics.stu_statics.statics_maps` keeps
+  them locked (``δq_j = 0``); :func:`~graspopt.mechanics.stu_statics.limit_reaction` gives their torque.
 
 **Solution**: Newton's method with the tangent matrix of :func:`~graspopt.mechanics.stu_statics.tangent_system`
 re-evaluated at every iterate, an active set for the one-sided wires, (FK, Jacobians, frames and lever arms at the current q, u; geometric
@@ -60,6 +65,10 @@ __all__ = [
 ]
 
 _LEVER = 0.05  # m: scale of the moment rows in the convergence test (moments per 50 mm of lever)
+#: active-set passes (one-sided wires, joints at their lower limit) before the hold state is given up
+ACTIVE_SET_MAX = 12
+#: a joint at its lower limit is released when the limit would have to pull it open by more than this [N m]
+LIMIT_TOL_NM = 1e-9
 
 
 @dataclass(frozen=True)
@@ -189,11 +198,15 @@ def nonlinear_hold(
         q, u, lam = start.q.copy(), start.u.copy(), start.lam.copy()
     norm = math.inf
     slack = np.zeros(2, dtype=bool)  # the wire cannot push: a finger whose tension would be < 0 goes slack
+    locked = np.zeros(nq, dtype=bool) if start is None or start.statics.locked is None else start.statics.locked.copy()
     it = 0
-    for _ in range(4):  # active set of the one-sided tendons
+    for _ in range(ACTIVE_SET_MAX):  # active sets of the one-sided tendons and the joints' lower limits
         for _k in range(max_iter):
             it += 1
             res, st, w = ev(q, u, lam, stroke, f_ext)
+            st = replace(st, locked=locked.copy())
+            reaction = np.where(locked, res[:nq], 0.0)  # the limit's torque on a locked joint (>= 0 to hold)
+            res[:nq][locked] = q[locked]  # locked: q_j = 0 (tangent_system's row e_j)
             res[nq + nu :][slack] = lam[slack]
             norm = _scaled_norm(res, nq, nu)
             if norm <= tol:
@@ -211,13 +224,15 @@ def nonlinear_hold(
             lam = lam + dx[nq + nu :]
         else:
             break
+        q[locked] = 0.0
         length = st0.D.T @ q
         new = (slack & (length >= stroke - 1e-9)) | (~slack & (lam < -1e-9))
-        if np.array_equal(new, slack):
+        new_locked = (locked & (reaction >= -LIMIT_TOL_NM)) | (~locked & (q < -1e-9))
+        if np.array_equal(new, slack) and np.array_equal(new_locked, locked):
             return HoldState(
                 q=q, u=u, lam=lam, w=w, statics=st, stroke=stroke, iterations=it, residual=norm, slack=slack.copy()
             )
-        slack = new
+        slack, locked = new, new_locked
     raise Infeasible(
         f"finger statics: no hold state found at stroke {stroke * 1e3:.4g} mm (Newton residual {norm:.3g} after "
         f"{it} iterations{', a wire slack' if slack.any() else ''})",

@@ -84,6 +84,8 @@ __all__ = [
     "statics_at_wrap",
     "statics_maps",
     "tangent_system",
+    "lock_rows",
+    "limit_reaction",
 ]
 
 SIDES = ("right", "left")
@@ -173,6 +175,9 @@ class FingerStatics:
     #: (m, nw) cup wrenches already acting at ``q`` (a loaded linearisation point,
     #: :mod:`graspopt.mechanics.stu_hold`); ``None`` = the geometric wrap, where they are zero
     w_ref: np.ndarray | None = None
+    #: (nq,) joints held at their lower limit ``q = 0`` (the finger cannot bend outward): the limit's
+    #: reaction replaces the joint's equilibrium row, ``δq_j = 0``; ``None``: none
+    locked: np.ndarray | None = None
 
     @property
     def m(self) -> int:
@@ -332,7 +337,12 @@ class StaticsMaps:
         if not self.moment_balance:
             obj[3:] = 0.0
         ten = float(np.max(np.abs(st.D.T @ (st.q + dq) - s)))
+        locked_rad = 0.0
+        if st.locked is not None and np.any(st.locked):  # held by the limit: no equilibrium row, δq = 0
+            fin[st.locked] = 0.0
+            locked_rad = float(np.max(np.abs(dq[st.locked])))
         return {
+            "locked_rad": locked_rad,
             "finger_nm": float(np.max(np.abs(fin))),
             "tendon_m": ten,
             "contact_n": con,
@@ -385,6 +395,7 @@ def statics_maps(
     rhs[nq + nu :, 0] = -st.D.T @ st.q
     rhs[nq + nu :, 1] = 1.0
     rhs[nq : nq + 3, 2:] = -dirs.T
+    lock_rows(st, M, rhs)
     try:
         Z = np.linalg.solve(M, rhs)
     except np.linalg.LinAlgError as e:  # pragma: no cover - singular only for broken geometry
@@ -459,7 +470,35 @@ def tangent_system(
     M[nq : nq + nu, :nq] = Au.T @ kAq
     M[nq : nq + nu, nq : nq + nu] = -(Au.T @ kAu)
     M[nq + nu :, :nq] = st.D.T
+    lock_rows(st, M)
     return M, Aq, Au, kc
+
+
+def lock_rows(st: FingerStatics, M: np.ndarray, rhs: np.ndarray | None = None) -> None:
+    """In place: the rows of joints at their lower limit (``st.locked``) become ``δq_j = 0`` in ``M``
+    (and 0 in ``rhs``, any number of columns): the limit's reaction takes the joint's equilibrium row."""
+    if st.locked is None or not np.any(st.locked):
+        return
+    j = np.flatnonzero(st.locked)
+    M[j, :] = 0.0
+    M[j, j] = 1.0
+    if rhs is not None:
+        rhs[j] = 0.0
+
+
+def limit_reaction(st: FingerStatics, dq: np.ndarray, lam: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """Per joint, the torque [N m] its lower limit exerts (>= 0 where the limit holds the joint; 0 for a
+    free joint), from the finger rows ``K (q + δq) - D λ + Σ_c J_cᵀ R_c w_c`` at a state."""
+    if st.locked is None or not np.any(st.locked):
+        return np.zeros(st.nq)
+    nw = w.shape[1]
+    fin = st.k * (st.q + dq) - st.D @ lam
+    for c in range(st.m):
+        R = st.frames[c]
+        fin += st.J[c, :3].T @ (R @ w[c, :3])
+        if nw == 6:
+            fin += st.J[c, 3:].T @ (R @ w[c, 3:])
+    return np.where(st.locked, fin, 0.0)
 
 
 def _skew(v: np.ndarray) -> np.ndarray:

@@ -16,6 +16,8 @@ friction wrench ``(f_t1, f_t2, τ_n/r)`` when it saturated; ``ê_c`` the same as
 translations ``e_t1, e_t2`` and the twist ``e_τ / r``), so each stage is a square linear system and the
 state is affine in the load between events. Events: a sticking cup reaches its cone (it starts sliding);
 a wire's tension reaches 0 (it goes slack: λ = 0 from there on, the spool stays locked);
+a joint held at its lower limit (``statics.locked``, the finger cannot bend outward) would need the limit to
+pull (it is released), or a free joint reaches ``q = 0`` (it is locked there);
 a cup's translational slide ``σ_c ‖(e_t1, e_t2)‖`` reaches ``slip`` (the end: this is the resistible force
 at that slip); the object's centre has moved ``lost`` from the hold (the engine's
 definition of a lost object, 10 mm; lateral loads on large objects end here, the fingers being compliant);
@@ -29,7 +31,7 @@ spool holds any tension), small displacements about the hold state.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -81,7 +83,8 @@ def force_at_slip(
     nq, m, nw = st.nq, st.m, maps.nw
     ring = nw == 6
     nu = 6 if maps.moment_balance else 3
-    M0, Aq, Au, kc = tangent_system(st, moment_balance=maps.moment_balance, ring=ring)
+    # the unlocked rows: which joints sit at their limit changes between stages (applied in stage_solution)
+    M0, Aq, Au, kc = tangent_system(replace(st, locked=None), moment_balance=maps.moment_balance, ring=ring)
     n0 = M0.shape[0]
     r = st.cup_radius
     PS = vacuum * cup_area
@@ -103,6 +106,10 @@ def force_at_slip(
     sliding: list[tuple[int, str]] = []
     dirs: dict[tuple[int, str], np.ndarray] = {}
     slack: set[int] = set()  # fingers whose wire went slack (a wire cannot push)
+    # joints at their lower limit (a finger cannot bend outward): held at the hold state, released when the
+    # limit would have to pull; a free joint that reaches q = 0 is locked there
+    locked = np.zeros(nq, dtype=bool) if st.locked is None else np.asarray(st.locked, dtype=bool).copy()
+    kfull = st.k
 
     stage_cache: dict[tuple, np.ndarray] = {}
 
@@ -143,10 +150,23 @@ def force_at_slip(
             M[nq + nu + f, :] = 0.0
             M[nq + nu + f, nq + nu + f] = 1.0
             b[nq + nu + f] = 0.0  # both columns
+        # joints at their lower limit: δq_j = -q_j (stay at 0), the limit's reaction takes the row
+        M0_rows = np.flatnonzero(locked)
+        if M0_rows.size:
+            M[M0_rows, :] = 0.0
+            M[M0_rows, M0_rows] = 1.0
+            b[M0_rows, 0] = -st.q[M0_rows]
+            b[M0_rows, 1] = 0.0
         return np.linalg.solve(M, b)
 
+    def reaction(x: np.ndarray, w: np.ndarray) -> np.ndarray:
+        """Lower-limit torque [N m] per locked joint at state x (>= 0 while the limit holds it)."""
+        dq = x[:nq]
+        fin = kfull * (st.q + dq) - st.D @ x[nq + nu : nq + nu + 2] + Aq.T @ w.reshape(m * nw)
+        return np.where(locked, fin, 0.0)
+
     def solve(t: float):
-        stage = (tuple(sliding), tuple(sorted(slack)))
+        stage = (tuple(sliding), tuple(sorted(slack)), tuple(np.flatnonzero(locked).tolist()))
         X = stage_cache.get(stage)
         if X is None:
             X = stage_cache[stage] = stage_solution(stage)
@@ -157,12 +177,12 @@ def force_at_slip(
         sig = x[n0:]
         w = (wref + kc * (Aq @ dq - Au @ u) - kE @ sig).reshape(m, nw)
         moved = float(np.linalg.norm(u[:3] - u_hold[:3])) if u_hold is not None else 0.0
-        return w, dict(zip(sliding, sig, strict=True)), x[nq + nu : nq + nu + 2], u, moved
+        return w, dict(zip(sliding, sig, strict=True)), x[nq + nu : nq + nu + 2], u, moved, x
 
     def status(t: float):
         """(event, (cup, mode)) at load t: 'cone' (a sticking mode beyond its cone), 'slip', 'let_go' or None."""
         try:
-            w, sig, lam, _, moved = solve(t)
+            w, sig, lam, _, moved, x = solve(t)
         except np.linalg.LinAlgError:
             return "gross_slip", None, None
         if moved >= lost:
@@ -170,6 +190,14 @@ def force_at_slip(
         for f in range(2):
             if f not in slack and lam[f] < -1e-9:
                 return "cone", (f, "slack"), w
+        r = reaction(x, w)
+        j = int(np.argmin(r))
+        if locked[j] and r[j] < -1e-9:
+            return "cone", (j, "release"), w
+        qj = st.q + x[:nq]
+        j = int(np.argmin(np.where(locked, np.inf, qj)))
+        if not locked[j] and qj[j] < -1e-12:
+            return "cone", (j, "lock"), w
         C = w[:, 2] + PS
         if np.any(C < 0):
             return "let_go", (int(np.argmin(C)), "normal"), w
@@ -208,10 +236,15 @@ def force_at_slip(
         ev, key, w = status(hi)
         if ev != "cone":
             return SlipResult(lo, ev, first if math.isfinite(first) else lo, _cups(sliding), stages)
-        if not math.isfinite(first):
+        if not math.isfinite(first) and key[1] in modes:
             first = lo
         if key[1] == "slack":
             slack.add(key[0])
+            stages += 1
+            t = lo
+            continue
+        if key[1] in ("release", "lock"):
+            locked[key[0]] = key[1] == "lock"
             stages += 1
             t = lo
             continue

@@ -5,7 +5,7 @@ for the problem's geometry, loaded by MuJoCo's own URDF parser with ``fusestatic
 cup frame stays a body) plus the plan's actuation state:
 
 - **Fingers**: the URDF's revolute joints with the PVC board's stiffness as joint springs (rest
-  straight, ``q = 0``), started at the plan's wrapped configuration. Massless as in the planner's
+  straight, ``q = 0``) and hard limits (``solreflimit`` 2 ms, as the contacts), started at the plan's wrapped configuration. Massless as in the planner's
   statics (``gravcomp = 1``); joint armature and damping only slow the dynamics (statics unchanged).
 - **Tendon**: one fixed tendon per finger, ``L = Σ d_j q_j`` (moment arm d_j at every joint). The
   spool is wound to the plan's stroke ``s`` over ``wind_s`` and then *locked*: a one-sided tendon
@@ -209,6 +209,11 @@ def _compose(state: HandState, offsets: dict[str, float]) -> str:
             j.set("springref", "0")
             j.set("armature", _f(arm))
             j.set("damping", _f(4.0 * math.sqrt(k * arm)))
+            # a hard lower limit (the board cannot bend outward): MuJoCo's default limit (solref 20 ms on a 1e-5
+            # kg m² armature) is a spring far softer than a thin root board, so a BOHE root pushed outward by the
+            # object went 5 mrad past it; the contacts' stiff settings make it a stop, as the planner's statics
+            j.set("solreflimit", "0.002 1")
+            j.set("solimplimit", "0.99 0.999 0.001")
     c = state.center
     ob = ET.SubElement(wb, "body", name="object", pos=f"{_f(c[0])} {_f(c[1])} {_f(c[2])}")
     ET.SubElement(ob, "freejoint", name="object_free")
