@@ -188,6 +188,26 @@ class RobotModel:
             raise InvalidInput(f"reference = {reference!r}: expected one of {', '.join(_REFERENCE)}") from None
         return np.array(pin.computeFrameJacobian(self.model, self.data, q, fid, ref))
 
+    def frame_kinematics(
+        self, q: Any, frames: list[str] | tuple[str, ...], reference: str = "local_world_aligned"
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Positions ``(k, 3)``, rotations ``(k, 3, 3)`` and Jacobians ``(k, 6, nv)`` of several frames at
+        ``q`` from one kinematics pass (``computeJointJacobians``, then ``getFrameJacobian`` per frame: the
+        same Jacobians as :meth:`frame_jacobian`, which repeats the pass for every frame)."""
+        ids = [self.frame_id(f) for f in frames]
+        q = self._check_q(q)
+        try:
+            ref = _REFERENCE[reference]
+        except KeyError:
+            raise InvalidInput(f"reference = {reference!r}: expected one of {', '.join(_REFERENCE)}") from None
+        pin.computeJointJacobians(self.model, self.data, q)
+        pin.updateFramePlacements(self.model, self.data)
+        oMf = self.data.oMf
+        pos = np.array([oMf[i].translation for i in ids])
+        rot = np.array([oMf[i].rotation for i in ids])
+        jac = np.array([pin.getFrameJacobian(self.model, self.data, i, ref) for i in ids])
+        return pos, rot, jac
+
     def contact_frames(self, q: Any, names: list[str] | None = None) -> list[ContactFrame]:
         """Contact sites (position, outward normal) at ``q``; all contact frames by default."""
         names = self.contact_frame_names if names is None else names

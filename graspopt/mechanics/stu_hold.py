@@ -95,54 +95,63 @@ def _rot(w: np.ndarray) -> np.ndarray:
 
 
 def _log(R: np.ndarray) -> np.ndarray:
-    c = max(-1.0, min(1.0, (np.trace(R) - 1.0) / 2.0))
-    th = math.acos(c)
-    v = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]]) / 2.0
-    if th < 1e-9:
-        return v
-    return v * th / math.sin(th)
+    """Rotation vectors (m, 3) of rotation matrices (m, 3, 3)."""
+    c = np.clip((np.trace(R, axis1=1, axis2=2) - 1.0) / 2.0, -1.0, 1.0)
+    th = np.arccos(c)
+    v = np.stack([R[:, 2, 1] - R[:, 1, 2], R[:, 0, 2] - R[:, 2, 0], R[:, 1, 0] - R[:, 0, 1]], axis=1) / 2.0
+    big = th >= 1e-9
+    scale = np.ones_like(th)
+    scale[big] = th[big] / np.sin(th[big])
+    return v * scale[:, None]
+
+
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Row-wise cross products of (m, 3) arrays (``np.cross`` without its axis handling)."""
+    return np.stack(
+        [
+            a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1],
+            a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2],
+            a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0],
+        ],
+        axis=1,
+    )
 
 
 class _Evaluator:
-    """Residual and current statics data of the nonlinear model at ``(q, u, λ)``."""
+    """Residual and current statics data of the nonlinear model at ``(q, u, λ)`` (all cups at once: one
+    Pinocchio kinematics pass per evaluation, :meth:`~graspopt.kinematics.model.RobotModel.frame_kinematics`)."""
 
     def __init__(self, model: Any, st0: FingerStatics, center: np.ndarray, moment_balance: bool, ring: bool):
         self.model, self.st0, self.mb, self.ring = model, st0, moment_balance, ring
         self.c0 = np.asarray(center, dtype=float)
         self.nw = 6 if ring else 3
         self.kc = _contact_stiffness(st0, self.nw)
-        self.ids = [model.frame_id(n) for n in st0.names]
-        self.R_L0, self.a0 = self._links(st0.q)
-
-    def _links(self, q: np.ndarray) -> tuple[list[np.ndarray], np.ndarray]:
-        self.model.forward(q)
-        d = self.model.data
-        return [np.array(d.oMf[i].rotation) for i in self.ids], np.array([d.oMf[i].translation for i in self.ids])
+        self.names = list(st0.names)
+        self.a0, self.R_L0, _ = model.frame_kinematics(st0.q, self.names)
+        # the contact frame turns with the cup's link: frames(q) = R_L(q) @ (R_L(q_w)ᵀ R_c0)
+        self.B = np.einsum("mji,mjk->mik", self.R_L0, np.asarray(st0.frames))
 
     def __call__(self, q: np.ndarray, u: np.ndarray, lam: np.ndarray, s: float, load: np.ndarray):
         st0, nw, m = self.st0, self.nw, self.st0.m
-        RL, p = self._links(q)
+        p, RL, J = self.model.frame_kinematics(q, self.names)
         Rot = _rot(u[3:])
         c = self.c0 + u[:3]
         a = c + (self.a0 - self.c0) @ Rot.T
-        J = np.array([self.model.frame_jacobian(q, n, "local_world_aligned") for n in st0.names])
-        frames = np.array([RL[i] @ self.R_L0[i].T @ st0.frames[i] for i in range(m)])
+        frames = RL @ self.B
         w = np.zeros((m, nw))
-        fin = st0.k * q - st0.D @ lam
+        w[:, :3] = self.kc[:3] * np.einsum("mji,mj->mi", frames, p - a)  # Rᵀ (p - a)
+        F = np.einsum("mij,mj->mi", frames, w[:, :3])
+        fin = st0.k * q - st0.D @ lam + np.einsum("mki,mk->i", J[:, :3], F)
         obj = np.zeros(6)
-        obj[:3] = load
-        for i in range(m):
-            R = frames[i]
-            w[i, :3] = self.kc[:3] * (R.T @ (p[i] - a[i]))
-            F = R @ w[i, :3]
-            tau = np.zeros(3)
-            if self.ring:
-                th = _log(RL[i] @ self.R_L0[i].T)
-                w[i, 3:] = self.kc[3:] * (R.T @ (th - u[3:]))
-                tau = R @ w[i, 3:]
-            fin += J[i, :3].T @ F + J[i, 3:].T @ tau
-            obj[:3] += F
-            obj[3:] += np.cross(a[i] - c, F) + tau
+        obj[:3] = load + F.sum(axis=0)
+        torque = _cross(a - c, F).sum(axis=0)
+        if self.ring:
+            th = _log(np.einsum("mij,mkj->mik", RL, self.R_L0))  # the link's rotation vector from q_w
+            w[:, 3:] = self.kc[3:] * np.einsum("mji,mj->mi", frames, th - u[3:])
+            tau = np.einsum("mij,mj->mi", frames, w[:, 3:])
+            fin += np.einsum("mki,mk->i", J[:, 3:], tau)
+            torque += tau.sum(axis=0)
+        obj[3:] = torque
         ten = st0.D.T @ q - s
         st = replace(st0, q=np.asarray(q, dtype=float).copy(), J=J, frames=frames, r=a - c, w_ref=w.copy())
         nu = 6 if self.mb else 3

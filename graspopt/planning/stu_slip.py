@@ -68,14 +68,13 @@ def force_at_slip(
     slip: float = 1e-3,
     lost: float = 10e-3,
     cap: float = 100.0,
-    step: float = 0.02,
 ) -> SlipResult:
     """The load along direction ``k`` of ``maps`` at which some cup has slid ``slip`` [m] (module docstring).
 
-    ``stroke`` [m], ``vacuum`` [Pa] the plan's state; ``cap`` [N] ends the search; ``step`` the relative
-    load increment between event checks (``step x max(t, 1 N)``; events inside a step are located by
-    bisection to 1e-6 x max(t, 1 N)). An event that starts and ends within one step is missed only if a
-    cone is entered and left again inside it.
+    ``stroke`` [m], ``vacuum`` [Pa] the plan's state; ``cap`` [N] ends the search. Event-driven: one linear
+    solve per stage (its state is affine in the load), and the stage's first event in closed form (the
+    affine conditions' crossings, the cones' from a quadratic), so events are located exactly and none
+    inside a stage is missed.
     """
     st = maps.statics
     nq, m, nw = st.nq, st.m, maps.nw
@@ -104,8 +103,6 @@ def force_at_slip(
     dirs: dict[tuple[int, str], np.ndarray] = {}
     slack: set[int] = set()  # fingers whose wire went slack (a wire cannot push)
 
-    stage_cache: dict[tuple, np.ndarray] = {}
-
     def _slide_matrix(nS: int) -> np.ndarray:
         E = np.zeros((m * nw, nS))
         for j, key in enumerate(sliding):
@@ -115,9 +112,10 @@ def force_at_slip(
                 E[c * nw + comp, j] = dirs[key][i] * scale[i]  # displacement along the slide (twist: e_τ / r)
         return E
 
-    def stage_solution(stage: tuple) -> np.ndarray:
+    def stage_solution() -> tuple[np.ndarray, np.ndarray]:
         """(n, 2): the state at load t is X[:, 0] + t X[:, 1] (the stage's system is affine in the load; its
-        matrix depends only on which cups slide and which wires are slack, so one solve serves the stage)."""
+        matrix depends only on which cups slide and which wires are slack, so one solve serves the stage);
+        and the cup wrenches (2, m nw) the same way: w = W[0] + t W[1]."""
         nS = len(sliding)
         kE = kc[:, None] * _slide_matrix(nS)
         n = n0 + nS
@@ -143,85 +141,115 @@ def force_at_slip(
             M[nq + nu + f, :] = 0.0
             M[nq + nu + f, nq + nu + f] = 1.0
             b[nq + nu + f] = 0.0  # both columns
-        return np.linalg.solve(M, b)
+        X = np.linalg.solve(M, b)
+        W = (kAq @ X[:nq] - kAu @ X[nq : nq + nu] - kE @ X[n0:]).T
+        W[0] += wref
+        return X, W
 
-    def solve(t: float):
-        stage = (tuple(sliding), tuple(sorted(slack)))
-        X = stage_cache.get(stage)
-        if X is None:
-            X = stage_cache[stage] = stage_solution(stage)
-        x = X[:, 0] + t * X[:, 1]
-        nS = len(sliding)
-        kE = kc[:, None] * _slide_matrix(nS)
-        dq, u = x[:nq], x[nq : nq + nu]
-        sig = x[n0:]
-        w = (wref + kc * (Aq @ dq - Au @ u) - kE @ sig).reshape(m, nw)
-        moved = float(np.linalg.norm(u[:3] - u_hold[:3])) if u_hold is not None else 0.0
-        return w, dict(zip(sliding, sig, strict=True)), x[nq + nu : nq + nu + 2], u, moved
-
-    def status(t: float):
-        """(event, (cup, mode)) at load t: 'cone' (a sticking mode beyond its cone), 'slip', 'let_go' or None."""
-        try:
-            w, sig, lam, _, moved = solve(t)
-        except np.linalg.LinAlgError:
-            return "gross_slip", None, None
-        if moved >= lost:
-            return "lost", None, w
+    def next_event(t0: float, X: np.ndarray, W: np.ndarray) -> tuple[float, str, Any]:
+        """The first event at a load >= ``t0`` of the stage ``(X, W)`` (module docstring), in closed form:
+        every quantity is affine in the load, each cone's condition convex in it. Returns ``(load, event,
+        key)``; ties go in the order lost, slack, let_go, slip, cone."""
+        found: list[tuple[float, int, str, Any]] = []
+        # the object is lost: its centre has moved `lost` from the hold
+        du0, du1 = X[nq : nq + 3, 0] - u_hold[:3], X[nq : nq + 3, 1]
+        t_lost = float(_cone_exit(du0[None], du1[None], np.array([lost]), np.zeros(1), t0)[0])
+        found.append((t_lost, 0, "lost", None))
+        # a wire goes slack: its tension falls below 0
         for f in range(2):
-            if f not in slack and lam[f] < -1e-9:
-                return "cone", (f, "slack"), w
-        C = w[:, 2] + PS
-        if np.any(C < 0):
-            return "let_go", (int(np.argmin(C)), "normal"), w
-        for key, s_ in sig.items():
-            if key[1] == "friction" and s_ * float(np.linalg.norm(dirs[key][:2])) >= slip:
-                return "slip", key, w
-        worst, over = None, 1e-12
+            if f not in slack:
+                found.append((_rise(-X[nq + nu + f, 0], -X[nq + nu + f, 1], 1e-9, t0), 1, "cone", (f, "slack")))
+        # a cup lets go: its net compression f_n + P S falls below 0
+        w0, w1 = W[0].reshape(m, nw), W[1].reshape(m, nw)
+        C0, C1 = w0[:, 2] + PS, w1[:, 2]
+        for c in range(m):
+            found.append((_rise(-C0[c], -C1[c], 0.0, t0), 2, "let_go", (c, "normal")))
+        # a sliding cup has slid `slip`
+        for j, key in enumerate(sliding):
+            if key[1] == "friction":
+                e = float(np.linalg.norm(dirs[key][:2]))
+                found.append((_rise(X[n0 + j, 0] * e, X[n0 + j, 1] * e, slip, t0), 3, "slip", key))
+        # a sticking cup reaches its cone: ||scaled components|| > coef (f_n + P S) + 1e-12
         for kind, (comps, scale, coef_n) in modes.items():
-            g = np.linalg.norm(w[:, comps] * scale, axis=1) - coef_n * C
-            for c in np.flatnonzero(g > over):
-                if (int(c), kind) not in dirs:
-                    worst, over = (int(c), kind), float(g[c])
-        if worst is not None:
-            return "cone", worst, w
-        return None, None, w
+            tc = _cone_exit(w0[:, comps] * scale, w1[:, comps] * scale, coef_n * C0 + 1e-12, coef_n * C1, t0)
+            for c in range(m):
+                if (c, kind) not in dirs:
+                    found.append((float(tc[c]), 4, "cone", (c, kind)))
+        t, _, ev, key = min(found, key=lambda f: (f[0], f[1]))
+        return t, ev, key
 
-    u_hold = None  # solve() reads it: none yet while the hold itself is solved
-    u_hold = solve(0.0)[3].copy()
-    t, first, stages = 0.0, math.nan, 0
-    ev, key, w = status(0.0)
-    if ev is not None:  # the hold state itself is outside a cone: no load is resisted
-        return SlipResult(0.0, ev, 0.0, (), 0)
-    while t < cap:
-        t_next = min(t + step * max(t, 1.0), cap)
-        ev, key, w = status(t_next)
-        if ev is None:
-            t = t_next
-            continue
-        lo, hi = t, t_next
-        while hi - lo > 1e-6 * max(lo, 1.0):
-            mid = 0.5 * (lo + hi)
-            if status(mid)[0] is None:
-                lo = mid
-            else:
-                hi = mid
-        ev, key, w = status(hi)
+    first, stages, t = math.nan, 0, 0.0
+    X, W = stage_solution()
+    u_hold = X[nq : nq + 3, 0].copy()
+    while True:
+        t_ev, ev, key = next_event(t, X, W)
+        if stages == 0 and t_ev <= 0.0:  # the hold state itself is outside a cone: no load is resisted
+            return SlipResult(0.0, ev, 0.0, (), 0)
+        if t_ev >= cap:
+            return SlipResult(cap, "cap", first if math.isfinite(first) else cap, _cups(sliding), stages)
         if ev != "cone":
-            return SlipResult(lo, ev, first if math.isfinite(first) else lo, _cups(sliding), stages)
+            return SlipResult(t_ev, ev, first if math.isfinite(first) else t_ev, _cups(sliding), stages)
         if not math.isfinite(first):
-            first = lo
+            first = t_ev
+        t = t_ev
+        stages += 1
         if key[1] == "slack":
             slack.add(key[0])
-            stages += 1
-            t = lo
-            continue
-        comps, scale, _ = modes[key[1]]
-        f = status(lo)[2][key[0], comps] * scale
-        dirs[key] = f / max(float(np.linalg.norm(f)), 1e-15)
-        sliding.append(key)
-        stages += 1
-        t = lo
-    return SlipResult(cap, "cap", first if math.isfinite(first) else cap, _cups(sliding), stages)
+        else:
+            comps, scale, _ = modes[key[1]]
+            f = (W[0] + t * W[1]).reshape(m, nw)[key[0], comps] * scale
+            dirs[key] = f / max(float(np.linalg.norm(f)), 1e-15)
+            sliding.append(key)
+        try:
+            X, W = stage_solution()
+        except np.linalg.LinAlgError:  # the stage's matrix is singular (every cup slides): gross slip
+            return SlipResult(t, "gross_slip", first, _cups(sliding), stages)
+
+
+def _rise(h0: float, h1: float, thr: float, t0: float) -> float:
+    """The first load t >= t0 at which ``h0 + t h1 > thr``: t0 if it already holds there (and does not
+    fall), inf if never."""
+    h0, h1 = float(h0), float(h1)
+    if h0 + t0 * h1 > thr:
+        return t0 if h1 >= 0 else math.inf  # falling: a rounding excess that the load relieves
+    return max((thr - h0) / h1, t0) if h1 > 0 else math.inf
+
+
+def _cone_exit(a0: np.ndarray, a1: np.ndarray, c0: np.ndarray, c1: np.ndarray, t0: float) -> np.ndarray:
+    """Per row k, the first load t >= t0 at which ``||a0_k + t a1_k|| > c0_k + t c1_k`` (inf: never).
+
+    ``g(t) = ||a0 + t a1|| - (c0 + t c1)`` is convex, so the loads where the bound holds are one interval
+    ``[r1, r2]``; the answer is ``max(t0, r2)`` (t0 where the interval is empty or already left). Its ends
+    are roots of ``||a0 + t a1||² = (c0 + t c1)²`` at which ``c0 + t c1 >= 0``."""
+    A = np.einsum("kd,kd->k", a1, a1) - c1 * c1
+    B = 2.0 * (np.einsum("kd,kd->k", a0, a1) - c0 * c1)
+    Cq = np.einsum("kd,kd->k", a0, a0) - c0 * c0
+    out = np.empty(A.size)
+    for k in range(A.size):
+        out[k] = max(t0, _upper_end(float(A[k]), float(B[k]), float(Cq[k]), float(c0[k]), float(c1[k])))
+    return out
+
+
+def _upper_end(A: float, B: float, C: float, c0: float, c1: float) -> float:
+    """The upper end of ``{t : A t² + B t + C <= 0, c0 + t c1 >= 0}`` (one interval: see :func:`_cone_exit`);
+    -inf when it is empty, inf when unbounded above."""
+    if A == 0.0:  # ||a1|| = |c1|: the quadratic is linear
+        if B > 0:
+            r = -C / B
+            return r if c0 + r * c1 >= 0 else -math.inf
+        if B < 0:
+            return math.inf if c1 >= 0 else -math.inf
+        return math.inf if C <= 0 else -math.inf
+    disc = B * B - 4.0 * A * C
+    if disc < 0:
+        return -math.inf if A > 0 else math.inf  # A < 0 and no roots cannot happen (c0 + t c1 changes sign)
+    q = -0.5 * (B + math.copysign(math.sqrt(disc), B))
+    r1, r2 = sorted((q / A, C / q if q != 0.0 else q / A))
+    if A > 0:  # inside between the roots, on the branch c0 + t c1 >= 0
+        mid = 0.5 * (r1 + r2)
+        return r2 if c0 + mid * c1 >= 0 else -math.inf
+    # A < 0: the quadratic is <= 0 outside (r1, r2); c0 + t c1 >= 0 keeps the side the bound grows on
+    return math.inf if c1 > 0 else r1
 
 
 def _cups(sliding: list[tuple[int, str]]) -> tuple[int, ...]:
