@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import logging
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -69,7 +69,8 @@ class RobotModel:
 
     def __init__(self, model: pin.Model, name: str, source: str, urdf: str) -> None:
         self.model = model
-        self.data = model.createData()
+        self._data: pin.Data | None = None
+        self._split: list[_Chain] | None = None
         self.name = name
         self.source = source
         self.urdf = urdf
@@ -85,6 +86,58 @@ class RobotModel:
 
     def copy(self) -> RobotModel:
         return RobotModel(self.model, self.name, self.source, self.urdf)
+
+    @property
+    def data(self) -> pin.Data:
+        """The whole model's ``pinocchio.Data`` (created on first use: Pinocchio sizes some of its
+        second-order tensors nv³, 47 ms for the 100-joint STU hand; the frame queries below work on
+        per-chain data instead)."""
+        if self._data is None:
+            self._data = self.model.createData()
+        return self._data
+
+    def _chains(self) -> list[_Chain]:
+        if self._split is None:
+            self._split = _split_chains(self.model)
+        return self._split
+
+    def _by_chain(self, ids: list[int]) -> dict[int, list[tuple[int, int]]]:
+        """``{chain: [(position in ids, the chain's frame id), ...]}`` for full-model frame ids."""
+        chains = self._chains()
+        out: dict[int, list[tuple[int, int]]] = {}
+        for k, fid in enumerate(ids):
+            c = chains[0].owner[fid]
+            out.setdefault(c, []).append((k, chains[c].frame_ids[fid]))
+        return out
+
+    def _placements(self, q: np.ndarray, ids: list[int], *, jacobians: Any = None):
+        """Positions (k, 3) and rotations (k, 3, 3) of frames ``ids`` at ``q`` (checked), one forward pass
+        per chain that holds one of them; with ``jacobians`` (a reference frame) also their (k, 6, nv)
+        Jacobians, zero in the joints of the other chains."""
+        chains = self._chains()
+        pos, rot = np.empty((len(ids), 3)), np.empty((len(ids), 3, 3))
+        jac = None if jacobians is None else np.zeros((len(ids), 6, self.nv))
+        for c, items in self._by_chain(ids).items():
+            ch = chains[c]
+            qc = q[ch.qi]
+            if jacobians is None:
+                pin.forwardKinematics(ch.model, ch.data, qc)
+            else:
+                pin.computeJointJacobians(ch.model, ch.data, qc)
+            pin.updateFramePlacements(ch.model, ch.data)
+            oMf = ch.data.oMf
+            ks = [k for k, _ in items]
+            placed = [oMf[sub] for _, sub in items]
+            pos[ks] = [M.translation for M in placed]
+            rot[ks] = [M.rotation for M in placed]
+            if jac is not None:
+                J = [pin.getFrameJacobian(ch.model, ch.data, sub, jacobians) for _, sub in items]
+                Jc = np.reshape(J, (len(ks), 6, -1))
+                if isinstance(ch.vs, slice):
+                    jac[ks, :, ch.vs] = Jc
+                else:
+                    jac[np.ix_(ks, range(6), ch.vs)] = Jc
+        return pos, rot, jac
 
     # --- structure -----------------------------------------------------------------------
     @property
@@ -161,9 +214,8 @@ class RobotModel:
 
     def frame_placement(self, q: Any, frame: str) -> pin.SE3:
         """Placement of ``frame`` in the base frame at ``q`` (a copy)."""
-        fid = self.frame_id(frame)
-        self.forward(q)
-        return pin.SE3(self.data.oMf[fid])
+        pos, rot, _ = self._placements(self._check_q(q), [self.frame_id(frame)])
+        return pin.SE3(rot[0], pos[0])
 
     def frame_position(self, q: Any, frame: str) -> np.ndarray:
         return np.array(self.frame_placement(q, frame).translation)
@@ -171,8 +223,7 @@ class RobotModel:
     def frame_positions(self, q: Any, frames: list[str]) -> np.ndarray:
         """Positions of several frames, shape ``(len(frames), 3)``, one FK pass."""
         ids = [self.frame_id(f) for f in frames]
-        self.forward(q)
-        return np.array([self.data.oMf[i].translation for i in ids])
+        return self._placements(self._check_q(q), ids)[0]
 
     def frame_jacobian(self, q: Any, frame: str, reference: str = "local_world_aligned") -> np.ndarray:
         """The ``(6, nv)`` frame Jacobian ``[v; ω]`` (Pinocchio's analytic one).
@@ -186,7 +237,7 @@ class RobotModel:
             ref = _REFERENCE[reference]
         except KeyError:
             raise InvalidInput(f"reference = {reference!r}: expected one of {', '.join(_REFERENCE)}") from None
-        return np.array(pin.computeFrameJacobian(self.model, self.data, q, fid, ref))
+        return self._placements(q, [fid], jacobians=ref)[2][0]
 
     def frame_kinematics(
         self, q: Any, frames: list[str] | tuple[str, ...], reference: str = "local_world_aligned"
@@ -200,25 +251,14 @@ class RobotModel:
             ref = _REFERENCE[reference]
         except KeyError:
             raise InvalidInput(f"reference = {reference!r}: expected one of {', '.join(_REFERENCE)}") from None
-        pin.computeJointJacobians(self.model, self.data, q)
-        pin.updateFramePlacements(self.model, self.data)
-        oMf = self.data.oMf
-        pos = np.array([oMf[i].translation for i in ids])
-        rot = np.array([oMf[i].rotation for i in ids])
-        jac = np.array([pin.getFrameJacobian(self.model, self.data, i, ref) for i in ids])
-        return pos, rot, jac
+        return self._placements(q, ids, jacobians=ref)
 
     def contact_frames(self, q: Any, names: list[str] | None = None) -> list[ContactFrame]:
         """Contact sites (position, outward normal) at ``q``; all contact frames by default."""
         names = self.contact_frame_names if names is None else names
         ids = [self.frame_id(n) for n in names]
-        self.forward(q)
-        out = []
-        for n, i in zip(names, ids, strict=True):
-            M = self.data.oMf[i]
-            R = np.array(M.rotation)
-            out.append(ContactFrame(n, np.array(M.translation), R[:, 2].copy(), R))
-        return out
+        pos, rot, _ = self._placements(self._check_q(q), ids)
+        return [ContactFrame(n, pos[k], rot[k][:, 2].copy(), rot[k]) for k, n in enumerate(names)]
 
     def describe(self) -> dict[str, Any]:
         """Joints with type and limits, frames and contact frames (for ``graspopt models show``)."""
@@ -250,6 +290,57 @@ class RobotModel:
             "frames": self.frame_names,
             "contact_frames": self.contact_frame_names,
         }
+
+
+@dataclass
+class _Chain:
+    """One independent subtree of a model (a finger), as its own reduced Pinocchio model: ``qi``/``vi`` its
+    configuration and velocity indices in the whole model's, ``frame_ids`` whole-model frame id -> its own,
+    ``owner`` (the same list in every chain) the chain of each whole-model frame."""
+
+    model: pin.Model
+    data: pin.Data
+    qi: np.ndarray
+    vi: np.ndarray
+    frame_ids: dict[int, int]
+    owner: list[int]
+    #: ``vi`` as a slice where it is one contiguous range (the usual case: cheaper to scatter into)
+    vs: slice | np.ndarray = field(init=False)
+
+    def __post_init__(self) -> None:
+        vi = self.vi
+        contiguous = vi.size and np.array_equal(vi, np.arange(vi[0], vi[0] + vi.size))
+        self.vs = slice(int(vi[0]), int(vi[0]) + vi.size) if contiguous else vi
+
+
+def _split_chains(model: pin.Model) -> list[_Chain]:
+    """The model's subtrees hanging from the base, each a reduced model with the others' joints locked (at
+    neutral: their frames are never read from it). Kinematics of a frame depend only on its own subtree,
+    so this gives the whole model's placements and Jacobians, bit for bit, while each chain's
+    ``pinocchio.Data`` is sized by its own nv (Pinocchio allocates some nv³ tensors). A model with one
+    subtree is its own single chain."""
+    top = [0] * model.njoints
+    for j in range(1, model.njoints):
+        top[j] = j if model.parents[j] == 0 else top[model.parents[j]]
+    roots = sorted({top[j] for j in range(1, model.njoints)})
+    frames = list(model.frames)
+    owner = [roots.index(top[f.parentJoint]) if f.parentJoint and len(roots) > 1 else 0 for f in frames]
+    if len(roots) < 2:
+        ident = {i: i for i in range(len(frames))}
+        return [_Chain(model, model.createData(), np.arange(model.nq), np.arange(model.nv), ident, owner)]
+    q0 = pin.neutral(model)
+    chains = []
+    for c, r in enumerate(roots):
+        lock = [j for j in range(1, model.njoints) if top[j] != r]
+        sub = pin.buildReducedModel(model, lock, q0)
+        qi, vi = [], []
+        for j in range(1, sub.njoints):
+            full = model.joints[model.getJointId(sub.names[j])]
+            qi.extend(range(full.idx_q, full.idx_q + full.nq))
+            vi.extend(range(full.idx_v, full.idx_v + full.nv))
+        ids = {i: sub.getFrameId(f.name, f.type) for i, f in enumerate(frames) if owner[i] == c}
+        chains.append(_Chain(sub, sub.createData(), np.array(qi, dtype=int), np.array(vi, dtype=int), ids, owner))
+    return chains
 
 
 def link_inertias(urdf: str) -> list[dict[str, Any]]:

@@ -60,6 +60,8 @@ __all__ = [
 ]
 
 _LEVER = 0.05  # m: scale of the moment rows in the convergence test (moments per 50 mm of lever)
+#: Newton re-evaluates the tangent matrix only when a step reduces the residual by less than this factor
+REFRESH_RATIO = 0.25
 
 
 @dataclass(frozen=True)
@@ -200,6 +202,7 @@ def nonlinear_hold(
     slack = np.zeros(2, dtype=bool)  # the wire cannot push: a finger whose tension would be < 0 goes slack
     it = 0
     for _ in range(4):  # active set of the one-sided tendons
+        Minv, prev = None, math.inf
         for _k in range(max_iter):
             it += 1
             res, st, w = ev(q, u, lam, stroke, f_ext)
@@ -207,11 +210,14 @@ def nonlinear_hold(
             norm = _scaled_norm(res, nq, nu)
             if norm <= tol:
                 break
-            M, *_ = tangent_system(st, moment_balance=moment_balance, ring=ring)
-            for f in np.flatnonzero(slack):
-                M[nq + nu + f, :] = 0.0
-                M[nq + nu + f, nq + nu + f] = 1.0
-            dx = -np.linalg.solve(M, res)
+            if Minv is None or norm > REFRESH_RATIO * prev:  # a chord step; the tangent again when it slows
+                M, *_ = tangent_system(st, moment_balance=moment_balance, ring=ring)
+                for f in np.flatnonzero(slack):
+                    M[nq + nu + f, :] = 0.0
+                    M[nq + nu + f, nq + nu + f] = 1.0
+                Minv = np.linalg.inv(M)
+            prev = norm
+            dx = -(Minv @ res)
             big = float(np.max(np.abs(dx[:nq])))
             if big > max_step:
                 dx *= max_step / big
