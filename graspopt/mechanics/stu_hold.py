@@ -23,11 +23,14 @@ wire tensions)::
   from ``q_w``;
 - ``K_c``, ``K``, ``D`` are those of :mod:`graspopt.mechanics.stu_statics`.
 
-**Solution**: Newton's method with the tangent matrix of :func:`~graspopt.mechanics.stu_statics.tangent_system`
-re-evaluated at every iterate, an active set for the one-sided wires, (FK, Jacobians, frames and lever arms at the current q, u; geometric
-stiffness left out, so convergence is linear near the solution), started at the wrap (or a given
-state), step-limited to ``max_step`` rad. It stops when the residual is below ``tol`` (forces [N] and
-moments [N m] per 50 mm lever, tendon length per 50 mm) and raises :class:`~graspopt.errors.Infeasible`
+**Solution**: a quasi-Newton method on the tangent matrix of
+:func:`~graspopt.mechanics.stu_statics.tangent_system` (FK, Jacobians, frames and lever arms at the
+current q, u; geometric stiffness left out), with an active set for the one-sided wires. The tangent is
+evaluated and inverted at the first iterate and again whenever a step leaves more than ``REFRESH_RATIO``
+(1/4) of the residual; in between, Broyden's rank-one updates of the inverse along each step pick up the
+geometric stiffness the tangent lacks. Started at the wrap (or a given state), step-limited to
+``max_step`` rad. It stops when the residual is below ``tol`` (forces [N] and moments [N m] per 50 mm
+lever, tendon length per 50 mm) and raises :class:`~graspopt.errors.Infeasible`
 (group ``"hold"``) when it does not converge.
 
 ``HoldState.statics`` is the :class:`~graspopt.mechanics.stu_statics.FingerStatics` at the hold state
@@ -203,6 +206,7 @@ def nonlinear_hold(
     it = 0
     for _ in range(4):  # active set of the one-sided tendons
         Minv, prev = None, math.inf
+        dx = res_prev = np.zeros(0)  # the last step and the residual before it (Broyden)
         for _k in range(max_iter):
             it += 1
             res, st, w = ev(q, u, lam, stroke, f_ext)
@@ -210,13 +214,19 @@ def nonlinear_hold(
             norm = _scaled_norm(res, nq, nu)
             if norm <= tol:
                 break
-            if Minv is None or norm > REFRESH_RATIO * prev:  # a chord step; the tangent again when it slows
+            if Minv is None or norm > REFRESH_RATIO * prev:  # the tangent again when a step contracts little
                 M, *_ = tangent_system(st, moment_balance=moment_balance, ring=ring)
                 for f in np.flatnonzero(slack):
                     M[nq + nu + f, :] = 0.0
                     M[nq + nu + f, nq + nu + f] = 1.0
                 Minv = np.linalg.inv(M)
-            prev = norm
+            else:  # Broyden's update of the inverse along the last step (the geometric stiffness it lacks)
+                dr = res - res_prev
+                Hdr = Minv @ dr
+                den = float(dx @ Hdr)
+                if abs(den) > 1e-300:
+                    Minv += np.outer(dx - Hdr, dx @ Minv) / den
+            prev, res_prev = norm, res
             dx = -(Minv @ res)
             big = float(np.max(np.abs(dx[:nq])))
             if big > max_step:
@@ -250,22 +260,32 @@ def winding_path(
     moment_balance: bool = True,
     ring: bool = False,
     steps: int = 12,
+    first: HoldState | None = None,
 ) -> list[HoldState]:
     """Quasi-static hold states while the spool winds from the wrap's wire length ``Dᵀ q_w`` to ``stroke``.
 
     The grasp is formed this way (the cups touch at the wrap with zero force, vacuum on, then the spool
     winds), so each intermediate state must hold too: ``steps`` strokes, evenly spaced, the first being
     the wrap's own length (where the board's springs already act and only the cups keep the finger in
-    the wrap's shape). Raises :class:`Infeasible` (``"hold"``) where Newton finds no state.
+    the wrap's shape); ``first`` that state if already solved. Each Newton solve starts from the path's
+    secant extrapolation of the two states before it (the previous state for the second). Raises
+    :class:`Infeasible` (``"hold"``) where Newton finds no state.
     """
     s0 = float(np.max(st0.D.T @ st0.q))
     out: list[HoldState] = []
-    prev = None
-    for s in np.linspace(s0, stroke, max(2, steps)):
-        prev = nonlinear_hold(model, st0, center, float(s), gravity, moment_balance=moment_balance, ring=ring,
-                              start=prev)  # fmt: skip
-        out.append(prev)
+    kw = dict(moment_balance=moment_balance, ring=ring)
+    for k, s in enumerate(np.linspace(s0, stroke, max(2, steps))):
+        if k == 0 and first is not None:
+            out.append(first)
+            continue
+        start = out[-1] if k < 2 else _extrapolate(out[-2], out[-1])
+        out.append(nonlinear_hold(model, st0, center, float(s), gravity, start=start, **kw))
     return out
+
+
+def _extrapolate(a: HoldState, b: HoldState) -> HoldState:
+    """A start for the next of evenly spaced strokes: ``2 b - a`` in ``(q, u, λ)`` (only those are read)."""
+    return replace(b, q=2 * b.q - a.q, u=2 * b.u - a.u, lam=2 * b.lam - a.lam)
 
 
 def cone_margin(hold: HoldState, mu: float, vacuum: float, cup_area: float) -> np.ndarray:
@@ -368,7 +388,7 @@ def formation_vacuum(
             "tendon curls evenly and cannot form this wrap",
             group="hold",
         )
-    path = winding_path(model, st0, center, stroke, gravity, **kw)
+    path = winding_path(model, st0, center, stroke, gravity, first=first, **kw)
     need = [float(np.max((np.linalg.norm(h.w[:, :2], axis=1) / mu - h.w[:, 2]) / cup_area)) for h in path]
     k = int(np.argmax(need))
     return need[k], path[k].stroke
