@@ -278,14 +278,20 @@ def winding_path(
         if k == 0 and first is not None:
             out.append(first)
             continue
-        start = out[-1] if k < 2 else _extrapolate(out[-2], out[-1])
+        start = out[-1] if k < 2 else _extrapolate(out[-3:])
         out.append(nonlinear_hold(model, st0, center, float(s), gravity, start=start, **kw))
     return out
 
 
-def _extrapolate(a: HoldState, b: HoldState) -> HoldState:
-    """A start for the next of evenly spaced strokes: ``2 b - a`` in ``(q, u, λ)`` (only those are read)."""
-    return replace(b, q=2 * b.q - a.q, u=2 * b.u - a.u, lam=2 * b.lam - a.lam)
+def _extrapolate(prev: list[HoldState]) -> HoldState:
+    """A start for the next of evenly spaced strokes, extrapolated in ``(q, u, λ)`` (only those are read) from
+    the last two states (``2 b - a``) or three (``3 c - 3 b + a``)."""
+    w = (-1.0, 2.0) if len(prev) == 2 else (1.0, -3.0, 3.0)
+
+    def ex(name: str) -> np.ndarray:
+        return sum(c * getattr(h, name) for c, h in zip(w, prev, strict=True))
+
+    return replace(prev[-1], q=ex("q"), u=ex("u"), lam=ex("lam"))
 
 
 def cone_margin(hold: HoldState, mu: float, vacuum: float, cup_area: float) -> np.ndarray:

@@ -103,40 +103,36 @@ def force_at_slip(
     dirs: dict[tuple[int, str], np.ndarray] = {}
     slack: set[int] = set()  # fingers whose wire went slack (a wire cannot push)
 
-    def _slide_matrix(nS: int) -> np.ndarray:
-        E = np.zeros((m * nw, nS))
-        for j, key in enumerate(sliding):
-            c, kind = key
-            comps, scale, _ = modes[kind]
-            for i, comp in enumerate(comps):
-                E[c * nw + comp, j] = dirs[key][i] * scale[i]  # displacement along the slide (twist: e_τ / r)
-        return E
-
     def stage_solution() -> tuple[np.ndarray, np.ndarray]:
         """(n, 2): the state at load t is X[:, 0] + t X[:, 1] (the stage's system is affine in the load; its
         matrix depends only on which cups slide and which wires are slack, so one solve serves the stage);
-        and the cup wrenches (2, m nw) the same way: w = W[0] + t W[1]."""
+        and the cup wrenches (2, m nw) the same way: w = W[0] + t W[1].
+
+        Each sliding mode j adds its slide σ_j (column ``E[:, j]``: the displacement along the slide, twist
+        e_τ / r) and its cone row ``C[j] · w = a P S`` (``C[j]``: ``e`` on the scaled friction components,
+        ``-a`` on f_n)."""
         nS = len(sliding)
-        kE = kc[:, None] * _slide_matrix(nS)
+        E = np.zeros((m * nw, nS))
+        Cm = np.zeros((nS, m * nw))
+        for j, key in enumerate(sliding):
+            c, kind = key
+            comps, scale, coef_n = modes[kind]
+            sel = [c * nw + comp for comp in comps]
+            E[sel, j] = Cm[j, sel] = dirs[key] * scale
+            Cm[j, c * nw + 2] = -coef_n
+        kE = kc[:, None] * E
         n = n0 + nS
         M = np.zeros((n, n))
         M[:n0, :n0] = M0
         M[:nq, n0:] = -(Aq.T @ kE)
         M[nq : nq + nu, n0:] = -(Au.T @ kE)
+        M[n0:, :nq] = Cm @ kAq
+        M[n0:, nq : nq + nu] = -(Cm @ kAu)
+        M[n0:, n0:] = -(Cm @ kE)
         b = np.zeros((n, 2))
         b[:n0, 0] = rhs0
         b[:n0, 1] = rhs1
-        for j, key in enumerate(sliding):
-            c, kind = key
-            comps, scale, coef_n = modes[kind]
-            row = n0 + j
-            sel = [c * nw + comp for comp in comps]
-            nrm = c * nw + 2
-            coef = dirs[key] * scale  # e · (scaled components) - a f_n = a P S
-            M[row, :nq] = coef @ kAq[sel] - coef_n * kAq[nrm]
-            M[row, nq : nq + nu] = -(coef @ kAu[sel] - coef_n * kAu[nrm])
-            M[row, n0:] = -(coef @ kE[sel] - coef_n * kE[nrm])
-            b[row, 0] = coef_n * PS - (coef @ wref[sel] - coef_n * wref[nrm])
+        b[n0:, 0] = np.array([modes[kind][2] for _, kind in sliding]) * PS - Cm @ wref
         for f in slack:
             M[nq + nu + f, :] = 0.0
             M[nq + nu + f, nq + nu + f] = 1.0
@@ -224,10 +220,8 @@ def _cone_exit(a0: np.ndarray, a1: np.ndarray, c0: np.ndarray, c1: np.ndarray, t
     A = np.einsum("kd,kd->k", a1, a1) - c1 * c1
     B = 2.0 * (np.einsum("kd,kd->k", a0, a1) - c0 * c1)
     Cq = np.einsum("kd,kd->k", a0, a0) - c0 * c0
-    out = np.empty(A.size)
-    for k in range(A.size):
-        out[k] = max(t0, _upper_end(float(A[k]), float(B[k]), float(Cq[k]), float(c0[k]), float(c1[k])))
-    return out
+    ends = map(_upper_end, A.tolist(), B.tolist(), Cq.tolist(), c0.tolist(), c1.tolist())
+    return np.array([max(t0, e) for e in ends])
 
 
 def _upper_end(A: float, B: float, C: float, c0: float, c1: float) -> float:
