@@ -59,13 +59,59 @@ def own_socp(soccer):
 
 
 def test_first_slip_is_the_socp_certificate(soccer, own_socp):
-    """The incremental analysis' first saturation (a sequence of linear solves) against the conic
-    program's optimum for that direction, solved by the test (rel 1e-5: IPM ~1e-8, hold 1 nm of stroke)."""
+    """The incremental analysis' first saturation (a linear solve and its first cone crossing in closed
+    form) against the conic program's optimum for that direction, solved by the test (rel 1e-7: IPM
+    ~1e-8, hold 1 nm of stroke; measured ~3e-9)."""
     prob, plan = soccer
     res = plan_slip_forces(prob, plan)
     assert set(res) == set(own_socp)
     for name, t in own_socp.items():
-        assert res[name].first_slip == pytest.approx(t, rel=1e-5), name
+        assert res[name].first_slip == pytest.approx(t, rel=1e-7), name
+
+
+def _first_exit_by_scan(a0, a1, c0, c1, t0, t_max=50.0):
+    """The first t >= t0 with ||a0 + t a1|| > c0 + t c1, by a dense scan and bisection (inf: none <= t_max)."""
+    g = lambda t: np.linalg.norm(a0 + t * a1) - (c0 + t * c1)  # noqa: E731
+    if g(t0) > 0:
+        return t0
+    ts = np.linspace(t0, t_max, 20001)
+    over = np.flatnonzero([g(t) > 0 for t in ts])
+    if over.size == 0:
+        return math.inf
+    lo, hi = ts[over[0] - 1], ts[over[0]]
+    for _ in range(80):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if g(mid) <= 0 else (lo, mid)
+    return hi
+
+
+def test_cone_crossings_in_closed_form_match_a_scan():
+    """The stage's cone events come from a quadratic (stu_slip._cone_exit); a dense scan of the cone
+    function with bisection (written here) must find the same first crossing (1e-9 relative), including
+    cones that are left, never left, left at once, and the degenerate ||a1|| = |c1| case."""
+    from graspopt.planning.stu_slip import _cone_exit
+
+    rng = np.random.default_rng(3)
+    cases = []
+    for _ in range(60):
+        a0, a1 = rng.normal(size=3), rng.normal(size=3)
+        c0 = float(np.linalg.norm(a0) + rng.uniform(0.01, 2.0))  # inside at t = 0
+        c1 = float(rng.normal())
+        cases.append((a0, a1, c0, c1, 0.0))
+    a1 = np.array([0.6, 0.8, 0.0])
+    cases += [
+        (np.array([0.1, 0.0, 0.0]), a1, 1.0, 1.0, 0.0),  # ||a1|| = c1: linear, never left
+        (np.array([0.1, 0.0, 0.0]), a1, 1.0, -1.0, 0.0),  # ||a1|| = -c1: left
+        (np.array([2.0, 0.0, 0.0]), np.zeros(3), 1.0, 0.5, 0.0),  # outside at t0, coming back in: t0
+        (np.array([0.5, 0.0, 0.0]), np.array([1.0, 0.0, 0.0]), 1.0, 0.0, 0.3),  # from t0 = 0.3
+    ]
+    for a0, a1, c0, c1, t0 in cases:
+        got = _cone_exit(a0[None], a1[None], np.array([c0]), np.array([c1]), t0)[0]
+        want = _first_exit_by_scan(a0, a1, c0, c1, t0)
+        if math.isinf(want):
+            assert got > 50.0 or math.isinf(got), (a0, a1, c0, c1)
+        else:
+            assert got == pytest.approx(want, rel=1e-9, abs=1e-12), (a0, a1, c0, c1)
 
 
 def test_slip_force_grows_with_the_slip_and_exceeds_first_slip(soccer):

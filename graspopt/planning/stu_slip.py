@@ -203,11 +203,10 @@ def force_at_slip(
 
 
 def _rise(h0: float, h1: float, thr: float, t0: float) -> float:
-    """The first load t >= t0 at which ``h0 + t h1 > thr``: t0 if it already holds there (and does not
-    fall), inf if never."""
+    """The first load t >= t0 at which ``h0 + t h1 > thr``: t0 if it already holds there, inf if never."""
     h0, h1 = float(h0), float(h1)
     if h0 + t0 * h1 > thr:
-        return t0 if h1 >= 0 else math.inf  # falling: a rounding excess that the load relieves
+        return t0
     return max((thr - h0) / h1, t0) if h1 > 0 else math.inf
 
 
@@ -215,13 +214,14 @@ def _cone_exit(a0: np.ndarray, a1: np.ndarray, c0: np.ndarray, c1: np.ndarray, t
     """Per row k, the first load t >= t0 at which ``||a0_k + t a1_k|| > c0_k + t c1_k`` (inf: never).
 
     ``g(t) = ||a0 + t a1|| - (c0 + t c1)`` is convex, so the loads where the bound holds are one interval
-    ``[r1, r2]``; the answer is ``max(t0, r2)`` (t0 where the interval is empty or already left). Its ends
+    ``[r1, r2]``; the answer is t0 where the bound already fails at t0, else ``r2``. The interval's ends
     are roots of ``||a0 + t a1||² = (c0 + t c1)²`` at which ``c0 + t c1 >= 0``."""
     A = np.einsum("kd,kd->k", a1, a1) - c1 * c1
     B = 2.0 * (np.einsum("kd,kd->k", a0, a1) - c0 * c1)
     Cq = np.einsum("kd,kd->k", a0, a0) - c0 * c0
     ends = map(_upper_end, A.tolist(), B.tolist(), Cq.tolist(), c0.tolist(), c1.tolist())
-    return np.array([max(t0, e) for e in ends])
+    g0 = np.sqrt(np.einsum("kd,kd->k", a0 + t0 * a1, a0 + t0 * a1)) - (c0 + t0 * c1)
+    return np.array([t0 if out else max(t0, e) for e, out in zip(ends, (g0 > 0).tolist(), strict=True)])
 
 
 def _upper_end(A: float, B: float, C: float, c0: float, c1: float) -> float:
