@@ -71,6 +71,7 @@ class RobotModel:
         self.model = model
         self._data: pin.Data | None = None
         self._split: list[_Chain] | None = None
+        self._groups: dict[tuple[int, ...], list[tuple[_Chain, list[int], list[int]]]] = {}
         self.name = name
         self.source = source
         self.urdf = urdf
@@ -101,38 +102,40 @@ class RobotModel:
             self._split = _split_chains(self.model)
         return self._split
 
-    def _by_chain(self, ids: list[int]) -> dict[int, list[tuple[int, int]]]:
-        """``{chain: [(position in ids, the chain's frame id), ...]}`` for full-model frame ids."""
-        chains = self._chains()
-        out: dict[int, list[tuple[int, int]]] = {}
-        for k, fid in enumerate(ids):
-            c = chains[0].owner[fid]
-            out.setdefault(c, []).append((k, chains[c].frame_ids[fid]))
-        return out
+    def _by_chain(self, ids: list[int]) -> list[tuple[_Chain, list[int], list[int]]]:
+        """``[(chain, positions in ids, the chain's frame ids), ...]`` for whole-model frame ids (cached per
+        id list: the same cups are asked for at every Newton iterate)."""
+        key = tuple(ids)
+        groups = self._groups.get(key)
+        if groups is None:
+            chains = self._chains()
+            by: dict[int, tuple[list[int], list[int]]] = {}
+            for k, fid in enumerate(ids):
+                c = chains[0].owner[fid]
+                ks, subs = by.setdefault(c, ([], []))
+                ks.append(k)
+                subs.append(chains[c].frame_ids[fid])
+            groups = self._groups[key] = [(chains[c], ks, subs) for c, (ks, subs) in by.items()]
+        return groups
 
     def _placements(self, q: np.ndarray, ids: list[int], *, jacobians: Any = None):
         """Positions (k, 3) and rotations (k, 3, 3) of frames ``ids`` at ``q`` (checked), one forward pass
         per chain that holds one of them; with ``jacobians`` (a reference frame) also their (k, 6, nv)
         Jacobians, zero in the joints of the other chains."""
-        chains = self._chains()
         pos, rot = np.empty((len(ids), 3)), np.empty((len(ids), 3, 3))
         jac = None if jacobians is None else np.zeros((len(ids), 6, self.nv))
-        for c, items in self._by_chain(ids).items():
-            ch = chains[c]
+        for ch, ks, subs in self._by_chain(ids):
+            model, data = ch.model, ch.data
             qc = q[ch.qi]
             if jacobians is None:
-                pin.forwardKinematics(ch.model, ch.data, qc)
+                pin.forwardKinematics(model, data, qc)
             else:
-                pin.computeJointJacobians(ch.model, ch.data, qc)
-            pin.updateFramePlacements(ch.model, ch.data)
-            oMf = ch.data.oMf
-            ks = [k for k, _ in items]
-            placed = [oMf[sub] for _, sub in items]
+                pin.computeJointJacobians(model, data, qc)  # also the joint placements
+            placed = [pin.updateFramePlacement(model, data, f) for f in subs]
             pos[ks] = [M.translation for M in placed]
             rot[ks] = [M.rotation for M in placed]
             if jac is not None:
-                J = [pin.getFrameJacobian(ch.model, ch.data, sub, jacobians) for _, sub in items]
-                Jc = np.reshape(J, (len(ks), 6, -1))
+                Jc = np.array([pin.getFrameJacobian(model, data, f, jacobians) for f in subs]).reshape(len(ks), 6, -1)
                 if isinstance(ch.vs, slice):
                     jac[ks, :, ch.vs] = Jc
                 else:
@@ -240,12 +243,13 @@ class RobotModel:
         return self._placements(q, [fid], jacobians=ref)[2][0]
 
     def frame_kinematics(
-        self, q: Any, frames: list[str] | tuple[str, ...], reference: str = "local_world_aligned"
+        self, q: Any, frames: list[str] | tuple[str, ...] | list[int], reference: str = "local_world_aligned"
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Positions ``(k, 3)``, rotations ``(k, 3, 3)`` and Jacobians ``(k, 6, nv)`` of several frames at
-        ``q`` from one kinematics pass (``computeJointJacobians``, then ``getFrameJacobian`` per frame: the
-        same Jacobians as :meth:`frame_jacobian`, which repeats the pass for every frame)."""
-        ids = [self.frame_id(f) for f in frames]
+        """Positions ``(k, 3)``, rotations ``(k, 3, 3)`` and Jacobians ``(k, 6, nv)`` of several frames (names,
+        or ids from :meth:`frame_id`) at ``q``, from one kinematics pass per finger (``computeJointJacobians``,
+        then ``getFrameJacobian`` per frame: the same numbers as :meth:`frame_jacobian` and
+        :meth:`frame_placement` frame by frame)."""
+        ids = [f if isinstance(f, int) else self.frame_id(f) for f in frames]
         q = self._check_q(q)
         try:
             ref = _REFERENCE[reference]

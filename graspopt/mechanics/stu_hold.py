@@ -50,7 +50,7 @@ from typing import Any
 import numpy as np
 
 from graspopt.errors import Infeasible
-from graspopt.mechanics.stu_statics import FingerStatics, _contact_stiffness, _skew, tangent_system
+from graspopt.mechanics.stu_statics import FingerStatics, _contact_stiffness, tangent_system
 
 __all__ = [
     "HoldState",
@@ -92,34 +92,37 @@ class HoldState:
 
 
 def _rot(w: np.ndarray) -> np.ndarray:
-    th = float(np.linalg.norm(w))
+    """The rotation matrix of a rotation vector (Rodrigues; first order below 1e-12 rad)."""
+    x, y, z = (float(v) for v in w)
+    th = math.sqrt(x * x + y * y + z * z)
     if th < 1e-12:
-        return np.eye(3) + _skew(w)
-    k = _skew(w / th)
-    return np.eye(3) + math.sin(th) * k + (1 - math.cos(th)) * k @ k
+        return np.array([[1.0, -z, y], [z, 1.0, -x], [-y, x, 1.0]])
+    s, c = math.sin(th) / th, (1.0 - math.cos(th)) / (th * th)
+    return np.array(
+        [
+            [1.0 - c * (y * y + z * z), -s * z + c * x * y, s * y + c * x * z],
+            [s * z + c * x * y, 1.0 - c * (x * x + z * z), -s * x + c * y * z],
+            [-s * y + c * x * z, s * x + c * y * z, 1.0 - c * (x * x + y * y)],
+        ]
+    )
 
 
 def _log(R: np.ndarray) -> np.ndarray:
     """Rotation vectors (m, 3) of rotation matrices (m, 3, 3)."""
-    c = np.clip((np.trace(R, axis1=1, axis2=2) - 1.0) / 2.0, -1.0, 1.0)
-    th = np.arccos(c)
-    v = np.stack([R[:, 2, 1] - R[:, 1, 2], R[:, 0, 2] - R[:, 2, 0], R[:, 1, 0] - R[:, 0, 1]], axis=1) / 2.0
+    th = np.arccos(np.minimum(np.maximum((R[:, 0, 0] + R[:, 1, 1] + R[:, 2, 2] - 1.0) / 2.0, -1.0), 1.0))
+    v = (R[:, _VEE_I, _VEE_J] - R[:, _VEE_J, _VEE_I]) / 2.0  # vee of the skew part
     big = th >= 1e-9
-    scale = np.ones_like(th)
-    scale[big] = th[big] / np.sin(th[big])
+    scale = np.where(big, th / np.where(big, np.sin(th), 1.0), 1.0)
     return v * scale[:, None]
 
 
-def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Row-wise cross products of (m, 3) arrays (``np.cross`` without its axis handling)."""
-    return np.stack(
-        [
-            a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1],
-            a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2],
-            a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0],
-        ],
-        axis=1,
-    )
+_VEE_I, _VEE_J = np.array([2, 0, 1]), np.array([1, 2, 0])
+
+
+def _moment_sum(r: np.ndarray, F: np.ndarray) -> np.ndarray:
+    """``Σ_c r_c × F_c`` of (m, 3) arrays, from the one product ``S = rᵀ F`` (``S_ij = Σ r_i F_j``)."""
+    S = r.T @ F
+    return np.array([S[1, 2] - S[2, 1], S[2, 0] - S[0, 2], S[0, 1] - S[1, 0]])
 
 
 class _Evaluator:
@@ -131,7 +134,7 @@ class _Evaluator:
         self.c0 = np.asarray(center, dtype=float)
         self.nw = 6 if ring else 3
         self.kc = _contact_stiffness(st0, self.nw)
-        self.names = list(st0.names)
+        self.names = [model.frame_id(n) for n in st0.names]  # frame ids: looked up once
         self.a0, self.R_L0, _ = model.frame_kinematics(st0.q, self.names)
         # the contact frame turns with the cup's link: frames(q) = R_L(q) @ (R_L(q_w)ᵀ R_c0)
         self.B = np.einsum("mji,mjk->mik", self.R_L0, np.asarray(st0.frames))
@@ -143,20 +146,19 @@ class _Evaluator:
         c = self.c0 + u[:3]
         a = c + (self.a0 - self.c0) @ Rot.T
         frames = RL @ self.B
-        w = np.zeros((m, nw))
-        w[:, :3] = self.kc[:3] * np.einsum("mji,mj->mi", frames, p - a)  # Rᵀ (p - a)
-        F = np.einsum("mij,mj->mi", frames, w[:, :3])
-        fin = st0.k * q - st0.D @ lam + np.einsum("mki,mk->i", J[:, :3], F)
-        obj = np.zeros(6)
-        obj[:3] = load + F.sum(axis=0)
-        torque = _cross(a - c, F).sum(axis=0)
+        w = np.empty((m, nw))
+        RT = frames.transpose(0, 2, 1)
+        w[:, :3] = self.kc[:3] * (RT @ (p - a)[:, :, None])[:, :, 0]  # Rᵀ (p - a)
+        G = np.zeros((m, 6))  # the cup's force and moment on the object, base axes
+        G[:, :3] = (frames @ w[:, :3, None])[:, :, 0]
         if self.ring:
-            th = _log(np.einsum("mij,mkj->mik", RL, self.R_L0))  # the link's rotation vector from q_w
-            w[:, 3:] = self.kc[3:] * np.einsum("mji,mj->mi", frames, th - u[3:])
-            tau = np.einsum("mij,mj->mi", frames, w[:, 3:])
-            fin += np.einsum("mki,mk->i", J[:, 3:], tau)
-            torque += tau.sum(axis=0)
-        obj[3:] = torque
+            th = _log(RL @ self.R_L0.transpose(0, 2, 1))  # the link's rotation vector from q_w
+            w[:, 3:] = self.kc[3:] * (RT @ (th - u[3:])[:, :, None])[:, :, 0]
+            G[:, 3:] = (frames @ w[:, 3:, None])[:, :, 0]
+        fin = st0.k * q - st0.D @ lam + J.reshape(m * 6, -1).T @ G.reshape(m * 6)
+        obj = np.empty(6)
+        obj[:3] = load + G[:, :3].sum(axis=0)
+        obj[3:] = _moment_sum(a - c, G[:, :3]) + G[:, 3:].sum(axis=0)
         ten = st0.D.T @ q - s
         st = replace(st0, q=np.asarray(q, dtype=float).copy(), J=J, frames=frames, r=a - c, w_ref=w.copy())
         nu = 6 if self.mb else 3
