@@ -4,6 +4,9 @@
   interpreter (median of several runs), against the same command with the modules the plan path
   imported before imports were made lazy (CasADi, SciPy's optimize and integrate, all planners) —
   measured in the same run.
+  ``extra``: ``plan_in_process_s``, the plan alone (``graspopt.plan`` on the loaded problem, first call in
+  a fresh process after the planner's imports: the hand model from URDF, the wrap, the nonlinear hold
+  states, the SOCPs and the 1 mm slip analysis), so start-up and planning can be told apart.
 - ``cli.import_time``: ``python -X importtime`` of the same command: the total import time and, in
   ``extra``, the largest top-level packages (cumulative, ms), against the bare interpreter start-up.
 """
@@ -23,6 +26,13 @@ from graspopt.bench import BenchRow
 NAME = "cli"
 PROBLEM = "stu_soccer_ball.toml"
 _RUN = "import sys; from graspopt.cli import main; sys.exit(main(['plan', {path!r}]))"
+#: the plan alone in a fresh process (the CLI's one-thread OpenBLAS, the planner's modules imported first)
+_PLAN_ONLY = (
+    "import os; os.environ.setdefault('OPENBLAS_NUM_THREADS', '1'); import time, graspopt; "
+    "import graspopt.planning.registry as r; p = graspopt.load_problem({path!r}); r._load(('stu-hand', "
+    "'half-enveloping')); import graspopt.planning.stu_slip, graspopt.mechanics.stu_hold, graspopt.planning.socp; "
+    "t = time.perf_counter(); graspopt.plan(p); print('PLAN_S=%r' % (time.perf_counter() - t))"
+)
 _EAGER = "import casadi, scipy.optimize, scipy.integrate; import graspopt.planning.registry as r; r._load(); "
 
 
@@ -46,6 +56,20 @@ def _wall(code: str, runs: int, *, importtime: bool = False) -> tuple[float, str
             raise RuntimeError(f"`{code}` exited {r.returncode}: {r.stderr.strip()[-300:]}")
         err = r.stderr
     return statistics.median(times), err
+
+
+def _plan_only(path: Path, runs: int) -> float:
+    """Median seconds of the plan alone (:data:`_PLAN_ONLY`), each in a fresh interpreter."""
+    out = []
+    for _ in range(runs):
+        r = subprocess.run(
+            [sys.executable, "-c", _PLAN_ONLY.format(path=str(path))], capture_output=True, text=True, timeout=120
+        )
+        line = [ln for ln in r.stdout.splitlines() if ln.startswith("PLAN_S=")]
+        if r.returncode != 0 or not line:
+            raise RuntimeError(f"plan-only run exited {r.returncode}: {r.stderr.strip()[-300:]}")
+        out.append(float(line[-1][len("PLAN_S=") :]))
+    return statistics.median(out)
 
 
 def _imports(stderr: str) -> tuple[float, dict[str, float]]:
@@ -77,6 +101,7 @@ def run(quick: bool = False) -> list[BenchRow]:
     t_plan, _ = _wall(code, runs)
     t_eager, _ = _wall(_EAGER + code, 1 if quick else runs)
     t_bare, _ = _wall("pass", 1 if quick else runs)
+    t_plan_only = _plan_only(path, 1 if quick else 3)
     _, err = _wall(code, 1, importtime=True)
     total, largest = _imports(err)
     _, err_bare = _wall("pass", 1, importtime=True)
@@ -92,7 +117,7 @@ def run(quick: bool = False) -> list[BenchRow]:
             t_eager,
             t_eager / t_plan,
             "<= 0.3 s",
-            {"bare_interpreter_s": t_bare, "runs": runs, "load1": load},
+            {"bare_interpreter_s": t_bare, "plan_in_process_s": t_plan_only, "runs": runs, "load1": load},
             key="cli.plan_stu",
         ),
         BenchRow(
