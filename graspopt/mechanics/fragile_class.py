@@ -16,11 +16,12 @@ ratios. Material sources are in the comments of :data:`PAPER_OBJECTS` and proble
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import replace
 
 import numpy as np
 
 from graspopt.errors import InvalidInput
+from graspopt.mechanics.fragile_ranges import CLASSES, PHYSICS, PhysicsKey
 from graspopt.mechanics.objects import FragileObject, FragilePlantModel
 
 __all__ = [
@@ -37,58 +38,7 @@ __all__ = [
 ]
 
 MEMBERSHIP_RATIO = 1.5  # class membership: x_f >= 1.5 x physical CP at the reference fingertip
-
-
-@dataclass(frozen=True)
-class PhysicsKey:
-    """One physics key: file ``key``, :class:`FragileObject` ``attr``, file-unit ``scale`` to SI, the class
-    range in file units, log sampling, and its meaning."""
-
-    key: str
-    attr: str
-    unit: str
-    scale: float
-    lo: float
-    hi: float
-    log: bool
-    doc: str
-
-
-PHYSICS: tuple[PhysicsKey, ...] = (
-    PhysicsKey("youngs_modulus_kpa", "youngs_modulus", "kPa", 1e3, 15.0, 60.0, True, "Young's modulus E"),
-    PhysicsKey("poisson_ratio", "poisson_ratio", "", 1.0, 0.30, 0.49, False, "Poisson's ratio"),
-    PhysicsKey(
-        "fracture_stress_kpa", "fracture_stress", "kPa", 1e3, 20.0, 2000.0, True, "contact stress at which it crushes"
-    ),
-    PhysicsKey(
-        "fracture_strain",
-        "fracture_strain",
-        "",
-        1.0,
-        0.6,
-        0.9,
-        False,
-        "compressive strain of the half body at fracture",
-    ),
-    PhysicsKey("fracture_force_n", "fracture_force", "N", 1.0, 1.5, 100.0, True, "grip force at which it fails"),
-    PhysicsKey(
-        "shear_strength_kpa",
-        "shear_strength",
-        "kPa",
-        1e3,
-        2.0,
-        10.0,
-        True,
-        "interfacial shear strength (caps friction)",
-    ),
-    PhysicsKey(
-        "post_fracture_drop", "post_fracture_drop", "", 1.0, 0.1, 0.6, False, "fraction of pressure lost at fracture"
-    ),
-)
 _BY_KEY = {k.key: k for k in PHYSICS}
-
-# class name -> {key: (lo, hi)} in file units; "fragile" is the documented class of paper 1's objects
-CLASSES: dict[str, dict[str, tuple[float, float]]] = {"fragile": {k.key: (k.lo, k.hi) for k in PHYSICS}}
 
 
 def physics_of(obj: FragileObject) -> dict[str, float]:

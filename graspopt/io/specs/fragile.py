@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 from graspopt.errors import InvalidInput
 from graspopt.io.schema import Spec, integer, quantity, spec, subtable, text
-from graspopt.mechanics.fragile_class import CLASSES
+from graspopt.mechanics.fragile_ranges import CLASSES  # the ranges only: not the object model
 
 _CR = CLASSES["fragile"]
 
