@@ -26,9 +26,9 @@ wire tensions)::
 **Solution**: a quasi-Newton method on the tangent matrix of
 :func:`~graspopt.mechanics.stu_statics.tangent_system` (FK, Jacobians, frames and lever arms at the
 current q, u; geometric stiffness left out), with an active set for the one-sided wires. The tangent is
-evaluated and inverted at the first iterate and again whenever a step leaves more than ``REFRESH_RATIO``
-(1/4) of the residual; in between, Broyden's rank-one updates of the inverse along each step pick up the
-geometric stiffness the tangent lacks. Started at the wrap (or a given state), step-limited to
+evaluated at the first iterate and again whenever a step leaves more than ``REFRESH_RATIO`` (1/4) of the
+residual; in between, Broyden's rank-one updates along each step pick up the geometric stiffness the
+tangent lacks. Started at the wrap (or a given state), step-limited to
 ``max_step`` rad. It stops when the residual is below ``tol`` (forces [N] and moments [N m] per 50 mm
 lever, tendon length per 50 mm) and raises :class:`~graspopt.errors.Infeasible`
 (group ``"hold"``) when it does not converge.
@@ -207,8 +207,7 @@ def nonlinear_hold(
     slack = np.zeros(2, dtype=bool)  # the wire cannot push: a finger whose tension would be < 0 goes slack
     it = 0
     for _ in range(4):  # active set of the one-sided tendons
-        Minv, prev = None, math.inf
-        dx = res_prev = np.zeros(0)  # the last step and the residual before it (Broyden)
+        B, prev, dx, res_prev = None, math.inf, None, None  # the matrix, the last step and the residual before it
         for _k in range(max_iter):
             it += 1
             res, st, w = ev(q, u, lam, stroke, f_ext)
@@ -216,20 +215,15 @@ def nonlinear_hold(
             norm = _scaled_norm(res, nq, nu)
             if norm <= tol:
                 break
-            if Minv is None or norm > REFRESH_RATIO * prev:  # the tangent again when a step contracts little
-                M, *_ = tangent_system(st, moment_balance=moment_balance, ring=ring)
+            if B is None or norm > REFRESH_RATIO * prev:  # the tangent again when a step contracts little
+                B, *_ = tangent_system(st, moment_balance=moment_balance, ring=ring)
                 for f in np.flatnonzero(slack):
-                    M[nq + nu + f, :] = 0.0
-                    M[nq + nu + f, nq + nu + f] = 1.0
-                Minv = np.linalg.inv(M)
-            else:  # Broyden's update of the inverse along the last step (the geometric stiffness it lacks)
-                dr = res - res_prev
-                Hdr = Minv @ dr
-                den = float(dx @ Hdr)
-                if abs(den) > 1e-300:
-                    Minv += np.outer(dx - Hdr, dx @ Minv) / den
+                    B[nq + nu + f, :] = 0.0
+                    B[nq + nu + f, nq + nu + f] = 1.0
+            elif dx is not None:  # Broyden: update the matrix along the last step (the geometric stiffness)
+                B += np.outer(res - res_prev - B @ dx, dx) / float(dx @ dx)
             prev, res_prev = norm, res
-            dx = -(Minv @ res)
+            dx = -np.linalg.solve(B, res)
             big = float(np.max(np.abs(dx[:nq])))
             if big > max_step:
                 dx *= max_step / big
