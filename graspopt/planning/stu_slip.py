@@ -103,10 +103,28 @@ def force_at_slip(
     dirs: dict[tuple[int, str], np.ndarray] = {}
     slack: set[int] = set()  # fingers whose wire went slack (a wire cannot push)
 
+    bases: dict[tuple[int, ...], tuple[np.ndarray, np.ndarray]] = {}
+
+    def base_solution() -> tuple[np.ndarray, np.ndarray]:
+        """The inverse of the sticking system's matrix (slack wires: λ = 0 rows) and its solution (n0, 2) for
+        the two right-hand sides; one per set of slack wires."""
+        key = tuple(sorted(slack))
+        if key not in bases:
+            M, b = M0.copy(), np.stack([rhs0, rhs1], axis=1)
+            for f in key:
+                M[nq + nu + f, :] = 0.0
+                M[nq + nu + f, nq + nu + f] = 1.0
+                b[nq + nu + f] = 0.0  # both columns
+            Minv = np.linalg.inv(M)
+            bases[key] = (Minv, Minv @ b)
+        return bases[key]
+
     def stage_solution() -> tuple[np.ndarray, np.ndarray]:
         """(n, 2): the state at load t is X[:, 0] + t X[:, 1] (the stage's system is affine in the load; its
         matrix depends only on which cups slide and which wires are slack, so one solve serves the stage);
-        and the cup wrenches (2, m nw) the same way: w = W[0] + t W[1].
+        and the cup wrenches (2, m nw) the same way: w = W[0] + t W[1]. The sliding modes' rows and columns
+        are eliminated against the sticking system's inverse (:func:`base_solution`), so a stage costs a
+        system of its sliding modes only.
 
         Each sliding mode j adds its slide σ_j (column ``E[:, j]``: the displacement along the slide, twist
         e_τ / r) and its cone row ``C[j] · w = a P S`` (``C[j]``: ``e`` on the scaled friction components,
@@ -121,23 +139,21 @@ def force_at_slip(
             E[sel, j] = Cm[j, sel] = dirs[key] * scale
             Cm[j, c * nw + 2] = -coef_n
         kE = kc[:, None] * E
-        n = n0 + nS
-        M = np.zeros((n, n))
-        M[:n0, :n0] = M0
-        M[:nq, n0:] = -(Aq.T @ kE)
-        M[nq : nq + nu, n0:] = -(Au.T @ kE)
-        M[n0:, :nq] = Cm @ kAq
-        M[n0:, nq : nq + nu] = -(Cm @ kAu)
-        M[n0:, n0:] = -(Cm @ kE)
-        b = np.zeros((n, 2))
-        b[:n0, 0] = rhs0
-        b[:n0, 1] = rhs1
-        b[n0:, 0] = np.array([modes[kind][2] for _, kind in sliding]) * PS - Cm @ wref
-        for f in slack:
-            M[nq + nu + f, :] = 0.0
-            M[nq + nu + f, nq + nu + f] = 1.0
-            b[nq + nu + f] = 0.0  # both columns
-        X = np.linalg.solve(M, b)
+        Minv, Z = base_solution()
+        if nS == 0:
+            X = Z
+        else:  # block elimination: [M0 B; C D] [x; σ] = [b; b_S], with M0's inverse shared by every stage
+            Bm = np.zeros((n0, nS))
+            Bm[:nq] = -(Aq.T @ kE)
+            Bm[nq : nq + nu] = -(Au.T @ kE)
+            Cf = np.zeros((nS, n0))
+            Cf[:, :nq] = Cm @ kAq
+            Cf[:, nq : nq + nu] = -(Cm @ kAu)
+            bS = np.zeros((nS, 2))
+            bS[:, 0] = np.array([modes[kind][2] for _, kind in sliding]) * PS - Cm @ wref
+            Y = Minv @ Bm
+            sig = np.linalg.solve(-(Cm @ kE) - Cf @ Y, bS - Cf @ Z)  # the Schur complement's system
+            X = np.vstack([Z - Y @ sig, sig])
         W = (kAq @ X[:nq] - kAu @ X[nq : nq + nu] - kE @ X[n0:]).T
         W[0] += wref
         return X, W
