@@ -61,6 +61,33 @@ def test_entry_paths_import_only_what_they_need(code, allowed):
     assert got <= allowed, f"unexpected heavy imports: {sorted(got - allowed)}"
 
 
+def test_stu_plan_does_not_import_other_tasks_models():
+    """Loading a problem file reads every kind's spec (the registry is discovered), but the STU plan must not
+    import the fragile-object model, the fluid fingertip or numpy.typing (their spec needs only the class
+    ranges: graspopt.mechanics.fragile_ranges), nor the sheet, execution, design, validation or viewer code."""
+    code = (
+        "import sys, io, contextlib\n"
+        "from graspopt.cli import main\n"
+        "with contextlib.redirect_stdout(io.StringIO()):\n"
+        "    assert main(['plan', 'problems/stu_soccer_ball.toml']) == 0\n"
+        "print('MODS=' + ','.join(sorted(m for m in sys.modules if m.startswith(('graspopt.', 'numpy.typing')))))\n"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, timeout=120, check=True
+    ).stdout
+    mods = set([ln for ln in out.splitlines() if ln.startswith("MODS=")][-1][len("MODS=") :].split(","))
+    unwanted = {
+        "graspopt.mechanics.fragile_class",
+        "graspopt.mechanics.objects",
+        "graspopt.mechanics.fluid_fingertip",
+        "numpy.typing",
+    }
+    assert not mods & unwanted, sorted(mods & unwanted)
+    other = ("graspopt.execution", "graspopt.design", "graspopt.mechanics.sheet", "graspopt.validation", "graspopt.viz")
+    assert not [m for m in mods if m.startswith(other)]
+    assert "graspopt.mechanics.fragile_ranges" in mods  # the fragile spec's ranges, loaded with the specs
+
+
 def test_fast_socp_solve_needs_neither_scipy_nor_clarabel():
     code = (
         "from tests.test_socp_core import random_problem\n"
