@@ -262,7 +262,7 @@ class RobotModel:
         names = self.contact_frame_names if names is None else names
         ids = [self.frame_id(n) for n in names]
         pos, rot, _ = self._placements(self._check_q(q), ids)
-        return [ContactFrame(n, pos[k], rot[k][:, 2].copy(), rot[k]) for k, n in enumerate(names)]
+        return [ContactFrame(n, pos[k].copy(), rot[k][:, 2].copy(), rot[k].copy()) for k, n in enumerate(names)]
 
     def describe(self) -> dict[str, Any]:
         """Joints with type and limits, frames and contact frames (for ``graspopt models show``)."""
