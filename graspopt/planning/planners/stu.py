@@ -215,14 +215,21 @@ def plan_stu(problem: Problem) -> Plan:
     sf, req = task.safety_factor, task.required_force
     common = dict(mu=mu, cup_area=cup_area, vacuum_max=grip.vacuum_max)
 
+    socps: dict[str, StaticsSOCP] = {}  # one per structure: re-solved with new numbers (StaticsSOCP.update)
+
+    def solved(name: str, prob: StaticsProblem):
+        if name in socps:
+            socps[name].update(prob)
+        else:
+            socps[name] = StaticsSOCP.for_problem(prob)
+        return socps[name].solve()
+
     def choose(maps) -> tuple[float, float]:
         try:
             if task.vacuum is None:
-                need = StaticsSOCP.for_problem(StaticsProblem(maps, objective="min_vacuum", force=sf * req, **common))
-                state = need.solve()
+                state = solved("need", StaticsProblem(maps, objective="min_vacuum", force=sf * req, **common))
             else:
-                free = StaticsSOCP.for_problem(StaticsProblem(maps, vacuum=task.vacuum, stroke=None, **common))
-                state = free.solve()
+                state = solved("free", StaticsProblem(maps, vacuum=task.vacuum, stroke=None, **common))
         except Infeasible as e:
             raise Infeasible(
                 f"{problem.name}: {e} (required {sf:g} x {req:g} N, set {task.load_set!r}, moment_balance = "
@@ -269,10 +276,10 @@ def plan_stu(problem: Problem) -> Plan:
             f"({', '.join(names[k] for k in cert.worst)}), less than safety_factor x required = {sf * req:.4g} N",
             group="required_force",
         )
-    per_dir = []
-    for k in range(len(names)):
-        one = StaticsSOCP.for_problem(StaticsProblem(maps, vacuum=vacuum, stroke=stroke, states=(k,), **common))
-        per_dir.append(one.solve().t)
+    per_dir = [
+        solved("one", StaticsProblem(maps, vacuum=vacuum, stroke=stroke, states=(k,), **common)).t
+        for k in range(len(names))
+    ]
     f1, f2, f1s, f2s, shape = paper_references(
         wrap, hand, choice.mode, mu, task.normal_force, vacuum, cup_area, grip.vacuum_max
     )
