@@ -6,7 +6,9 @@
   measured in the same run.
   ``extra``: ``plan_in_process_s``, the plan alone (``graspopt.plan`` on the loaded problem, first call in
   a fresh process after the planner's imports: the hand model from URDF, the wrap, the nonlinear hold
-  states, the SOCPs and the 1 mm slip analysis), so start-up and planning can be told apart.
+  states, the SOCPs and the 1 mm slip analysis), so start-up and planning can be told apart; ``cpu_s`` /
+  ``cpu_min_s`` the process's CPU time (user + system; median, least) and ``baseline_cpu_s`` the
+  baseline's, which other jobs on a shared machine inflate much less than the wall time.
 - ``cli.import_time``: ``python -X importtime`` of the same command: the total import time and, in
   ``extra``, the largest top-level packages (cumulative, ms), against the bare interpreter start-up.
 """
@@ -15,6 +17,7 @@ from __future__ import annotations
 
 import compileall
 import os
+import resource
 import statistics
 import subprocess
 import sys
@@ -44,14 +47,19 @@ def _problem() -> Path | None:
     return None
 
 
-def _wall(code: str, runs: int, *, importtime: bool = False) -> tuple[float, str]:
-    """Median wall seconds of ``python -c code`` (output discarded), and the last run's stderr."""
+def _wall(code: str, runs: int, *, importtime: bool = False, cpu: list[float] | None = None) -> tuple[float, str]:
+    """Median wall seconds of ``python -c code`` (output discarded), and the last run's stderr; ``cpu`` collects
+    each run's CPU seconds (user + system of the child: less sensitive than wall time to other jobs)."""
     times, err = [], ""
     args = [sys.executable] + (["-X", "importtime"] if importtime else []) + ["-c", code]
     for _ in range(runs):
+        r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
         t0 = time.perf_counter()
         r = subprocess.run(args, capture_output=True, text=True, timeout=120)
         times.append(time.perf_counter() - t0)
+        r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        if cpu is not None:
+            cpu.append(r1.ru_utime - r0.ru_utime + r1.ru_stime - r0.ru_stime)
         if r.returncode != 0:
             raise RuntimeError(f"`{code}` exited {r.returncode}: {r.stderr.strip()[-300:]}")
         err = r.stderr
@@ -98,8 +106,10 @@ def run(quick: bool = False) -> list[BenchRow]:
     # otherwise compile every graspopt module from source in each run: +0.1-0.3 s here)
     compileall.compile_dir(str(Path(__file__).resolve().parents[1]), quiet=1)
     _wall(code, 1)  # warm the file cache
-    t_plan, _ = _wall(code, runs)
-    t_eager, _ = _wall(_EAGER + code, 1 if quick else runs)
+    cpu_plan: list[float] = []
+    cpu_eager: list[float] = []
+    t_plan, _ = _wall(code, runs, cpu=cpu_plan)
+    t_eager, _ = _wall(_EAGER + code, 1 if quick else runs, cpu=cpu_eager)
     t_bare, _ = _wall("pass", 1 if quick else runs)
     t_plan_only = _plan_only(path, 1 if quick else 3)
     _, err = _wall(code, 1, importtime=True)
@@ -117,7 +127,15 @@ def run(quick: bool = False) -> list[BenchRow]:
             t_eager,
             t_eager / t_plan,
             "<= 0.3 s",
-            {"bare_interpreter_s": t_bare, "plan_in_process_s": t_plan_only, "runs": runs, "load1": load},
+            {
+                "bare_interpreter_s": t_bare,
+                "plan_in_process_s": t_plan_only,
+                "cpu_s": statistics.median(cpu_plan),
+                "cpu_min_s": min(cpu_plan),
+                "baseline_cpu_s": statistics.median(cpu_eager),
+                "runs": runs,
+                "load1": load,
+            },
             key="cli.plan_stu",
         ),
         BenchRow(
