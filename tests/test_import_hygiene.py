@@ -61,21 +61,26 @@ def test_entry_paths_import_only_what_they_need(code, allowed):
     assert got <= allowed, f"unexpected heavy imports: {sorted(got - allowed)}"
 
 
-def test_stu_plan_does_not_import_other_tasks_models():
-    """Loading a problem file reads every kind's spec (the registry is discovered), but the STU plan must not
-    import the fragile-object model, the fluid fingertip or numpy.typing (their spec needs only the class
-    ranges: graspopt.mechanics.fragile_ranges), nor the sheet, execution, design, validation or viewer code."""
+def _modules_after_stu_plan(prefixes: tuple[str, ...]) -> set[str]:
+    """Names in ``sys.modules`` starting with one of ``prefixes`` after ``graspopt plan`` on the soccer ball."""
     code = (
         "import sys, io, contextlib\n"
         "from graspopt.cli import main\n"
         "with contextlib.redirect_stdout(io.StringIO()):\n"
-        "    assert main(['plan', 'problems/stu_soccer_ball.toml']) == 0\n"
-        "print('MODS=' + ','.join(sorted(m for m in sys.modules if m.startswith(('graspopt.', 'numpy.typing')))))\n"
+        "    assert main(['plan', 'problems/stu_soccer_ball.toml', '--json']) == 0\n"
+        f"print('MODS=' + ','.join(sorted(m for m in sys.modules if m.startswith({prefixes!r}))))\n"
     )
     out = subprocess.run(
         [sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, timeout=120, check=True
     ).stdout
-    mods = set([ln for ln in out.splitlines() if ln.startswith("MODS=")][-1][len("MODS=") :].split(","))
+    return set([ln for ln in out.splitlines() if ln.startswith("MODS=")][-1][len("MODS=") :].split(","))
+
+
+def test_stu_plan_does_not_import_other_tasks_models():
+    """Loading a problem file reads every kind's spec (the registry is discovered), but the STU plan must not
+    import the fragile-object model, the fluid fingertip or numpy.typing (their spec needs only the class
+    ranges: graspopt.mechanics.fragile_ranges), nor the sheet, execution, design, validation or viewer code."""
+    mods = _modules_after_stu_plan(("graspopt.", "numpy.typing"))
     unwanted = {
         "graspopt.mechanics.fragile_class",
         "graspopt.mechanics.objects",
@@ -101,18 +106,8 @@ def test_fast_socp_solve_needs_neither_scipy_nor_clarabel():
 def test_a_command_imports_only_its_own_command_module():
     """`graspopt plan` registers (and imports) the plan command module only; `--help` and an unknown
     command still see every command (the whole parser)."""
-    code = (
-        "import sys\n"
-        "from graspopt.cli import main\n"
-        "assert main(['plan', 'problems/stu_soccer_ball.toml', '--json']) == 0\n"
-        "print('CMDS=' + ','.join(sorted(m[len('graspopt.commands.'):] for m in sys.modules "
-        "if m.startswith('graspopt.commands.'))))\n"
-    )
-    out = subprocess.run(
-        [sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, timeout=120, check=True
-    ).stdout
-    line = [ln for ln in out.splitlines() if ln.startswith("CMDS=")][-1]
-    assert set(line[len("CMDS=") :].split(",")) == {"_common", "plan"}
+    cmds = _modules_after_stu_plan(("graspopt.commands.",))
+    assert {m[len("graspopt.commands.") :] for m in cmds} == {"_common", "plan"}
 
 
 def test_unknown_command_still_lists_every_command(capsys):
