@@ -63,7 +63,7 @@ __all__ = [
 ]
 
 _LEVER = 0.05  # m: scale of the moment rows in the convergence test (moments per 50 mm of lever)
-#: Newton re-evaluates the tangent matrix only when a step reduces the residual by less than this factor
+#: the hold's solver re-evaluates the tangent matrix when a step leaves more than this fraction of the residual
 REFRESH_RATIO = 0.25
 
 
@@ -263,9 +263,10 @@ def winding_path(
     The grasp is formed this way (the cups touch at the wrap with zero force, vacuum on, then the spool
     winds), so each intermediate state must hold too: ``steps`` strokes, evenly spaced, the first being
     the wrap's own length (where the board's springs already act and only the cups keep the finger in
-    the wrap's shape); ``first`` that state if already solved. Each Newton solve starts from the path's
-    secant extrapolation of the two states before it (the previous state for the second). Raises
-    :class:`Infeasible` (``"hold"``) where Newton finds no state.
+    the wrap's shape); ``first`` that state (at the wrap's own length) if already solved. Each solve
+    starts from the path extrapolated from the states before it (the previous state for the second, a
+    secant for the third, a quadratic after that). Raises :class:`Infeasible` (``"hold"``) where Newton
+    finds no state.
     """
     s0 = float(np.max(st0.D.T @ st0.q))
     out: list[HoldState] = []
