@@ -191,7 +191,10 @@ def force_at_slip(
         return t, ev, key
 
     first, stages, t = math.nan, 0, 0.0
-    X, W = stage_solution()
+    try:
+        X, W = stage_solution()
+    except np.linalg.LinAlgError:  # pragma: no cover - a singular sticking system: broken geometry
+        return SlipResult(0.0, "gross_slip", 0.0, (), 0)
     u_hold = X[nq : nq + 3, 0].copy()
     while True:
         t_ev, ev, key = next_event(t, X, W)
