@@ -220,8 +220,8 @@ def nonlinear_hold(
                 for f in np.flatnonzero(slack):
                     B[nq + nu + f, :] = 0.0
                     B[nq + nu + f, nq + nu + f] = 1.0
-            elif dx is not None:  # Broyden: update the matrix along the last step (the geometric stiffness)
-                B += np.outer(res - res_prev - B @ dx, dx) / float(dx @ dx)
+            elif dx is not None and (dd := float(dx @ dx)) > 0.0:  # Broyden: along the last step (the geometric
+                B += np.outer(res - res_prev - B @ dx, dx) / dd  # stiffness the tangent lacks)
             prev, res_prev = norm, res
             dx = -np.linalg.solve(B, res)
             big = float(np.max(np.abs(dx[:nq])))
