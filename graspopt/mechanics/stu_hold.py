@@ -26,11 +26,14 @@ wire tensions)::
 **Solution**: a quasi-Newton method on the tangent matrix of
 :func:`~graspopt.mechanics.stu_statics.tangent_system` (FK, Jacobians, frames and lever arms at the
 current q, u; geometric stiffness left out), with an active set for the one-sided wires. The tangent is
-evaluated at the first iterate and again whenever a step leaves more than ``REFRESH_RATIO`` (1/4) of the
-residual; in between, Broyden's rank-one updates along each step pick up the geometric stiffness the
-tangent lacks. Started at the wrap (or a given state), step-limited to
-``max_step`` rad. It stops when the residual is below ``tol`` (forces [N] and moments [N m] per 50 mm
-lever, tendon length per 50 mm) and raises :class:`~graspopt.errors.Infeasible`
+evaluated at the first iterate and again where a step leaves more than ``REFRESH_RATIO`` (1/4) of the
+residual, at most every third iterate; Broyden's rank-one updates along each step pick up the geometric
+stiffness the tangent lacks (without it, the iteration can grow slowly in one mode near the solution:
+seen on a random 129 mm, 786 g ball, where Newton with a fresh tangent at every iterate does not settle
+from the winding path's extrapolated start). Should it not converge in ``QUASI_MAX_ITER`` iterations,
+Newton with the tangent at every iterate takes over from the same start. Started at the wrap (or a
+given state), step-limited to ``max_step`` rad. It stops when the residual is below ``tol`` (forces [N]
+and moments [N m] per 50 mm lever, tendon length per 50 mm) and raises :class:`~graspopt.errors.Infeasible`
 (group ``"hold"``) when it does not converge.
 
 ``HoldState.statics`` is the :class:`~graspopt.mechanics.stu_statics.FingerStatics` at the hold state
@@ -63,8 +66,12 @@ __all__ = [
 ]
 
 _LEVER = 0.05  # m: scale of the moment rows in the convergence test (moments per 50 mm of lever)
-#: the hold's solver re-evaluates the tangent matrix when a step leaves more than this fraction of the residual
+#: the hold's solver evaluates the tangent again where a step leaves more than this fraction of the residual
 REFRESH_RATIO = 0.25
+#: ... but at most every REFRESH_AFTER + 1 iterations (Broyden's updates in between)
+REFRESH_AFTER = 2
+#: iterations of the quasi-Newton method before the solver falls back to Newton with the tangent at every iterate
+QUASI_MAX_ITER = 40
 
 
 @dataclass(frozen=True)
@@ -196,8 +203,6 @@ def nonlinear_hold(
     previous solution to start from. Raises :class:`Infeasible` (``"hold"``) without convergence.
     """
     ev = _Evaluator(model, st0, center, moment_balance, ring)
-    nq = st0.nq
-    nu = 6 if moment_balance else 3
     f_ext = np.asarray(gravity, dtype=float) + (0.0 if load is None else np.asarray(load, dtype=float))
     if start is None:
         q, u, lam = st0.q.copy(), np.zeros(6), np.zeros(2)
@@ -206,31 +211,17 @@ def nonlinear_hold(
     norm = math.inf
     slack = np.zeros(2, dtype=bool)  # the wire cannot push: a finger whose tension would be < 0 goes slack
     it = 0
+    kw = dict(moment_balance=moment_balance, ring=ring, tol=tol, max_step=max_step)
     for _ in range(4):  # active set of the one-sided tendons
-        B, prev, dx, res_prev = None, math.inf, None, None  # the matrix, the last step and the residual before it
-        for _k in range(max_iter):
-            it += 1
-            res, st, w = ev(q, u, lam, stroke, f_ext)
-            res[nq + nu :][slack] = lam[slack]
-            norm = _scaled_norm(res, nq, nu)
-            if norm <= tol:
-                break
-            if B is None or norm > REFRESH_RATIO * prev:  # the tangent again when a step contracts little
-                B, *_ = tangent_system(st, moment_balance=moment_balance, ring=ring)
-                for f in np.flatnonzero(slack):
-                    B[nq + nu + f, :] = 0.0
-                    B[nq + nu + f, nq + nu + f] = 1.0
-            elif dx is not None and (dd := float(dx @ dx)) > 0.0:  # Broyden: along the last step (the geometric
-                B += np.outer(res - res_prev - B @ dx, dx) / dd  # stiffness the tangent lacks)
-            prev, res_prev = norm, res
-            dx = -np.linalg.solve(B, res)
-            big = float(np.max(np.abs(dx[:nq])))
-            if big > max_step:
-                dx *= max_step / big
-            q = q + dx[:nq]
-            u[:nu] += dx[nq : nq + nu]
-            lam = lam + dx[nq + nu :]
-        else:
+        # the quasi-Newton iteration first; should it not converge, Newton with the tangent at every iterate
+        # from the same start
+        out = _iterate(ev, q, u, lam, stroke, f_ext, slack, quasi=True, max_iter=min(max_iter, QUASI_MAX_ITER), **kw)
+        if not out[-1]:
+            it += out[5]
+            out = _iterate(ev, q, u, lam, stroke, f_ext, slack, quasi=False, max_iter=max_iter, **kw)
+        q, u, lam, norm, (st, w), n_it, ok = out
+        it += n_it
+        if not ok:
             break
         length = st0.D.T @ q
         new = (slack & (length >= stroke - 1e-9)) | (~slack & (lam < -1e-9))
@@ -244,6 +235,50 @@ def nonlinear_hold(
         f"{it} iterations{', a wire slack' if slack.any() else ''})",
         group="hold",
     )
+
+
+def _iterate(ev, q, u, lam, stroke, f_ext, slack, *, quasi, max_iter, moment_balance, ring, tol, max_step):
+    """Iterate on the statics residual from ``(q, u, λ)`` with the wires ``slack`` fixed (λ = 0 there).
+
+    ``quasi``: the tangent at the first iterate, Broyden's updates after each step, the tangent again where
+    a step leaves more than ``REFRESH_RATIO`` of the residual (at most every ``REFRESH_AFTER + 1``
+    iterations); else Newton with the tangent at every iterate. Returns ``(q, u, λ, residual, (statics,
+    cup wrenches), iterations, converged)``."""
+    st0 = ev.st0
+    nq, nu = st0.nq, (6 if moment_balance else 3)
+    q, u, lam = q.copy(), u.copy(), lam.copy()
+    B, prev, dx, res_prev = None, math.inf, None, None  # the matrix, the last step and the residual before it
+    fresh = 0  # iterations since the tangent was evaluated
+    norm, st, w = math.inf, None, None
+    for k in range(1, max_iter + 1):
+        res, st, w = ev(q, u, lam, stroke, f_ext)
+        res[nq + nu :][slack] = lam[slack]
+        norm = _scaled_norm(res, nq, nu)
+        if norm <= tol:
+            return q, u, lam, norm, (st, w), k, True
+        if not math.isfinite(norm):
+            break
+        fresh += 1
+        if B is None or not quasi or (norm > REFRESH_RATIO * prev and fresh > REFRESH_AFTER):
+            fresh = 0
+            B, *_ = tangent_system(st, moment_balance=moment_balance, ring=ring)
+            for f in np.flatnonzero(slack):
+                B[nq + nu + f, :] = 0.0
+                B[nq + nu + f, nq + nu + f] = 1.0
+        elif dx is not None and (dd := float(dx @ dx)) > 0.0:  # Broyden: along the last step (the geometric
+            B += np.outer(res - res_prev - B @ dx, dx) / dd  # stiffness the tangent lacks)
+        prev, res_prev = norm, res
+        try:
+            dx = -np.linalg.solve(B, res)
+        except np.linalg.LinAlgError:
+            break
+        big = float(np.max(np.abs(dx[:nq])))
+        if big > max_step:
+            dx *= max_step / big
+        q = q + dx[:nq]
+        u[:nu] += dx[nq : nq + nu]
+        lam = lam + dx[nq + nu :]
+    return q, u, lam, norm, (st, w), max_iter, False
 
 
 def winding_path(
@@ -265,8 +300,8 @@ def winding_path(
     the wrap's own length (where the board's springs already act and only the cups keep the finger in
     the wrap's shape); ``first`` that state (at the wrap's own length) if already solved. Each solve
     starts from the path extrapolated from the states before it (the previous state for the second, a
-    secant for the third, a quadratic after that). Raises :class:`Infeasible` (``"hold"``) where Newton
-    finds no state.
+    secant for the third, a quadratic after that; the previous state again should that fail). Raises
+    :class:`Infeasible` (``"hold"``) where no state is found.
     """
     s0 = float(np.max(st0.D.T @ st0.q))
     out: list[HoldState] = []
@@ -275,8 +310,13 @@ def winding_path(
         if k == 0 and first is not None:
             out.append(first)
             continue
-        start = out[-1] if k < 2 else _extrapolate(out[-3:])
-        out.append(nonlinear_hold(model, st0, center, float(s), gravity, start=start, **kw))
+        if k < 2:
+            out.append(nonlinear_hold(model, st0, center, float(s), gravity, start=out[-1], **kw))
+            continue
+        try:
+            out.append(nonlinear_hold(model, st0, center, float(s), gravity, start=_extrapolate(out[-3:]), **kw))
+        except Infeasible:  # from the previous state instead
+            out.append(nonlinear_hold(model, st0, center, float(s), gravity, start=out[-1], **kw))
     return out
 
 
