@@ -133,3 +133,44 @@ def test_sohe_wrap_is_not_held_by_the_tendon():
     assert h.w[:, 2].min() < 0  # the cups pull (only suction holds the finger in the wrap)
     with pytest.raises(Infeasible, match="not a shape the tendon holds"):
         formation_vacuum(model, st, wrap.center, s_wrap + 0.007, g, 0.4, np.pi * 0.005**2, mode="sohe")
+
+
+def test_winding_path_of_a_heavy_ball_is_found_and_is_an_equilibrium():
+    """A heavy ball (129 mm, 786 g, point cups, 55.9 kPa; a seeded random case) whose winding path once ended
+    in "no hold state found": Newton with a fresh tangent at every iterate grows slowly in one mode there.
+    Every state of the path must be found, and each one's force balance recomputed here from Pinocchio FK
+    (the cups' springs written out again) must close to the solver's tolerance (1e-6 N)."""
+    import tomllib
+
+    from scipy.spatial.transform import Rotation
+
+    from graspopt.io.problem import parse_problem
+    from graspopt.mechanics.stu_hold import winding_path
+
+    with open(ROOT / "problems" / "stu_soccer_ball.toml", "rb") as fh:
+        data = tomllib.load(fh)
+    data["object"].update(radius_mm=128.96, mass_g=785.9, friction=0.55)
+    data["task"].update(cup_model="point", vacuum_kpa=55.9)
+    prob = parse_problem(data, name="heavy ball")
+    # the planner's own verdict: the hold exists, the grasp is too weak at that vacuum (not a solver failure)
+    with pytest.raises(Infeasible) as e:
+        graspopt.plan(prob)
+    assert e.value.group == "required_force"
+    model = stu_model(prob.gripper)
+    wrap, st = statics_at_wrap(prob.gripper, prob.object.radius, "bohe", model)
+    g = np.array([0.0, 0.0, 0.7859 * G])
+    s_wrap = float(np.max(st.D.T @ st.q))
+    path = winding_path(model, st, wrap.center, s_wrap - 0.136e-3, g)
+    kn = prob.gripper.contact_stiffness
+    K = np.diag([kn / 3, kn / 3, kn])
+    a0 = model.frame_positions(st.q, list(st.names))
+    for h in path:
+        p = model.frame_positions(h.q, list(st.names))
+        total = g.copy()
+        for i, name in enumerate(st.names):
+            R0 = model.frame_placement(st.q, name).rotation
+            R1 = model.frame_placement(h.q, name).rotation
+            Rc = R1 @ R0.T @ st.frames[i]
+            a = wrap.center + h.u[:3] + Rotation.from_rotvec(h.u[3:]).apply(a0[i] - wrap.center)
+            total += Rc @ K @ Rc.T @ (p[i] - a)
+        assert np.max(np.abs(total)) < 1e-6, h.stroke

@@ -311,7 +311,8 @@ def winding_path(
             out.append(first)
             continue
         if k < 2:
-            out.append(nonlinear_hold(model, st0, center, float(s), gravity, start=out[-1], **kw))
+            start = out[-1] if out else None  # the wrap's own length from the wrap
+            out.append(nonlinear_hold(model, st0, center, float(s), gravity, start=start, **kw))
             continue
         try:
             out.append(nonlinear_hold(model, st0, center, float(s), gravity, start=_extrapolate(out[-3:]), **kw))
