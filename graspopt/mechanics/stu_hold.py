@@ -28,11 +28,17 @@ wire tensions)::
   ``HoldState.statics.locked`` marks them, and :func:`~graspopt.mechanics.stu_statics.statics_maps` keeps
   them locked (``δq_j = 0``); :func:`~graspopt.mechanics.stu_statics.limit_reaction` gives their torque.
 
-**Solution**: Newton's method with the tangent matrix of :func:`~graspopt.mechanics.stu_statics.tangent_system`
-re-evaluated at every iterate, an active set for the one-sided wires, (FK, Jacobians, frames and lever arms at the current q, u; geometric
-stiffness left out, so convergence is linear near the solution), started at the wrap (or a given
-state), step-limited to ``max_step`` rad. It stops when the residual is below ``tol`` (forces [N] and
-moments [N m] per 50 mm lever, tendon length per 50 mm) and raises :class:`~graspopt.errors.Infeasible`
+**Solution**: a quasi-Newton method on the tangent matrix of
+:func:`~graspopt.mechanics.stu_statics.tangent_system` (FK, Jacobians, frames and lever arms at the
+current q, u; geometric stiffness left out), with an active set for the one-sided wires. The tangent is
+evaluated at the first iterate and again where a step leaves more than ``REFRESH_RATIO`` (1/4) of the
+residual, at most every third iterate; Broyden's rank-one updates along each step pick up the geometric
+stiffness the tangent lacks (without it, the iteration can grow slowly in one mode near the solution:
+seen on a random 129 mm, 786 g ball, where Newton with a fresh tangent at every iterate does not settle
+from the winding path's extrapolated start). Should it not converge in ``QUASI_MAX_ITER`` iterations,
+Newton with the tangent at every iterate takes over from the same start. Started at the wrap (or a
+given state), step-limited to ``max_step`` rad. It stops when the residual is below ``tol`` (forces [N]
+and moments [N m] per 50 mm lever, tendon length per 50 mm) and raises :class:`~graspopt.errors.Infeasible`
 (group ``"hold"``) when it does not converge.
 
 ``HoldState.statics`` is the :class:`~graspopt.mechanics.stu_statics.FingerStatics` at the hold state
@@ -52,7 +58,7 @@ from typing import Any
 import numpy as np
 
 from graspopt.errors import Infeasible
-from graspopt.mechanics.stu_statics import FingerStatics, _contact_stiffness, _skew, tangent_system
+from graspopt.mechanics.stu_statics import FingerStatics, _contact_stiffness, tangent_system
 
 __all__ = [
     "HoldState",
@@ -69,6 +75,12 @@ _LEVER = 0.05  # m: scale of the moment rows in the convergence test (moments pe
 ACTIVE_SET_MAX = 12
 #: a joint at its lower limit is released when the limit would have to pull it open by more than this [N m]
 LIMIT_TOL_NM = 1e-9
+#: the hold's solver evaluates the tangent again where a step leaves more than this fraction of the residual
+REFRESH_RATIO = 0.25
+#: ... but at most every REFRESH_AFTER + 1 iterations (Broyden's updates in between)
+REFRESH_AFTER = 2
+#: iterations of the quasi-Newton method before the solver falls back to Newton with the tangent at every iterate
+QUASI_MAX_ITER = 40
 
 
 @dataclass(frozen=True)
@@ -96,62 +108,73 @@ class HoldState:
 
 
 def _rot(w: np.ndarray) -> np.ndarray:
-    th = float(np.linalg.norm(w))
+    """The rotation matrix of a rotation vector (Rodrigues; first order below 1e-12 rad)."""
+    x, y, z = (float(v) for v in w)
+    th = math.sqrt(x * x + y * y + z * z)
     if th < 1e-12:
-        return np.eye(3) + _skew(w)
-    k = _skew(w / th)
-    return np.eye(3) + math.sin(th) * k + (1 - math.cos(th)) * k @ k
+        return np.array([[1.0, -z, y], [z, 1.0, -x], [-y, x, 1.0]])
+    s, c = math.sin(th) / th, (1.0 - math.cos(th)) / (th * th)
+    return np.array(
+        [
+            [1.0 - c * (y * y + z * z), -s * z + c * x * y, s * y + c * x * z],
+            [s * z + c * x * y, 1.0 - c * (x * x + z * z), -s * x + c * y * z],
+            [-s * y + c * x * z, s * x + c * y * z, 1.0 - c * (x * x + y * y)],
+        ]
+    )
 
 
 def _log(R: np.ndarray) -> np.ndarray:
-    c = max(-1.0, min(1.0, (np.trace(R) - 1.0) / 2.0))
-    th = math.acos(c)
-    v = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]]) / 2.0
-    if th < 1e-9:
-        return v
-    return v * th / math.sin(th)
+    """Rotation vectors (m, 3) of rotation matrices (m, 3, 3)."""
+    th = np.arccos(np.minimum(np.maximum((R[:, 0, 0] + R[:, 1, 1] + R[:, 2, 2] - 1.0) / 2.0, -1.0), 1.0))
+    v = (R[:, _VEE_I, _VEE_J] - R[:, _VEE_J, _VEE_I]) / 2.0  # vee of the skew part
+    big = th >= 1e-9
+    scale = np.where(big, th / np.where(big, np.sin(th), 1.0), 1.0)
+    return v * scale[:, None]
+
+
+_VEE_I, _VEE_J = np.array([2, 0, 1]), np.array([1, 2, 0])
+
+
+def _moment_sum(r: np.ndarray, F: np.ndarray) -> np.ndarray:
+    """``Σ_c r_c × F_c`` of (m, 3) arrays, from the one product ``S = rᵀ F`` (``S_ij = Σ r_i F_j``)."""
+    S = r.T @ F
+    return np.array([S[1, 2] - S[2, 1], S[2, 0] - S[0, 2], S[0, 1] - S[1, 0]])
 
 
 class _Evaluator:
-    """Residual and current statics data of the nonlinear model at ``(q, u, λ)``."""
+    """Residual and current statics data of the nonlinear model at ``(q, u, λ)`` (all cups at once: one
+    Pinocchio kinematics pass per evaluation, :meth:`~graspopt.kinematics.model.RobotModel.frame_kinematics`)."""
 
     def __init__(self, model: Any, st0: FingerStatics, center: np.ndarray, moment_balance: bool, ring: bool):
         self.model, self.st0, self.mb, self.ring = model, st0, moment_balance, ring
         self.c0 = np.asarray(center, dtype=float)
         self.nw = 6 if ring else 3
         self.kc = _contact_stiffness(st0, self.nw)
-        self.ids = [model.frame_id(n) for n in st0.names]
-        self.R_L0, self.a0 = self._links(st0.q)
-
-    def _links(self, q: np.ndarray) -> tuple[list[np.ndarray], np.ndarray]:
-        self.model.forward(q)
-        d = self.model.data
-        return [np.array(d.oMf[i].rotation) for i in self.ids], np.array([d.oMf[i].translation for i in self.ids])
+        self.names = [model.frame_id(n) for n in st0.names]  # frame ids: looked up once
+        self.a0, self.R_L0, _ = model.frame_kinematics(st0.q, self.names)
+        # the contact frame turns with the cup's link: frames(q) = R_L(q) @ (R_L(q_w)ᵀ R_c0)
+        self.B = np.einsum("mji,mjk->mik", self.R_L0, np.asarray(st0.frames))
 
     def __call__(self, q: np.ndarray, u: np.ndarray, lam: np.ndarray, s: float, load: np.ndarray):
         st0, nw, m = self.st0, self.nw, self.st0.m
-        RL, p = self._links(q)
+        p, RL, J = self.model.frame_kinematics(q, self.names)
         Rot = _rot(u[3:])
         c = self.c0 + u[:3]
         a = c + (self.a0 - self.c0) @ Rot.T
-        J = np.array([self.model.frame_jacobian(q, n, "local_world_aligned") for n in st0.names])
-        frames = np.array([RL[i] @ self.R_L0[i].T @ st0.frames[i] for i in range(m)])
-        w = np.zeros((m, nw))
-        fin = st0.k * q - st0.D @ lam
-        obj = np.zeros(6)
-        obj[:3] = load
-        for i in range(m):
-            R = frames[i]
-            w[i, :3] = self.kc[:3] * (R.T @ (p[i] - a[i]))
-            F = R @ w[i, :3]
-            tau = np.zeros(3)
-            if self.ring:
-                th = _log(RL[i] @ self.R_L0[i].T)
-                w[i, 3:] = self.kc[3:] * (R.T @ (th - u[3:]))
-                tau = R @ w[i, 3:]
-            fin += J[i, :3].T @ F + J[i, 3:].T @ tau
-            obj[:3] += F
-            obj[3:] += np.cross(a[i] - c, F) + tau
+        frames = RL @ self.B
+        w = np.empty((m, nw))
+        RT = frames.transpose(0, 2, 1)
+        w[:, :3] = self.kc[:3] * (RT @ (p - a)[:, :, None])[:, :, 0]  # Rᵀ (p - a)
+        G = np.zeros((m, 6))  # the cup's force and moment on the object, base axes
+        G[:, :3] = (frames @ w[:, :3, None])[:, :, 0]
+        if self.ring:
+            th = _log(RL @ self.R_L0.transpose(0, 2, 1))  # the link's rotation vector from q_w
+            w[:, 3:] = self.kc[3:] * (RT @ (th - u[3:])[:, :, None])[:, :, 0]
+            G[:, 3:] = (frames @ w[:, 3:, None])[:, :, 0]
+        fin = st0.k * q - st0.D @ lam + J.reshape(m * 6, -1).T @ G.reshape(m * 6)
+        obj = np.empty(6)
+        obj[:3] = load + G[:, :3].sum(axis=0)
+        obj[3:] = _moment_sum(a - c, G[:, :3]) + G[:, 3:].sum(axis=0)
         ten = st0.D.T @ q - s
         st = replace(st0, q=np.asarray(q, dtype=float).copy(), J=J, frames=frames, r=a - c, w_ref=w.copy())
         nu = 6 if self.mb else 3
@@ -189,8 +212,6 @@ def nonlinear_hold(
     previous solution to start from. Raises :class:`Infeasible` (``"hold"``) without convergence.
     """
     ev = _Evaluator(model, st0, center, moment_balance, ring)
-    nq = st0.nq
-    nu = 6 if moment_balance else 3
     f_ext = np.asarray(gravity, dtype=float) + (0.0 if load is None else np.asarray(load, dtype=float))
     if start is None:
         q, u, lam = st0.q.copy(), np.zeros(6), np.zeros(2)
@@ -198,31 +219,23 @@ def nonlinear_hold(
         q, u, lam = start.q.copy(), start.u.copy(), start.lam.copy()
     norm = math.inf
     slack = np.zeros(2, dtype=bool)  # the wire cannot push: a finger whose tension would be < 0 goes slack
-    locked = np.zeros(nq, dtype=bool) if start is None or start.statics.locked is None else start.statics.locked.copy()
+    locked = np.zeros(st0.nq, dtype=bool)  # joints held at their lower limit (q = 0)
+    if start is not None and start.statics.locked is not None:
+        locked = start.statics.locked.copy()
     it = 0
+    kw = dict(moment_balance=moment_balance, ring=ring, tol=tol, max_step=max_step)
     for _ in range(ACTIVE_SET_MAX):  # active sets of the one-sided tendons and the joints' lower limits
-        for _k in range(max_iter):
-            it += 1
-            res, st, w = ev(q, u, lam, stroke, f_ext)
-            st = replace(st, locked=locked.copy())
-            reaction = np.where(locked, res[:nq], 0.0)  # the limit's torque on a locked joint (>= 0 to hold)
-            res[:nq][locked] = q[locked]  # locked: q_j = 0 (tangent_system's row e_j)
-            res[nq + nu :][slack] = lam[slack]
-            norm = _scaled_norm(res, nq, nu)
-            if norm <= tol:
-                break
-            M, *_ = tangent_system(st, moment_balance=moment_balance, ring=ring)
-            for f in np.flatnonzero(slack):
-                M[nq + nu + f, :] = 0.0
-                M[nq + nu + f, nq + nu + f] = 1.0
-            dx = -np.linalg.solve(M, res)
-            big = float(np.max(np.abs(dx[:nq])))
-            if big > max_step:
-                dx *= max_step / big
-            q = q + dx[:nq]
-            u[:nu] += dx[nq : nq + nu]
-            lam = lam + dx[nq + nu :]
-        else:
+        # the quasi-Newton iteration first; should it not converge, Newton with the tangent at every iterate
+        # from the same start
+        out = _iterate(
+            ev, q, u, lam, stroke, f_ext, slack, locked, quasi=True, max_iter=min(max_iter, QUASI_MAX_ITER), **kw
+        )
+        if not out[-1]:
+            it += out[5]
+            out = _iterate(ev, q, u, lam, stroke, f_ext, slack, locked, quasi=False, max_iter=max_iter, **kw)
+        q, u, lam, norm, (st, w, reaction), n_it, ok = out
+        it += n_it
+        if not ok:
             break
         q[locked] = 0.0
         length = st0.D.T @ q
@@ -240,6 +253,55 @@ def nonlinear_hold(
     )
 
 
+def _iterate(ev, q, u, lam, stroke, f_ext, slack, locked, *, quasi, max_iter, moment_balance, ring, tol, max_step):
+    """Iterate on the statics residual from ``(q, u, λ)`` with the wires ``slack`` fixed (λ = 0 there) and the
+    joints ``locked`` at their lower limit (q = 0 there; their finger row's residual is the limit's reaction).
+
+    ``quasi``: the tangent at the first iterate, Broyden's updates after each step, the tangent again where
+    a step leaves more than ``REFRESH_RATIO`` of the residual (at most every ``REFRESH_AFTER + 1``
+    iterations); else Newton with the tangent at every iterate. Returns ``(q, u, λ, residual, (statics,
+    cup wrenches), iterations, converged)``."""
+    st0 = ev.st0
+    nq, nu = st0.nq, (6 if moment_balance else 3)
+    q, u, lam = q.copy(), u.copy(), lam.copy()
+    B, prev, dx, res_prev = None, math.inf, None, None  # the matrix, the last step and the residual before it
+    fresh = 0  # iterations since the tangent was evaluated
+    norm, st, w, reaction = math.inf, None, None, np.zeros(nq)
+    lk = locked.copy()
+    for k in range(1, max_iter + 1):
+        res, st, w = ev(q, u, lam, stroke, f_ext)
+        st = replace(st, locked=lk)
+        reaction = np.where(lk, res[:nq], 0.0)  # the limit's torque on a locked joint (>= 0 to hold it)
+        res[:nq][lk] = q[lk]  # locked: q_j = 0 (tangent_system's row e_j)
+        res[nq + nu :][slack] = lam[slack]
+        norm = _scaled_norm(res, nq, nu)
+        if norm <= tol:
+            return q, u, lam, norm, (st, w, reaction), k, True
+        if not math.isfinite(norm):
+            break
+        fresh += 1
+        if B is None or not quasi or (norm > REFRESH_RATIO * prev and fresh > REFRESH_AFTER):
+            fresh = 0
+            B, *_ = tangent_system(st, moment_balance=moment_balance, ring=ring)
+            for f in np.flatnonzero(slack):
+                B[nq + nu + f, :] = 0.0
+                B[nq + nu + f, nq + nu + f] = 1.0
+        elif dx is not None and (dd := float(dx @ dx)) > 0.0:  # Broyden: along the last step (the geometric
+            B += np.outer(res - res_prev - B @ dx, dx) / dd  # stiffness the tangent lacks)
+        prev, res_prev = norm, res
+        try:
+            dx = -np.linalg.solve(B, res)
+        except np.linalg.LinAlgError:
+            break
+        big = float(np.max(np.abs(dx[:nq])))
+        if big > max_step:
+            dx *= max_step / big
+        q = q + dx[:nq]
+        u[:nu] += dx[nq : nq + nu]
+        lam = lam + dx[nq + nu :]
+    return q, u, lam, norm, (st, w, reaction), max_iter, False
+
+
 def winding_path(
     model: Any,
     st0: FingerStatics,
@@ -250,22 +312,45 @@ def winding_path(
     moment_balance: bool = True,
     ring: bool = False,
     steps: int = 12,
+    first: HoldState | None = None,
 ) -> list[HoldState]:
     """Quasi-static hold states while the spool winds from the wrap's wire length ``Dᵀ q_w`` to ``stroke``.
 
     The grasp is formed this way (the cups touch at the wrap with zero force, vacuum on, then the spool
     winds), so each intermediate state must hold too: ``steps`` strokes, evenly spaced, the first being
     the wrap's own length (where the board's springs already act and only the cups keep the finger in
-    the wrap's shape). Raises :class:`Infeasible` (``"hold"``) where Newton finds no state.
+    the wrap's shape); ``first`` that state (at the wrap's own length) if already solved. Each solve
+    starts from the path extrapolated from the states before it (the previous state for the second, a
+    secant for the third, a quadratic after that; the previous state again should that fail). Raises
+    :class:`Infeasible` (``"hold"``) where no state is found.
     """
     s0 = float(np.max(st0.D.T @ st0.q))
     out: list[HoldState] = []
-    prev = None
-    for s in np.linspace(s0, stroke, max(2, steps)):
-        prev = nonlinear_hold(model, st0, center, float(s), gravity, moment_balance=moment_balance, ring=ring,
-                              start=prev)  # fmt: skip
-        out.append(prev)
+    kw = dict(moment_balance=moment_balance, ring=ring)
+    for k, s in enumerate(np.linspace(s0, stroke, max(2, steps))):
+        if k == 0 and first is not None:
+            out.append(first)
+            continue
+        if k < 2:
+            start = out[-1] if out else None  # the wrap's own length from the wrap
+            out.append(nonlinear_hold(model, st0, center, float(s), gravity, start=start, **kw))
+            continue
+        try:
+            out.append(nonlinear_hold(model, st0, center, float(s), gravity, start=_extrapolate(out[-3:]), **kw))
+        except Infeasible:  # from the previous state instead
+            out.append(nonlinear_hold(model, st0, center, float(s), gravity, start=out[-1], **kw))
     return out
+
+
+def _extrapolate(prev: list[HoldState]) -> HoldState:
+    """A start for the next of evenly spaced strokes, extrapolated in ``(q, u, λ)`` (only those are read) from
+    the last two states (``2 b - a``) or three (``3 c - 3 b + a``)."""
+    w = (-1.0, 2.0) if len(prev) == 2 else (1.0, -3.0, 3.0)
+
+    def ex(name: str) -> np.ndarray:
+        return sum(c * getattr(h, name) for c, h in zip(w, prev, strict=True))
+
+    return replace(prev[-1], q=ex("q"), u=ex("u"), lam=ex("lam"))
 
 
 def cone_margin(hold: HoldState, mu: float, vacuum: float, cup_area: float) -> np.ndarray:
@@ -382,7 +467,7 @@ def formation_vacuum(
             "joint in proportion to its compliance and does not form this shape",
             group="hold",
         )
-    path = winding_path(model, st0, center, stroke, gravity, **kw)
+    path = winding_path(model, st0, center, stroke, gravity, first=first, **kw)
     need = [float(np.max((np.linalg.norm(h.w[:, :2], axis=1) / mu - h.w[:, 2]) / cup_area)) for h in path]
     k = int(np.argmax(need))
     return need[k], path[k].stroke
