@@ -136,11 +136,11 @@ def test_sohe_tendon_wrap_is_the_free_fingers_equilibrium():
     assert w.bend == pytest.approx(q[:n_root].sum(), rel=1e-12)
 
 
-def test_sohe_pen_needs_a_graded_board_and_does_better_with_a_thinner_root():
+def test_sohe_pen_does_better_with_a_thinner_root():
     """Paper 3: the joints' stiffness is configured (the board's thickness) so that the finger root moves before
     the fingertip, and the hand "performs better". On the pen (SOHE): with a uniform 1 mm board the tendon curls
-    the finger evenly through more than a half turn before the tips reach the pen, and no hold state exists
-    (refused); with a thinner root the same pen needs less vacuum and less wire tension."""
+    the finger evenly through more than a half turn before the tips reach the pen, and the grasp needs the
+    motor's whole 40 N; with a thinner root the same pen needs less vacuum and less wire tension."""
     base = graspopt.load_problem(ROOT / "problems" / "stu_fountain_pen.toml")
 
     def plan(h_root_m):
@@ -149,11 +149,11 @@ def test_sohe_pen_needs_a_graded_board_and_does_better_with_a_thinner_root():
 
     w = wrap_sohe(dataclasses.replace(base.gripper, root_board_thickness=1.0e-3), base.object.radius)
     assert w.q.sum() / 2 > math.pi  # one finger's total turn [rad]
-    with pytest.raises(Infeasible):
-        plan(1.0e-3)
-    thick, thin = plan(0.7e-3).values, plan(0.4e-3).values
-    assert thin["vacuum_kpa"] < thick["vacuum_kpa"]
-    assert thin["tendon_tension_n"] < thick["tendon_tension_n"]
+    uniform, thick, thin = plan(1.0e-3), plan(0.7e-3).values, plan(0.4e-3).values
+    assert uniform.values["tendon_tension_n"] == pytest.approx(40.0, rel=1e-6)  # the gripper's motor limit
+    assert "tendon_max:hold" in uniform.binding
+    assert thin["vacuum_kpa"] < thick["vacuum_kpa"] < uniform.values["vacuum_kpa"]
+    assert thin["tendon_tension_n"] < thick["tendon_tension_n"] < uniform.values["tendon_tension_n"]
 
 
 def test_plan_soccer_ball_is_bohe():
@@ -207,7 +207,11 @@ def test_plan_contact_forces_balance_the_object():
             for c, name in enumerate(hs.names):
                 J = model.frame_jacobian(hs.q, name, "local_world_aligned")
                 rhs -= J[:3].T @ f[c] + J[3:].T @ tau[c]
-            np.testing.assert_allclose(lhs, rhs, atol=1e-9)
+            # joints resting on their lower limit in the hold stay there (δq = 0); their row carries the limit's
+            # reaction instead
+            lk = np.zeros(hs.nq, dtype=bool) if hs.locked is None else hs.locked
+            assert lk.any() and np.all(np.abs(q[lk]) < 1e-12)
+            np.testing.assert_allclose(lhs[~lk], rhs[~lk], atol=1e-9)
         # the first slip is the limit: feasible (IPM tolerance 1e-7 relative), 1 % more is not (by > 1e-4)
         assert _cone_slack(prob, plan, maps.state(s, d["first_slip_force_n"], k)) > -1e-7
         assert _cone_slack(prob, plan, maps.state(s, 1.01 * d["first_slip_force_n"], k)) < -1e-4

@@ -61,12 +61,19 @@ def own_socp(soccer):
 def test_first_slip_is_the_socp_certificate(soccer, own_socp):
     """The incremental analysis' first saturation (a linear solve and its first cone crossing in closed
     form) against the conic program's optimum for that direction, solved by the test (rel 1e-7: IPM
-    ~1e-8, hold 1 nm of stroke; measured ~3e-9)."""
+    ~1e-8, hold 1 nm of stroke; measured ~3e-9), both with the hold's joints at their lower limits kept
+    there. Released where the load lifts them off, the pull F1 slips later (the root follows the ball) and the
+    plan reports that too; the lateral F2 lifts none."""
     prob, plan = soccer
-    res = plan_slip_forces(prob, plan)
+    res = plan_slip_forces(prob, plan, limits=False)
     assert set(res) == set(own_socp)
     for name, t in own_socp.items():
         assert res[name].first_slip == pytest.approx(t, rel=1e-7), name
+    free = plan_slip_forces(prob, plan)
+    assert free["F2"].first_slip == pytest.approx(own_socp["F2"], rel=1e-7)
+    assert free["F1"].first_slip > 1.01 * own_socp["F1"]
+    reported = {d["name"]: d["first_slip_with_limit_release_n"] for d in plan.details["directions"]}
+    assert reported["F1"] == pytest.approx(free["F1"].first_slip, rel=1e-9)  # plumbing: the plan's own call
 
 
 def _first_exit_by_scan(a0, a1, c0, c1, t0, t_max=50.0):

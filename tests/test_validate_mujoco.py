@@ -123,7 +123,7 @@ def test_soccer_ball_lateral_holds_and_settles_at_the_planned_tension():
     assert res.facts["cups_touching"] == res.facts["cups"]
     # MuJoCo's nonlinear fingers settle at the plan's linearised hold state (measured 6.4e-4 rad), and by
     # MuJoCo's own kinematics the cups are pressed into the ball there (lip compression, not lift-off)
-    assert res.facts["q_minus_plan_hold_q_max_rad"] < 0.005
+    assert res.facts["q_minus_plan_hold_q_max_rad"] < 0.001  # rad (measured 3.1e-4; 5 mrad with soft MuJoCo limits)
     assert max(res.facts["hold_q_cup_distance_mm"]) < 0.0
     assert res.directions[0].ratio <= 2.0  # not uselessly conservative either (median bound in the slow test)
     # the planner's model beyond first slip (saturated cups sliding on their cones, rims tilting) at the same

@@ -70,13 +70,16 @@ def force_at_slip(
     slip: float = 1e-3,
     lost: float = 10e-3,
     cap: float = 100.0,
+    limits: bool = True,
 ) -> SlipResult:
     """The load along direction ``k`` of ``maps`` at which some cup has slid ``slip`` [m] (module docstring).
 
     ``stroke`` [m], ``vacuum`` [Pa] the plan's state; ``cap`` [N] ends the search. Event-driven: one linear
     solve per stage (its state is affine in the load), and the stage's first event in closed form (the
     affine conditions' crossings, the cones' from a quadratic), so events are located exactly and none
-    inside a stage is missed.
+    inside a stage is missed. ``limits=False`` keeps the joints that rest on their lower limits in the hold
+    (``statics.locked``) there and the others free, as the statics SOCP's certificate does (no release or lock
+    events).
     """
     st = maps.statics
     nq, m, nw = st.nq, st.m, maps.nw
@@ -185,11 +188,11 @@ def force_at_slip(
                 found.append((_rise(-X[nq + nu + f, 0], -X[nq + nu + f, 1], 1e-9, t0), 1, "cone", (f, "slack")))
         # a joint leaves its lower limit (the limit would have to pull: its reaction, the finger row's
         # residual K (q + δq) - D λ + A_qᵀ w, falls below 0) or a free joint reaches it (q + δq < 0)
-        for j in np.flatnonzero(locked):
+        for j in np.flatnonzero(locked) if limits else ():
             r0 = st.k[j] * (st.q[j] + X[j, 0]) - st.D[j] @ X[nq + nu : nq + nu + 2, 0] + Aq[:, j] @ W[0]
             r1 = st.k[j] * X[j, 1] - st.D[j] @ X[nq + nu : nq + nu + 2, 1] + Aq[:, j] @ W[1]
             found.append((_rise(-r0, -r1, 1e-9, t0), 1, "cone", (int(j), "release")))
-        for j in np.flatnonzero(~locked):
+        for j in np.flatnonzero(~locked) if limits else ():
             found.append((_rise(-(st.q[j] + X[j, 0]), -X[j, 1], 1e-12, t0), 1, "cone", (int(j), "lock")))
         # a cup lets go: its net compression f_n + P S falls below 0
         w0, w1 = W[0].reshape(m, nw), W[1].reshape(m, nw)
@@ -291,7 +294,7 @@ def _cups(sliding: list[tuple[int, str]]) -> tuple[int, ...]:
     return tuple(sorted({c for c, kind in sliding if kind == "friction"}))
 
 
-def plan_slip_forces(problem: Any, plan: Any, *, slip: float = 1e-3) -> dict[str, SlipResult]:
+def plan_slip_forces(problem: Any, plan: Any, *, slip: float = 1e-3, limits: bool = True) -> dict[str, SlipResult]:
     """:func:`force_at_slip` along each direction of an STU ``plan`` of ``problem`` (name -> result).
 
     The statics are rebuilt at the plan's state: the wrap, the nonlinear hold at the plan's stroke
@@ -315,6 +318,14 @@ def plan_slip_forces(problem: Any, plan: Any, *, slip: float = 1e-3) -> dict[str
     for k, d in enumerate(det["directions"]):
         cap = 5.0 * max(float(d["planned_force_n"]), 1.0)
         out[d["name"]] = force_at_slip(
-            maps, si["tendon_stroke"], si["vacuum_pa"], obj.friction, det["cup_area_m2"], k, slip=slip, cap=cap
+            maps,
+            si["tendon_stroke"],
+            si["vacuum_pa"],
+            obj.friction,
+            det["cup_area_m2"],
+            k,
+            slip=slip,
+            cap=cap,
+            limits=limits,
         )
     return out

@@ -27,7 +27,10 @@ Steps (paper 3, issue 10):
    set, with gravity; or, with ``vacuum_kpa`` given, the stroke that resists the most at that vacuum.
 5. **Certificate** at that one state (``max_load``): the largest force resisted in every direction
    (the worst), and each direction's own limit (``resistible_force_by_direction_n``), both with every
-   cup sticking (first slip). **Beyond the first slip** (:mod:`graspopt.planning.stu_slip`): the load
+   cup sticking (first slip) and the finger joints that rest on their lower limits in the hold kept there.
+   The event-driven analysis of :mod:`graspopt.planning.stu_slip`, which releases a joint the load lifts
+   off its limit, gives each direction's first slip with that release (``first_slip_with_limit_release_n``);
+   ``details["limit_release_ok"]`` says whether it still reaches the requirement (a warning is logged if not). **Beyond the first slip** (:mod:`graspopt.planning.stu_slip`): the load
    each direction carries until a cup has slid 1 mm (``slip_force_by_direction_n``, the directions'
    ``planned_force_n``).
 6. **References**: the paper's closed forms F1, F2 (eqs. 11/13 BOHE, 16/18 SOHE) at the task's per-set
@@ -316,11 +319,28 @@ def plan_stu(problem: Problem) -> Plan:
             }
         )
     # beyond the first slip: the load the grasp carries until a cup has slid SLIP_M (saturated cups sliding on
-    # their cones); the first-slip force per_dir[k] stays the certificate
+    # their cones); the first-slip force per_dir[k] stays the certificate (with the hold's joints at their limits
+    # kept there); the same event-driven analysis, which releases a joint the load lifts off its limit, must
+    # reach the required force before its own first slip too
     slip = [
         force_at_slip(maps, stroke, vacuum, mu, cup_area, k, slip=SLIP_M, cap=5.0 * max(per_dir[k], 1.0))
         for k in range(len(names))
     ]
+    first = [min(slip[k].first_slip, slip[k].force) for k in range(len(names))]
+    worst_k = int(np.argmin(first))
+    release_ok = first[worst_k] >= sf * req * (1 - 1e-6)
+    if not release_ok:
+        log.warning(
+            "STU plan %s: the first slip along %s comes at %.4g N once finger joints leave their lower limits under "
+            "the load (%.4g N with the hold's limits kept), less than safety_factor x required = %.4g N; the load "
+            "at 1 mm of slide is %.4g N",
+            problem.name,
+            names[worst_k],
+            first[worst_k],
+            per_dir[worst_k],
+            sf * req,
+            slip[worst_k].force,
+        )
     directions = []
     for k, nm in enumerate(names):
         x = maps.state(stroke, per_dir[k], k)
@@ -330,6 +350,7 @@ def plan_stu(problem: Problem) -> Plan:
                 "direction": dirs[k].tolist(),
                 "planned_force_n": max(slip[k].force, per_dir[k]),
                 "first_slip_force_n": per_dir[k],
+                "first_slip_with_limit_release_n": first[k],
                 "slip_end": slip[k].reason,
                 "elastic_displacement_mm": float(np.linalg.norm(x["u"][:3] - hold["u"][:3]) * 1e3),
                 "tendon_tension_n": float(np.max(x["lam"])),
@@ -438,5 +459,9 @@ def plan_stu(problem: Problem) -> Plan:
             "object_hold_displacement_mm": float(np.linalg.norm((nl.u + hold["u"])[:3]) * 1e3),
             "relinearisations": relin,
             "winding_vacuum_kpa": p_path / 1e3,
+            # joints resting on their lower limits in the hold (the finger cannot bend outward), and whether the
+            # first slip with their release under load still reaches safety_factor x required in every direction
+            "joints_at_limit": int(0 if nl.statics.locked is None else np.count_nonzero(nl.statics.locked)),
+            "limit_release_ok": bool(release_ok),
         },
     )
