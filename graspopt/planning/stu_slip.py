@@ -188,12 +188,18 @@ def force_at_slip(
                 found.append((_rise(-X[nq + nu + f, 0], -X[nq + nu + f, 1], 1e-9, t0), 1, "cone", (f, "slack")))
         # a joint leaves its lower limit (the limit would have to pull: its reaction, the finger row's
         # residual K (q + δq) - D λ + A_qᵀ w, falls below 0) or a free joint reaches it (q + δq < 0)
-        for j in np.flatnonzero(locked) if limits else ():
-            r0 = st.k[j] * (st.q[j] + X[j, 0]) - st.D[j] @ X[nq + nu : nq + nu + 2, 0] + Aq[:, j] @ W[0]
-            r1 = st.k[j] * X[j, 1] - st.D[j] @ X[nq + nu : nq + nu + 2, 1] + Aq[:, j] @ W[1]
-            found.append((_rise(-r0, -r1, 1e-9, t0), 1, "cone", (int(j), "release")))
-        for j in np.flatnonzero(~locked) if limits else ():
-            found.append((_rise(-(st.q[j] + X[j, 0]), -X[j, 1], 1e-12, t0), 1, "cone", (int(j), "lock")))
+        if limits:
+            lk, fr = np.flatnonzero(locked), np.flatnonzero(~locked)
+            lam0, lam1 = X[nq + nu : nq + nu + 2, 0], X[nq + nu : nq + nu + 2, 1]
+            r0 = st.k[lk] * (st.q[lk] + X[lk, 0]) - st.D[lk] @ lam0 + Aq[:, lk].T @ W[0]
+            r1 = st.k[lk] * X[lk, 1] - st.D[lk] @ lam1 + Aq[:, lk].T @ W[1]
+            for idx, t_j, kind in (
+                (lk, _rises(-r0, -r1, 1e-9, t0), "release"),
+                (fr, _rises(-(st.q[fr] + X[fr, 0]), -X[fr, 1], 1e-12, t0), "lock"),
+            ):
+                if idx.size:
+                    i = int(np.argmin(t_j))
+                    found.append((float(t_j[i]), 1, "cone", (int(idx[i]), kind)))
         # a cup lets go: its net compression f_n + P S falls below 0
         w0, w1 = W[0].reshape(m, nw), W[1].reshape(m, nw)
         C0, C1 = w0[:, 2] + PS, w1[:, 2]
@@ -244,6 +250,14 @@ def force_at_slip(
             X, W = stage_solution()
         except np.linalg.LinAlgError:  # the stage's matrix is singular (every cup slides): gross slip
             return SlipResult(t, "gross_slip", first, _cups(sliding), stages)
+
+
+def _rises(h0: np.ndarray, h1: np.ndarray, thr: float, t0: float) -> np.ndarray:
+    """:func:`_rise` per element of ``h0 + t h1`` (arrays)."""
+    now = h0 + t0 * h1 > thr
+    with np.errstate(divide="ignore", invalid="ignore"):
+        later = np.where(h1 > 0, np.maximum((thr - h0) / np.where(h1 > 0, h1, 1.0), t0), np.inf)
+    return np.where(now, t0, later)
 
 
 def _rise(h0: float, h1: float, thr: float, t0: float) -> float:
