@@ -43,14 +43,12 @@ typedef struct {
     int *socdim, *socstart; /* start of each block inside the cone rows (0..mc) */
     int degree;             /* l + nsoc */
     /* A pattern */
-    int *acol, *arow;
+    int *acol, *arow, *acolptr;
     /* factor pattern (permuted indices) */
     int *perm, *iperm, *colptr, *rowidx, *sign;
     int nnzL;
     int *tgt;     /* update targets, flattened */
-    int *tga, *tgb; /* update sources: local index of l_a*d in the column, global index of l_b */
     int *tptr;    /* per column: first update */
-    int *colidx;  /* column of every factor entry (flattened triangular solves) */
     long ntgt;
     int *apos;    /* A entry -> value slot */
     int *socpos;  /* per SOC block, d*d slots (row-major, both triangles point to the same slot) */
@@ -60,7 +58,7 @@ typedef struct {
     int maxit, nref, verbose;
     long nrefs;
     /* work (sized at set-up) */
-    double *vals, *work, *dinv, *tmp2, *rhs2, *sol2, *wnn;
+    double *vals, *vals0, *work, *dinv, *tmp2, *rhs2, *sol2, *wnn;
     double *x, *y, *z, *s, *dx, *dy, *dz, *ds, *x1, *y1, *z1;
     double *lam, *W2, *wbar, *eta, *rhs, *sol, *res, *tmp, *dsa, *dza, *dsc;
     double *rx, *ry, *rz, *h, *beq, *cv, *t1, *t2, *t3;
@@ -157,20 +155,14 @@ static int order_and_pattern(IPM *w, const char *touched) {
     for (int k = 0; k < N; k++) ntgt += (long)colcount[k] * (colcount[k] + 1) / 2;
     w->ntgt = ntgt;
     w->tgt = malloc((ntgt > 0 ? ntgt : 1) * sizeof(int));
-    w->tga = malloc((ntgt > 0 ? ntgt : 1) * sizeof(int));
-    w->tgb = malloc((ntgt > 0 ? ntgt : 1) * sizeof(int));
     w->tptr = malloc((N + 1) * sizeof(int));
-    w->colidx = malloc((w->nnzL > 0 ? w->nnzL : 1) * sizeof(int));
-    if (!w->tgt || !w->tga || !w->tgb || !w->tptr || !w->colidx) return -1;
+    if (!w->tgt || !w->tptr) return -1;
     long t = 0;
     for (int k = 0; k < N; k++) {
         w->tptr[k] = (int)t;
         for (int a = w->colptr[k]; a < w->colptr[k + 1]; a++) {
-            w->colidx[a] = k;
             for (int b2 = a; b2 < w->colptr[k + 1]; b2++) {
                 int i = w->rowidx[a], j = w->rowidx[b2]; /* i <= j */
-                w->tga[t] = a - w->colptr[k];
-                w->tgb[t] = b2;
                 w->tgt[t++] = pos[(size_t)i * N + j];
             }
         }
@@ -202,8 +194,8 @@ static int order_and_pattern(IPM *w, const char *touched) {
 
 static void ipm_free(IPM *w) {
     if (!w) return;
-    void *ptrs[] = {w->socdim, w->socstart, w->acol,  w->arow,   w->perm,   w->iperm,  w->colptr, w->rowidx,
-                    w->sign,   w->tgt,      w->apos,  w->socpos, w->socoff, w->work, w->tga, w->tgb, w->tptr, w->colidx};
+    void *ptrs[] = {w->socdim, w->socstart, w->acol, w->acolptr,  w->arow,   w->perm,   w->iperm,  w->colptr, w->rowidx,
+                    w->sign,   w->tgt,      w->apos,  w->socpos, w->socoff, w->work, w->tptr};
     for (size_t i = 0; i < sizeof(ptrs) / sizeof(ptrs[0]); i++) free(ptrs[i]);
     memset(w, 0, sizeof(*w));
 }
@@ -231,6 +223,7 @@ static int ipm_setup(IPM *w, int n, const long long *indptr, const long long *in
     w->N = n + w->rows;
     w->degree = l + nsoc;
     w->acol = malloc((w->nnz + 1) * sizeof(int));
+    w->acolptr = malloc((n + 1) * sizeof(int));
     w->arow = malloc((w->nnz + 1) * sizeof(int));
     w->apos = malloc((w->nnz + 1) * sizeof(int));
     w->socpos = malloc((soctot + 1) * sizeof(int));
@@ -238,7 +231,8 @@ static int ipm_setup(IPM *w, int n, const long long *indptr, const long long *in
     w->iperm = malloc(w->N * sizeof(int));
     w->sign = malloc(w->N * sizeof(int));
     char *touched = calloc(n + 1, 1);
-    if (!w->acol || !w->arow || !w->apos || !w->socpos || !w->perm || !w->iperm || !w->sign || !touched) return -1;
+    if (!w->acol || !w->acolptr || !w->arow || !w->apos || !w->socpos || !w->perm || !w->iperm || !w->sign || !touched) return -1;
+    for (int j = 0; j <= n; j++) w->acolptr[j] = (int)indptr[j];
     for (int j = 0; j < n; j++)
         for (long long k = indptr[j]; k < indptr[j + 1]; k++) {
             w->acol[k] = j;
@@ -253,7 +247,7 @@ static int ipm_setup(IPM *w, int n, const long long *indptr, const long long *in
     free(touched);
     if (rc) return rc;
     int N = w->N, R = w->rows;
-    size_t nwork = (size_t)(N + w->nnzL) + 9 * (size_t)N + (size_t)w->l + 1 + 5 * (size_t)n + 5 * (size_t)p + 17 * (size_t)w->mc +
+    size_t nwork = 2 * (size_t)(N + w->nnzL) + 9 * (size_t)N + (size_t)w->l + 1 + 5 * (size_t)n + 5 * (size_t)p + 17 * (size_t)w->mc +
                    (size_t)soctot + (size_t)w->l + (size_t)nsoc + 1 + (size_t)w->nnz;
     (void)R;
     w->work = calloc(nwork + 64, sizeof(double));
@@ -265,6 +259,7 @@ static int ipm_setup(IPM *w, int n, const long long *indptr, const long long *in
         q += (cnt);    \
     } while (0)
     TAKE(w->vals, N + w->nnzL);
+    TAKE(w->vals0, N + w->nnzL);
     TAKE(w->rhs, N);
     TAKE(w->sol, N);
     TAKE(w->res, N);
@@ -315,21 +310,29 @@ static int ipm_setup(IPM *w, int n, const long long *indptr, const long long *in
 
 /* ------------------------------------------------------------------ linear algebra */
 
-/* K values: A entries, -W'W on the cone block, +-delta on the diagonal. */
-static void kkt_fill(IPM *w) {
-    int N = w->N, n = w->n, p = w->p;
-    double *v = w->vals;
+/* The parts of K that do not change within a solve: A entries, +delta on the x block, -delta on the
+ * others (into vals0, once per solve). */
+static void kkt_fill_const(IPM *w) {
+    int N = w->N, n = w->n;
+    double *v = w->vals0;
     memset(v, 0, (N + w->nnzL) * sizeof(double));
     for (int k = 0; k < w->nnz; k++) v[w->apos[k]] += w->Av[k];
     for (int i = 0; i < n; i++) v[w->iperm[i]] += w->delta;
-    for (int i = 0; i < p; i++) v[w->iperm[n + i]] -= w->delta;
-    for (int i = 0; i < w->l; i++) v[w->iperm[n + p + i]] -= w->W2[i] + w->delta;
+    for (int i = n; i < N; i++) v[w->iperm[i]] -= w->delta;
+}
+
+/* K values: the constant part and -W'W on the cone block. */
+static void kkt_fill(IPM *w) {
+    int n = w->n, p = w->p;
+    double *v = w->vals;
+    memcpy(v, w->vals0, (w->N + w->nnzL) * sizeof(double));
+    for (int i = 0; i < w->l; i++) v[w->iperm[n + p + i]] -= w->W2[i];
     const double *W2 = w->W2 + w->l;
     for (int q = 0; q < w->nsoc; q++) {
         int d = w->socdim[q], off = w->socoff[q];
         int b0 = n + p + w->socstart[q];
         for (int i = 0; i < d; i++) {
-            v[w->iperm[b0 + i]] -= W2[off + i * d + i] + w->delta;
+            v[w->iperm[b0 + i]] -= W2[off + i * d + i];
             for (int j = i + 1; j < d; j++) v[w->socpos[off + i * d + j]] -= W2[off + i * d + j];
         }
     }
@@ -338,7 +341,7 @@ static void kkt_fill(IPM *w) {
 static int ldl_factor(IPM *w) {
     int N = w->N;
     double *v = w->vals, *L = w->vals + N, *wk = w->tmp;
-    const int *tg = w->tgt, *ta = w->tga, *tb = w->tgb;
+    const int *tg = w->tgt;
     for (int k = 0; k < N; k++) {
         double dk = v[k];
         if (w->sign[k] * dk <= w->eps_dyn) dk = w->sign[k] * w->delta;
@@ -346,58 +349,79 @@ static int ldl_factor(IPM *w) {
         v[k] = dk;
         double inv = 1.0 / dk;
         w->dinv[k] = inv;
-        int p0 = w->colptr[k], p1 = w->colptr[k + 1];
-        for (int a = p0; a < p1; a++) {
-            double wa = L[a];
-            wk[a - p0] = wa;
-            L[a] = wa * inv;
+        int p0 = w->colptr[k], p1 = w->colptr[k + 1], cnt = p1 - p0;
+        double *Lk = L + p0;
+        for (int a = 0; a < cnt; a++) {
+            double wa = Lk[a];
+            wk[a] = wa;
+            Lk[a] = wa * inv;
         }
-        /* the Schur update of this column as one flat loop (columns are short: no nested loops) */
-        for (int t = w->tptr[k], t1 = w->tptr[k + 1]; t < t1; t++) v[tg[t]] -= wk[ta[t]] * L[tb[t]];
+        /* the Schur update of this column: entry (a, b >= a) of the clique, one index load per update */
+        const int *t = tg + w->tptr[k];
+        for (int a = 0; a < cnt; a++) {
+            double wa = wk[a];
+            const double *Lb = Lk + a;
+            int len = cnt - a;
+            for (int j = 0; j < len; j++) v[t[j]] -= wa * Lb[j];
+            t += len;
+        }
     }
     return 0;
 }
 
-/* L D L' x = b, flat loops over the factor's entries (column order forward, reverse backward) */
+/* L D L' x = b: column-oriented forward substitution (scatter), row-oriented backward (gather) */
 static void ldl_solve(const IPM *w, const double *b, double *xo) {
-    int N = w->N, nz = w->nnzL;
+    int N = w->N;
     const double *L = w->vals + N;
-    const int *ri = w->rowidx, *ci = w->colidx;
+    const int *ri = w->rowidx, *cp = w->colptr, *perm = w->perm;
     double *y = w->tmp;
-    for (int k = 0; k < N; k++) y[k] = b[w->perm[k]];
-    for (int q = 0; q < nz; q++) y[ri[q]] -= L[q] * y[ci[q]];
+    for (int k = 0; k < N; k++) y[k] = b[perm[k]];
+    for (int k = 0; k < N; k++) {
+        double yk = y[k];
+        for (int q = cp[k], q1 = cp[k + 1]; q < q1; q++) y[ri[q]] -= L[q] * yk;
+    }
     for (int k = 0; k < N; k++) y[k] *= w->dinv[k];
-    for (int q = nz - 1; q >= 0; q--) y[ci[q]] -= L[q] * y[ri[q]];
-    for (int k = 0; k < N; k++) xo[w->perm[k]] = y[k];
+    for (int k = N - 1; k >= 0; k--) {
+        double acc = y[k];
+        for (int q = cp[k], q1 = cp[k + 1]; q < q1; q++) acc -= L[q] * y[ri[q]];
+        y[k] = acc;
+        xo[perm[k]] = acc;
+    }
 }
 
 /* two right-hand sides at once (one pass over the factor) */
 static void ldl_solve2(const IPM *w, const double *b1, const double *b2, double *x1, double *x2) {
-    int N = w->N, nz = w->nnzL;
+    int N = w->N;
     const double *L = w->vals + N;
-    const int *ri = w->rowidx, *ci = w->colidx;
+    const int *ri = w->rowidx, *cp = w->colptr, *perm = w->perm;
     double *y = w->tmp2;
     for (int k = 0; k < N; k++) {
-        y[2 * k] = b1[w->perm[k]];
-        y[2 * k + 1] = b2[w->perm[k]];
+        y[2 * k] = b1[perm[k]];
+        y[2 * k + 1] = b2[perm[k]];
     }
-    for (int q = 0; q < nz; q++) {
-        int i = 2 * ri[q], j = 2 * ci[q];
-        y[i] -= L[q] * y[j];
-        y[i + 1] -= L[q] * y[j + 1];
+    for (int k = 0; k < N; k++) {
+        double y0 = y[2 * k], y1 = y[2 * k + 1];
+        for (int q = cp[k], q1 = cp[k + 1]; q < q1; q++) {
+            int i = 2 * ri[q];
+            y[i] -= L[q] * y0;
+            y[i + 1] -= L[q] * y1;
+        }
     }
     for (int k = 0; k < N; k++) {
         y[2 * k] *= w->dinv[k];
         y[2 * k + 1] *= w->dinv[k];
     }
-    for (int q = nz - 1; q >= 0; q--) {
-        int i = 2 * ri[q], j = 2 * ci[q];
-        y[j] -= L[q] * y[i];
-        y[j + 1] -= L[q] * y[i + 1];
-    }
-    for (int k = 0; k < N; k++) {
-        x1[w->perm[k]] = y[2 * k];
-        x2[w->perm[k]] = y[2 * k + 1];
+    for (int k = N - 1; k >= 0; k--) {
+        double a0 = y[2 * k], a1 = y[2 * k + 1];
+        for (int q = cp[k], q1 = cp[k + 1]; q < q1; q++) {
+            int i = 2 * ri[q];
+            a0 -= L[q] * y[i];
+            a1 -= L[q] * y[i + 1];
+        }
+        y[2 * k] = a0;
+        y[2 * k + 1] = a1;
+        x1[perm[k]] = a0;
+        x2[perm[k]] = a1;
     }
 }
 
@@ -632,22 +656,23 @@ static double dot(const double *a, const double *b, int n) {
 
 static double nrm2(const double *a, int n) { return sqrt(dot(a, a, n)); }
 
-/* rx = A_eq' y + G' z (the x part), ry = -A_eq x, rz = -G x (no tau terms) */
+/* rx = A_eq' y + G' z (the x part), ry = -A_eq x, rz = -G x (no tau terms); y|z and ry|rz are contiguous
+ * in the work array, so one pass over the columns of A without a branch */
 static void residual_parts(const IPM *w, double *rx, double *ry, double *rz) {
     int n = w->n, p = w->p;
-    memset(rx, 0, n * sizeof(double));
-    memset(ry, 0, p * sizeof(double));
-    memset(rz, 0, w->mc * sizeof(double));
-    for (int k = 0; k < w->nnz; k++) {
-        int c = w->acol[k], r = w->arow[k];
-        double a = w->Av[k];
-        if (r < p) {
-            rx[c] += a * w->y[r];
-            ry[r] -= a * w->x[c];
-        } else {
-            rx[c] += a * w->z[r - p];
-            rz[r - p] -= a * w->x[c];
+    (void)rz;
+    memset(ry, 0, (p + w->mc) * sizeof(double));
+    const double *yz = w->y, *Av = w->Av, *x = w->x;
+    const int *ar = w->arow, *cp = w->acolptr;
+    for (int c = 0; c < n; c++) {
+        double acc = 0, xc = x[c];
+        for (int k = cp[c], k1 = cp[c + 1]; k < k1; k++) {
+            double a = Av[k];
+            int r = ar[k];
+            acc += a * yz[r];
+            ry[r] -= a * xc;
         }
+        rx[c] = acc;
     }
 }
 
@@ -695,6 +720,7 @@ static int ipm_solve(IPM *w, const double *Av, const double *b, const double *c,
     memcpy(w->beq, b, p * sizeof(double));
     memcpy(w->h, b + p, mc * sizeof(double));
     memcpy(w->cv, c, n * sizeof(double));
+    kkt_fill_const(w);
     double *x = w->x, *y = w->y, *z = w->z, *s = w->s;
     /* initial point: W = I */
     for (int i = 0; i < w->l; i++) w->W2[i] = 1.0;
