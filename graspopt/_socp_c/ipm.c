@@ -548,22 +548,6 @@ static void scale_W(const IPM *w, const double *v, double *out) {
     }
 }
 
-/* out = W^{-T} v = W^{-1} v = J Wbar J v / eta */
-static void scale_Winv(const IPM *w, const double *v, double *out) {
-    for (int i = 0; i < w->l; i++) out[i] = v[i] / w->wnn[i];
-    for (int q = 0; q < w->nsoc; q++) {
-        int d = w->socdim[q], b0 = w->socstart[q];
-        const double *wb = w->wbar + b0, *vq = v + b0;
-        double *o = out + b0, eta = w->eta[q];
-        /* u = J v: (v0, -v1); Wbar u; then J */
-        double w1u1 = 0;
-        for (int i = 1; i < d; i++) w1u1 -= wb[i] * vq[i];
-        double o0 = (wb[0] * vq[0] + w1u1) / eta;
-        double cf = vq[0] + w1u1 / (1 + wb[0]);
-        for (int i = 1; i < d; i++) o[i] = -(-vq[i] + cf * wb[i]) / eta;
-        o[0] = o0;
-    }
-}
 
 /* out = W' v = W v (W symmetric) */
 #define scale_WT scale_W
@@ -801,33 +785,29 @@ static int ipm_solve(IPM *w, const double *Av, const double *b, const double *c,
         for (int i = 0; i < n; i++) r[i] = -c[i];
         memcpy(r + n, w->beq, p * sizeof(double));
         memcpy(r + n + p, w->h, mc * sizeof(double));
-        /* affine right-hand side (ds = -lam o lam, dkap = -kap tau), solved with the constant one */
-        double *dsr = w->t1, *Wdz = w->t2, *Wids = w->t3;
-        jprod(w, w->lam, w->lam, dsr);
-        for (int i = 0; i < mc; i++) dsr[i] = -dsr[i];
+        /* affine right-hand side (ds = -lam o lam, dkap = -kap tau), solved with the constant one;
+         * x1|y1|z1 are contiguous, so the constant solution lands there directly */
+        double *dsr = w->t1, *ll = w->t3;
+        jprod(w, w->lam, w->lam, ll);
+        for (int i = 0; i < mc; i++) dsr[i] = -ll[i];
         newton_rhs(w, w->rx, w->ry, w->rz, dsr, r2);
-        kkt_solve2(w, r, r2, sl, sl2);
-        memcpy(w->x1, sl, n * sizeof(double));
-        memcpy(w->y1, sl + n, p * sizeof(double));
-        memcpy(w->z1, sl + n + p, mc * sizeof(double));
+        kkt_solve2(w, r, r2, w->x1, sl2);
         double den = kap / tau - (dot(c, w->x1, n) + dot(w->beq, w->y1, p) + dot(w->h, w->z1, mc));
         double *lam = w->lam;
         double dtau, dkap;
         newton_finish(w, sl2, rt, -kap * tau, tau, kap, den, &dtau, &dkap);
-        scale_Winv(w, w->ds, Wids);
-        scale_W(w, w->dz, Wdz);
+        /* newton_finish leaves W dz in dza and W^-T ds = lam \ ds_r - W dz in dsc */
+        const double *Wids = w->dsc, *Wdz = w->dza;
         double a = cone_step(w, lam, Wids, 1.0);
         a = cone_step(w, lam, Wdz, a);
         if (dtau < 0 && -tau / dtau < a) a = -tau / dtau;
         if (dkap < 0 && -kap / dkap < a) a = -kap / dkap;
-        double sigma = pow(1 - a, 3);
+        double sigma = (1 - a) * (1 - a) * (1 - a);
         if (sigma < 1e-4) sigma = 1e-4;
         if (sigma > 1) sigma = 1;
         /* combined: ds = -lam o lam - (W^-T ds_a) o (W dz_a) + sigma mu e */
         jprod(w, Wids, Wdz, dsr);
-        double *tmp2 = Wids;
-        jprod(w, lam, lam, tmp2);
-        for (int i = 0; i < mc; i++) dsr[i] = -tmp2[i] - dsr[i];
+        for (int i = 0; i < mc; i++) dsr[i] = -ll[i] - dsr[i];
         for (int i = 0; i < w->l; i++) dsr[i] += sigma * mu;
         for (int q = 0; q < w->nsoc; q++) dsr[w->socstart[q]] += sigma * mu;
         double dkr = -kap * tau - dkap * dtau + sigma * mu;
@@ -836,8 +816,6 @@ static int ipm_solve(IPM *w, const double *Av, const double *b, const double *c,
         for (int i = 0; i < p; i++) w->ry[i] *= f;
         for (int i = 0; i < mc; i++) w->rz[i] *= f;
         newton(w, w->rx, w->ry, w->rz, f * rt, dsr, dkr, tau, kap, den, &dtau, &dkap);
-        scale_Winv(w, w->ds, Wids);
-        scale_W(w, w->dz, Wdz);
         a = cone_step(w, lam, Wids, 1.0 / 0.99);
         a = cone_step(w, lam, Wdz, a);
         if (dtau < 0 && -tau / dtau < a) a = -tau / dtau;

@@ -77,8 +77,9 @@ class _Backend:
         self.b: np.ndarray | None = None
         self.q: np.ndarray | None = None
 
-    def load(self, data: np.ndarray, b: np.ndarray, q: np.ndarray) -> None:
-        self.data, self.b, self.q = data, np.array(b, dtype=float), q
+    def load(self, data: np.ndarray, b: np.ndarray, q: np.ndarray, *, copy: bool = True) -> None:
+        """New numbers; ``copy=False`` when the caller hands over a fresh float64 ``b`` (``set_b`` writes into it)."""
+        self.data, self.b, self.q = data, (np.array(b, dtype=float) if copy else b), q
 
     def set_b(self, idx: np.ndarray, values: np.ndarray) -> None:
         assert self.b is not None
@@ -86,6 +87,14 @@ class _Backend:
 
     def solve(self) -> ConicResult:  # pragma: no cover - abstract
         raise NotImplementedError
+
+    def solve_raw(self) -> tuple[np.ndarray, np.ndarray, int, str, float] | ConicResult:
+        """``(x, z, iterations, solver, seconds)`` if the problem was solved, else the
+        :class:`ConicResult` of :meth:`solve`: the re-solve path, without building a result object."""
+        r = self.solve()
+        if r.status in ("Solved", "AlmostSolved"):
+            return r.x, r.z, r.iterations, r.solver, r.solve_s
+        return r
 
 
 class ClarabelBackend(_Backend):
@@ -99,8 +108,8 @@ class ClarabelBackend(_Backend):
         self._dirty_A = self._dirty_b = False
         self.build_s = 0.0
 
-    def load(self, data: np.ndarray, b: np.ndarray, q: np.ndarray) -> None:
-        super().load(data, b, q)
+    def load(self, data: np.ndarray, b: np.ndarray, q: np.ndarray, *, copy: bool = True) -> None:
+        super().load(data, b, q, copy=copy)
         self._dirty_A = self._dirty_b = True
 
     def set_b(self, idx: np.ndarray, values: np.ndarray) -> None:
@@ -173,9 +182,20 @@ class IPMBackend(_Backend):
     def raw_solve(self) -> Any:
         return self.ipm.solve(self.data, self.b, self.q)
 
+    def solve_raw(self) -> tuple[np.ndarray, np.ndarray, int, str, float] | ConicResult:
+        t0 = time.perf_counter()
+        code, x, z, it = self.ipm.solve_xz(self.data, self.b, self.q)
+        if code == 0:
+            return x, z, it, self.name, time.perf_counter() - t0
+        return self._finish(code, x, z, it, t0)
+
     def solve(self) -> ConicResult:
         t0 = time.perf_counter()
         code, x, z, it = self.ipm.solve_xz(self.data, self.b, self.q)
+        return self._finish(code, x, z, it, t0)
+
+    def _finish(self, code: int, x: np.ndarray, z: np.ndarray, it: int, t0: float) -> ConicResult:
+        """The result of the compiled solve, or of the refined retry / Clarabel when it has no answer."""
         dt = time.perf_counter() - t0
         if code <= 2:  # Solved, PrimalInfeasible, DualInfeasible
             return ConicResult(_STATUS[code], x, z, it, self.name, dt)

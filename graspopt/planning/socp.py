@@ -57,7 +57,7 @@ import math
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
-from functools import cached_property
+from functools import cached_property, partial
 from typing import Any
 
 import numpy as np
@@ -289,6 +289,14 @@ class ForceSolution:
             "bounds_n": float(max(0.0, np.max(bnd))),
             "bending_nm": bend_v,
         }
+
+
+def _values_one(fast: FastSOCP, prob: ForceProblem, pref: float) -> tuple:
+    global _values_one
+    from graspopt.planning.socp_values import values_one
+
+    _values_one = values_one  # later calls go straight there
+    return values_one(fast, prob, pref)
 
 
 def _wrench_columns(cs: ContactSet, torque: bool) -> tuple[np.ndarray, ...]:
@@ -542,10 +550,8 @@ class FastSOCP:
     def _values(self, prob: ForceProblem, pref: float | None = None) -> tuple[np.ndarray, np.ndarray]:
         """Constraint values (in CSC order) and right-hand side for ``prob``; keeps the source vector
         (the wrench columns of the solution are views into it)."""
-        from graspopt.planning.socp_values import values_one
-
         pref = self._pref if pref is None else pref
-        data, b, src, nonzero = values_one(self, prob, pref)
+        data, b, src, nonzero = _values_one(self, prob, pref)
         if (nonzero[0] and not self.torsion) or (nonzero[1] and not self.bending):
             self._check(prob, nonzero)  # raises
         self._src = src
@@ -617,7 +623,6 @@ class FastSOCP:
         pref = float(problem.vacuum_max)
         data, b = self._values(problem, pref)
         self._pref = pref
-        q = self._q
         self._problem = problem
         self._vacuum = float(problem.vacuum)
         if self._solver is None:
@@ -626,7 +631,7 @@ class FastSOCP:
             t0 = time.perf_counter()
             self._solver = make_backend(self.solver, self.n, self._indptr, self._indices, self.cones, self._settings)
             self.build_s = time.perf_counter() - t0
-        self._solver.load(data, b, q)
+        self._solver.load(data, b, self._q, copy=False)  # b is fresh from _values: no copy needed
 
     @property
     def cones(self) -> list[tuple[str, int]]:
@@ -662,7 +667,9 @@ class FastSOCP:
         """
         if self._solver is None or self._problem is None:
             raise InvalidInput("FastSOCP.solve: call update(problem) first", key="problem")
-        sol = self._solver.solve()
+        sol = self._solver.solve_raw()  # (x, z, iterations, solver, seconds) when solved, else a ConicResult
+        if type(sol) is tuple:
+            return self._lazy(self._problem, *sol)
         dt = sol.solve_s
         status = sol.status
         prob = self._problem
@@ -681,60 +688,59 @@ class FastSOCP:
 
     def _extract(self, prob: ForceProblem, sol: Any, dt: float) -> ForceSolution:
         """The solution: scalars now, arrays on first access (:mod:`graspopt.planning.socp_lazy`)."""
-        from graspopt.planning.socp_lazy import LazyForceSolution
-        from graspopt.planning.socp_values import wrench_views
+        return self._lazy(prob, sol.x, sol.z, sol.iterations, sol.solver, dt)
 
-        K, m, nv, E = self.K, self.m, self.nv, self.E
-        x = sol.x
-        z = sol.z
-        t = float(x[0])
+    def _lazy(self, prob: ForceProblem, x: np.ndarray, z: np.ndarray, iterations: int, solver: str, dt: float) -> Any:
+        global _LazyForceSolution
+        if _LazyForceSolution is None:
+            from graspopt.planning.socp_lazy import LazyForceSolution
+
+            _LazyForceSolution = LazyForceSolution
         vacuum = float(x[1]) * self._pref if self.objective == "min_vacuum" else self._vacuum
-        src = self._src
-        z0, soc0, nf, jb, p_rows, torsion, bending = (
-            self._n_zero,
-            self._soc0,
-            self.nf,
-            self._jb,
-            self._p_rows,
-            self.torsion,
-            self.bending,
-        )
-
-        def fill() -> dict[str, Any]:
-            cs = prob.contacts
-            blk = x[2:].reshape(K, m, nv)
-            u = blk[:, :, nv - 1]
-            eqd = z[1 : 1 + K * E].reshape(K, E)
-            if p_rows is not None:
-                vac_lo, vac_d = float(z[p_rows[0]]), float(z[p_rows[1]])
-            else:
-                vac_lo, vac_d = 0.0, abs(float(z[0]))
-            return {
-                "push": cs.fn_min[None, :] + (cs.fn_max - cs.fn_min)[None, :] * u,
-                "friction": blk[:, :, 0:2],
-                "torsion_scaled": blk[:, :, 2] if torsion else np.zeros((K, m)),
-                # the sensitivity of the objective to load k is its multiplier times the load
-                "load_duals": np.abs((eqd[:, :3] * prob.loads).sum(axis=1)),
-                "cone_duals": z[soc0 : soc0 + K * m * nf : nf].reshape(K, m),
-                "lo_duals": z[z0 : z0 + K * m].reshape(K, m),
-                "hi_duals": z[z0 + K * m : z0 + 2 * K * m].reshape(K, m),
-                "vac_dual": vac_d,
-                "vac_lo_dual": vac_lo,
-                "bending": blk[:, :, jb : jb + 2] if bending else None,
-                "wrench": wrench_views(self, src),
-            }
-
-        return LazyForceSolution.make(
-            fill,
+        return _LazyForceSolution.make(
+            partial(_solution_arrays, self, prob, x, z, self._src),
             status="optimal",
             objective=self.objective,
-            t=t,
+            t=float(x[0]),
             vacuum=vacuum,
             solve_s=dt,
-            iterations=sol.iterations,
-            solver=sol.solver,
+            iterations=iterations,
+            solver=solver,
             problem=prob,
         )
+
+
+_LazyForceSolution: Any = None
+
+
+def _solution_arrays(fast: FastSOCP, prob: ForceProblem, x: np.ndarray, z: np.ndarray, src: np.ndarray) -> dict:
+    """The array fields of a :class:`ForceSolution` from the raw solver vectors ``x`` and ``z``."""
+    from graspopt.planning.socp_values import wrench_views
+
+    K, m, nv, E = fast.K, fast.m, fast.nv, fast.E
+    z0, soc0, nf, jb, p_rows = fast._n_zero, fast._soc0, fast.nf, fast._jb, fast._p_rows
+    cs = prob.contacts
+    blk = x[2:].reshape(K, m, nv)
+    u = blk[:, :, nv - 1]
+    eqd = z[1 : 1 + K * E].reshape(K, E)
+    if p_rows is not None:
+        vac_lo, vac_d = float(z[p_rows[0]]), float(z[p_rows[1]])
+    else:
+        vac_lo, vac_d = 0.0, abs(float(z[0]))
+    return {
+        "push": cs.fn_min[None, :] + (cs.fn_max - cs.fn_min)[None, :] * u,
+        "friction": blk[:, :, 0:2],
+        "torsion_scaled": blk[:, :, 2] if fast.torsion else np.zeros((K, m)),
+        # the sensitivity of the objective to load k is its multiplier times the load
+        "load_duals": np.abs((eqd[:, :3] * prob.loads).sum(axis=1)),
+        "cone_duals": z[soc0 : soc0 + K * m * nf : nf].reshape(K, m),
+        "lo_duals": z[z0 : z0 + K * m].reshape(K, m),
+        "hi_duals": z[z0 + K * m : z0 + 2 * K * m].reshape(K, m),
+        "vac_dual": vac_d,
+        "vac_lo_dual": vac_lo,
+        "bending": blk[:, :, jb : jb + 2] if fast.bending else None,
+        "wrench": wrench_views(fast, src),
+    }
 
 
 # ---------------------------------------------------------------- the cvxpy reference

@@ -175,8 +175,10 @@ def values_one(fast: Any, prob: Any, pref: float) -> tuple[np.ndarray, np.ndarra
     cs = prob.contacts
     if _values_c is None:  # pragma: no cover - only on a broken build
         return _values_general(fast, prob, pref)
-    lay = layout(fast)
-    b0 = prob.vacuum / pref if fast.objective == "max_load" else prob.safety_factor
+    lay = fast.__dict__.get("_layout") or layout(fast)
+    scal = np.empty(2)
+    scal[0] = prob.vacuum / pref if fast.objective == "max_load" else prob.safety_factor
+    scal[1] = pref
     src = np.empty(lay.S)
     data = np.empty(fast.nnz)
     b = np.empty(fast.n_rows)
@@ -196,7 +198,7 @@ def values_one(fast: Any, prob: Any, pref: float) -> tuple[np.ndarray, np.ndarra
             cs.bending_limit,
             prob.loads,
             prob.gravity,
-            np.array((b0, pref)),
+            scal,
             lay.gather_A,
             lay.gather_b,
             src,
