@@ -506,22 +506,21 @@ static int nt_scaling(IPM *w) {
             zr -= zq[i] * zq[i];
         }
         if (!(sq[0] > 0 && zq[0] > 0 && sr > 0 && zr > 0)) return -1;
-        double srs = sqrt(sr), zrs = sqrt(zr);
+        double srs = sqrt(sr), zrs = sqrt(zr), is = 1.0 / srs, iz = 1.0 / zrs;
         double dot = sq[0] * zq[0];
         for (int i = 1; i < d; i++) dot += sq[i] * zq[i];
-        dot /= srs * zrs;
-        double g = sqrt(0.5 * (1.0 + dot));
-        wb[0] = (sq[0] / srs + zq[0] / zrs) / (2 * g);
-        for (int i = 1; i < d; i++) wb[i] = (sq[i] / srs - zq[i] / zrs) / (2 * g);
-        double eta = sqrt(srs / zrs);
+        dot *= is * iz;
+        double ig = 0.5 / sqrt(0.5 * (1.0 + dot)); /* 1 / (2 g) */
+        wb[0] = (sq[0] * is + zq[0] * iz) * ig;
+        for (int i = 1; i < d; i++) wb[i] = (sq[i] * is - zq[i] * iz) * ig;
+        double e2 = srs * iz, eta = sqrt(e2);
         w->eta[q] = eta;
-        double e2 = eta * eta;
-        for (int i = 0; i < d; i++)
-            for (int j = 0; j < d; j++) {
-                double v = 2 * wb[i] * wb[j];
-                if (i == j) v += (i == 0 ? -1.0 : 1.0);
-                W2[off + i * d + j] = e2 * v;
-            }
+        double *Wq = W2 + off;
+        for (int i = 0; i < d; i++) {
+            double ti = 2 * e2 * wb[i];
+            Wq[i * d + i] = ti * wb[i] + (i == 0 ? -e2 : e2);
+            for (int j = i + 1; j < d; j++) Wq[i * d + j] = Wq[j * d + i] = ti * wb[j];
+        }
         /* lam = W z = eta * Wbar z */
         double w1z1 = 0;
         for (int i = 1; i < d; i++) w1z1 += wb[i] * zq[i];
@@ -632,10 +631,18 @@ static void shift_into_cone(const IPM *w, double *v) {
 
 /* ------------------------------------------------------------------ the method */
 
+/* four partial sums: no single add chain (the vectors have tens to hundreds of entries) */
 static double dot(const double *a, const double *b, int n) {
-    double s = 0;
-    for (int i = 0; i < n; i++) s += a[i] * b[i];
-    return s;
+    double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+    int i = 0;
+    for (; i + 4 <= n; i += 4) {
+        s0 += a[i] * b[i];
+        s1 += a[i + 1] * b[i + 1];
+        s2 += a[i + 2] * b[i + 2];
+        s3 += a[i + 3] * b[i + 3];
+    }
+    for (; i < n; i++) s0 += a[i] * b[i];
+    return (s0 + s1) + (s2 + s3);
 }
 
 static double nrm2(const double *a, int n) { return sqrt(dot(a, a, n)); }
