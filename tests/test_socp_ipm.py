@@ -245,3 +245,23 @@ def test_compiled_grasp_map_equals_the_numpy_formulas(monkeypatch):
                     ref = socp.wrench_columns_batch(*args, torque)
                 for a, b in zip(fast, ref, strict=True):
                     np.testing.assert_allclose(a, b, rtol=0, atol=1e-15)
+
+
+def test_failed_reinitialisation_leaves_no_solver():
+    """A Solver whose set-up fails (a row index outside the cone rows) refuses to solve with one clear
+    error instead of reading freed memory; a good set-up afterwards works again."""
+    from graspopt._socp_c import _ipm
+
+    indptr, socdims = np.array([0, 1, 2]), np.zeros(0, np.int64)
+    s = _ipm.Solver(2, indptr, np.array([0, 1]), 0, 2, socdims)
+    assert s.info()["rows"] == 2
+    with pytest.raises(ValueError, match="set-up failed"):
+        s.__init__(2, indptr, np.array([0, 5]), 0, 2, socdims)
+    x, z, sl = np.zeros(2), np.zeros(2), np.zeros(2)
+    for call in (s.info, lambda: s.solve(np.ones(2), np.ones(2), np.ones(2), x, z, sl)):
+        with pytest.raises(RuntimeError, match="not set up"):
+            call()
+    s.__init__(2, indptr, np.array([0, 1]), 0, 2, socdims)
+    # min x0 + x1  s.t.  x >= -1 (rows: -x + s = 1, s >= 0): the optimum is x = (-1, -1)
+    st, _ = s.solve(-np.ones(2), np.ones(2), np.ones(2), x, z, sl)
+    assert st == 0 and np.allclose(x, [-1.0, -1.0], atol=1e-7)

@@ -74,7 +74,8 @@ static int order_and_pattern(IPM *w, const char *touched) {
     int *nb = malloc(N * sizeof(int));
     int *colcount = calloc(N + 1, sizeof(int));
     int **cols = calloc(N, sizeof(int *));
-    if (!adj || !deg || !group || !done || !nb || !colcount || !cols) return -1;
+    int *pos = NULL, rc = -1; /* every exit goes through `out`, which frees the scratch */
+    if (!adj || !deg || !group || !done || !nb || !colcount || !cols) goto out;
     for (int k = 0; k < w->nnz; k++) {
         int a = w->acol[k], b = n + w->arow[k];
         adj[(size_t)a * N + b] = adj[(size_t)b * N + a] = 1;
@@ -106,7 +107,7 @@ static int order_and_pattern(IPM *w, const char *touched) {
         for (int j = 0; j < N; j++)
             if (!done[j] && adj[(size_t)v * N + j]) nb[cnt++] = j;
         cols[k] = malloc((cnt > 0 ? cnt : 1) * sizeof(int));
-        if (!cols[k]) return -1;
+        if (!cols[k]) goto out;
         memcpy(cols[k], nb, cnt * sizeof(int)); /* original node ids for now */
         colcount[k] = cnt;
         for (int a = 0; a < cnt; a++) { /* clique of the neighbours, v leaves the graph */
@@ -124,10 +125,12 @@ static int order_and_pattern(IPM *w, const char *touched) {
     }
     /* columns in permuted indices, sorted */
     w->colptr = malloc((N + 1) * sizeof(int));
+    if (!w->colptr) goto out;
     w->colptr[0] = 0;
     for (int k = 0; k < N; k++) w->colptr[k + 1] = w->colptr[k] + colcount[k];
     w->nnzL = w->colptr[N];
     w->rowidx = malloc((w->nnzL > 0 ? w->nnzL : 1) * sizeof(int));
+    if (!w->rowidx) goto out;
     for (int k = 0; k < N; k++) {
         int *c = cols[k], cnt = colcount[k];
         for (int a = 0; a < cnt; a++) c[a] = w->iperm[c[a]];
@@ -140,12 +143,10 @@ static int order_and_pattern(IPM *w, const char *touched) {
             c[b2 + 1] = v;
         }
         memcpy(w->rowidx + w->colptr[k], c, cnt * sizeof(int));
-        free(c);
     }
-    free(cols);
     /* slot lookup: pos[k*N + i] = slot of L(i, k) in vals (diagonal k -> k) */
-    int *pos = malloc((size_t)N * N * sizeof(int));
-    if (!pos) return -1;
+    pos = malloc((size_t)N * N * sizeof(int));
+    if (!pos) goto out;
     for (size_t t = 0; t < (size_t)N * N; t++) pos[t] = -1;
     for (int k = 0; k < N; k++) {
         pos[(size_t)k * N + k] = k;
@@ -156,7 +157,7 @@ static int order_and_pattern(IPM *w, const char *touched) {
     w->ntgt = ntgt;
     w->tgt = malloc((ntgt > 0 ? ntgt : 1) * sizeof(int));
     w->tptr = malloc((N + 1) * sizeof(int));
-    if (!w->tgt || !w->tptr) return -1;
+    if (!w->tgt || !w->tptr) goto out;
     long t = 0;
     for (int k = 0; k < N; k++) {
         w->tptr[k] = (int)t;
@@ -180,8 +181,13 @@ static int order_and_pattern(IPM *w, const char *touched) {
     }
 #undef SLOT
     for (int k = 0; k < N; k++) w->sign[k] = w->perm[k] < n ? 1 : -1;
+    rc = 0;
     for (long q = 0; q < ntgt; q++)
-        if (w->tgt[q] < 0) return -2; /* a bug: the elimination graph must be closed */
+        if (w->tgt[q] < 0) rc = -2; /* a bug: the elimination graph must be closed */
+out:
+    if (cols)
+        for (int k = 0; k < N; k++) free(cols[k]);
+    free(cols);
     free(pos);
     free(adj);
     free(deg);
@@ -189,7 +195,7 @@ static int order_and_pattern(IPM *w, const char *touched) {
     free(done);
     free(nb);
     free(colcount);
-    return 0;
+    return rc;
 }
 
 static void ipm_free(IPM *w) {
@@ -211,6 +217,7 @@ static int ipm_setup(IPM *w, int n, const long long *indptr, const long long *in
     w->socdim = malloc((nsoc + 1) * sizeof(int));
     w->socstart = malloc((nsoc + 1) * sizeof(int));
     w->socoff = malloc((nsoc + 1) * sizeof(int));
+    if (!w->socdim || !w->socstart || !w->socoff) return -1; /* the caller frees what was allocated */
     int mc = l, soctot = 0;
     for (int q = 0; q < nsoc; q++) {
         w->socdim[q] = (int)socdims[q];
@@ -231,7 +238,10 @@ static int ipm_setup(IPM *w, int n, const long long *indptr, const long long *in
     w->iperm = malloc(w->N * sizeof(int));
     w->sign = malloc(w->N * sizeof(int));
     char *touched = calloc(n + 1, 1);
-    if (!w->acol || !w->acolptr || !w->arow || !w->apos || !w->socpos || !w->perm || !w->iperm || !w->sign || !touched) return -1;
+    if (!w->acol || !w->acolptr || !w->arow || !w->apos || !w->socpos || !w->perm || !w->iperm || !w->sign || !touched) {
+        free(touched);
+        return -1;
+    }
     for (int j = 0; j <= n; j++) w->acolptr[j] = (int)indptr[j];
     for (int j = 0; j < n; j++)
         for (long long k = indptr[j]; k < indptr[j + 1]; k++) {
@@ -907,6 +917,7 @@ static int Solver_init(SolverObject *self, PyObject *args, PyObject *kw) {
     }
     int nsoc = (int)(bsd.len / 8);
     if (self->ready) ipm_free(&self->w);
+    self->ready = 0; /* until the new set-up succeeds: a failed re-initialisation leaves no solver */
     int rc = ipm_setup(&self->w, n, bip.buf, bix.buf, p, l, nsoc, bsd.buf);
     PyBuffer_Release(&bip);
     PyBuffer_Release(&bix);
@@ -928,6 +939,10 @@ static int Solver_init(SolverObject *self, PyObject *args, PyObject *kw) {
 }
 
 static PyObject *Solver_solve(SolverObject *self, PyObject *args) {
+    if (!self->ready) {
+        PyErr_SetString(PyExc_RuntimeError, "ipm Solver is not set up (its initialisation failed)");
+        return NULL;
+    }
     PyObject *oa, *ob, *oc, *ox, *oz, *os;
     if (!PyArg_ParseTuple(args, "OOOOOO", &oa, &ob, &oc, &ox, &oz, &os)) return NULL;
     IPM *w = &self->w;
@@ -963,6 +978,10 @@ e1:
 /* solve_batch(Avals (B*nnz), b (B*rows), c (n, shared), x (B*n), z (B*rows), s (B*rows), status (B int32),
  * iters (B int32)): one C loop with the GIL released. */
 static PyObject *Solver_solve_batch(SolverObject *self, PyObject *args) {
+    if (!self->ready) {
+        PyErr_SetString(PyExc_RuntimeError, "ipm Solver is not set up (its initialisation failed)");
+        return NULL;
+    }
     PyObject *oa, *ob, *oc, *ox, *oz, *os, *ost, *oit;
     Py_ssize_t B;
     if (!PyArg_ParseTuple(args, "nOOOOOOOO", &B, &oa, &ob, &oc, &ox, &oz, &os, &ost, &oit)) return NULL;
@@ -989,6 +1008,10 @@ static PyObject *Solver_solve_batch(SolverObject *self, PyObject *args) {
 }
 
 static PyObject *Solver_info(SolverObject *self, PyObject *Py_UNUSED(ignored)) {
+    if (!self->ready) {
+        PyErr_SetString(PyExc_RuntimeError, "ipm Solver is not set up (its initialisation failed)");
+        return NULL;
+    }
     IPM *w = &self->w;
     return Py_BuildValue("{s:i,s:i,s:i,s:i,s:i,s:i,s:l}", "n", w->n, "rows", w->rows, "kkt_dim", w->N, "nnz_A",
                          w->nnz, "nnz_L", w->nnzL, "socs", w->nsoc, "update_ops", w->ntgt);
