@@ -7,7 +7,7 @@ STAMP  := $(VENV)/.installed
 
 .PHONY: demo test bench lint slow clean
 
-$(STAMP): pyproject.toml setup.py graspopt/_socp_c/ipm.c
+$(STAMP): pyproject.toml setup.py $(wildcard graspopt/_socp_c/*.c graspopt/_socp_c/*.h)
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
 	$(PY) -m pip install --quiet -e '.[dev]'
