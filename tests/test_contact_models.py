@@ -19,7 +19,8 @@ from graspopt.mechanics.contact import (
     friction_capacity,
     grasp_matrix,
 )
-from graspopt.planning.socp import CvxpySOCP, ForceProblem, solve_force
+from graspopt.planning.socp import ForceProblem, solve_force
+from graspopt.planning.socp_cvxpy import CvxpySOCP
 
 
 def pinch(model, fn=2.0, half_width=0.02) -> ContactSet:

@@ -8,7 +8,7 @@
   of one contact count in one call of the compiled solver, :mod:`graspopt.planning.socp_batch`) in
   one process and in 2 worker processes (one per core), against the previous path measured in the
   same run (one :class:`~graspopt.planning.socp.FastSOCP` Clarabel re-solve per SOCP, same process
-  count) and a serial cvxpy rebuild (a new :class:`~graspopt.planning.socp.CvxpySOCP` per SOCP).
+  count) and a serial cvxpy rebuild (a new :class:`~graspopt.planning.socp_cvxpy.CvxpySOCP` per SOCP).
 
 Keys: ``design.closed_forms.1proc``/``.2proc``, ``design.stu_socp.1proc``/``.2proc``,
 ``design.stu_socp.serial`` (one-at-a-time compiled solver) and ``design.stu_socp.cvxpy``.

@@ -86,7 +86,8 @@ def _measure(m: int, quick: bool, family: str) -> list[BenchRow]:
     import os
 
     from graspopt.planning.conic import default_solver
-    from graspopt.planning.socp import CvxpySOCP, FastSOCP
+    from graspopt.planning.socp import FastSOCP
+    from graspopt.planning.socp_cvxpy import CvxpySOCP
 
     probs = problems(m) if family == "3d" else stu_problems(m)
     default = default_solver()

@@ -93,7 +93,8 @@ class SOCPHolding:
         self.n_solves = 0
 
     def _solver(self, prob: Any) -> Any:
-        from graspopt.planning.socp import CvxpySOCP, FastSOCP
+        from graspopt.planning.socp import FastSOCP
+        from graspopt.planning.socp_cvxpy import CvxpySOCP
 
         if self.method == "cvxpy-rebuild":  # the baseline: a new cvxpy problem per design
             return CvxpySOCP.for_problem(prob)
