@@ -24,6 +24,10 @@
  * the GIL released. All arrays are contiguous float64 (int64 for the pattern) through the buffer
  * protocol, so no NumPy headers are needed to build this file.
  *
+ * Termination as Clarabel's: optimal when the infinity-norm residuals, relative to the data and the
+ * iterate, and the gap (absolute, or relative to the smaller objective) are below the tolerances with
+ * kappa <= tau; primal infeasible when b'w < 0 and ||A'w|| <= tol (-b'w) max(1, ||w||) for w = (y, z).
+ *
  * Status codes: 0 solved, 1 primal infeasible, 2 dual infeasible (unbounded), 3 iteration limit,
  * 4 numerical trouble. z (length rows) are the multipliers in Clarabel's convention A'z + c = 0.
  */
@@ -194,6 +198,22 @@ static double dot(const double *a, const double *b, int n) {
 
 static double nrm2(const double *a, int n) { return sqrt(dot(a, a, n)); }
 
+/* largest |v_i| (two running maxima, no NaN handling: the iterates are finite) */
+static double norm_inf(const double *v, int n) {
+    double m0 = 0, m1 = 0;
+    int i = 0;
+    for (; i + 2 <= n; i += 2) {
+        double a = fabs(v[i]), b = fabs(v[i + 1]);
+        m0 = a > m0 ? a : m0;
+        m1 = b > m1 ? b : m1;
+    }
+    if (i < n) {
+        double a = fabs(v[i]);
+        m0 = a > m0 ? a : m0;
+    }
+    return m0 > m1 ? m0 : m1;
+}
+
 /* rx = A_eq' y + G' z (the x part), ry = -A_eq x, rz = -G x (no tau terms); y|z and ry|rz are contiguous
  * in the work array, so one pass over the columns of A without a branch */
 static void residual_parts(const IPM *w, double *rx, double *ry, double *rz) {
@@ -287,13 +307,15 @@ static int ipm_solve(IPM *w, const double *Av, const double *b, const double *c,
     memcpy(z, sl2 + n + p, mc * sizeof(double));
     shift_into_cone(w, z);
     double tau = 1.0, kap = 1.0;
-    double resx0 = fmax(1.0, nrm2(c, n)), resy0 = fmax(1.0, nrm2(w->beq, p)), resz0 = fmax(1.0, nrm2(w->h, mc));
+    double resy0 = fmax(1.0, nrm2(w->beq, p)), resz0 = fmax(1.0, nrm2(w->h, mc));
+    double normq = norm_inf(c, n), normb = fmax(norm_inf(w->beq, p), norm_inf(w->h, mc));
     int status = ST_MAXIT, it;
     double D1 = (double)w->degree + 1.0;
     for (it = 0; it <= w->maxit; it++) {
         /* residuals (my sign convention: r = M [x;y;z;tau] - [0;0;s;kap]) */
         residual_parts(w, w->rx, w->ry, w->rz); /* rx = A'y + G'z, ry = -Ax, rz = -Gx */
-        double hresx = nrm2(w->rx, n), hresy = nrm2(w->ry, p), hresz_sum = 0;
+        double hresx = norm_inf(w->rx, n); /* A'y + G'z without the tau term: the certificate residual */
+        double hresy = nrm2(w->ry, p), hresz_sum = 0;
         for (int i = 0; i < mc; i++) hresz_sum += (w->rz[i] - s[i]) * (w->rz[i] - s[i]); /* -Gx - s */
         double hresz = sqrt(hresz_sum);
         double cx = dot(c, x, n), by = dot(w->beq, y, p), hz = dot(w->h, z, mc);
@@ -303,18 +325,20 @@ static int ipm_solve(IPM *w, const double *Av, const double *b, const double *c,
         double rt = -cx - by - hz - kap;
         double sz = dot(s, z, mc);
         double mu = (sz + tau * kap) / D1;
-        double pres = fmax(nrm2(w->ry, p) / resy0, nrm2(w->rz, mc) / resz0) / tau;
-        double dres = nrm2(w->rx, n) / resx0 / tau;
         double pcost = cx / tau, dcost = -(by + hz) / tau;
-        double gap = sz / (tau * tau);
-        double relgap = INFINITY;
-        if (pcost < 0) relgap = gap / -pcost;
-        else if (dcost > 0) relgap = gap / dcost;
-        if (pres < w->feastol && dres < w->feastol && (gap < w->abstol || relgap < w->reltol)) {
+        /* the optimality test of Clarabel, the reference: infinity norms, the residuals relative to the
+         * data and to the iterate, the gap absolute or relative to the smaller objective */
+        double itau = 1.0 / tau, nx = norm_inf(x, n) * itau, ns = norm_inf(s, mc) * itau;
+        double nz = fmax(norm_inf(y, p), norm_inf(z, mc)) * itau;
+        double pres = fmax(norm_inf(w->ry, p), norm_inf(w->rz, mc)) * itau / fmax(1.0, normb + nx + ns);
+        double dres = norm_inf(w->rx, n) * itau / fmax(1.0, normq + nx + nz);
+        double gap = fabs(pcost - dcost), relgap = gap / fmax(1.0, fmin(fabs(pcost), fabs(dcost)));
+        if (kap <= tau && pres < w->feastol && dres < w->feastol && (gap < w->abstol || relgap < w->reltol)) {
             status = ST_SOLVED;
             break;
         }
-        if (by + hz < 0 && hresx / -(by + hz) < w->feastol) {
+        /* a Farkas certificate w = (y, z): b'w < 0 and ||A'w|| small against -b'w and ||w|| (as Clarabel) */
+        if (by + hz < -w->abstol && hresx / fmax(1.0, nz * tau) < -w->feastol * (by + hz)) {
             status = ST_PINF;
             break;
         }
