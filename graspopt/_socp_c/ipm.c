@@ -24,9 +24,8 @@
  * the GIL released. All arrays are contiguous float64 (int64 for the pattern) through the buffer
  * protocol, so no NumPy headers are needed to build this file.
  *
- * Termination as Clarabel's: optimal when the infinity-norm residuals, relative to the data and the
- * iterate, and the gap (absolute, or relative to the smaller objective) are below the tolerances with
- * kappa <= tau; primal infeasible when b'w < 0 and ||A'w|| <= tol (-b'w) max(1, ||w||) for w = (y, z).
+ * Termination: optimal as ECOS (residuals relative to the data, gap absolute or relative); primal
+ * infeasible as Clarabel, when b'w < 0 and ||A'w||_inf <= tol (-b'w) max(1, ||w||_inf), w = (y, z).
  *
  * Status codes: 0 solved, 1 primal infeasible, 2 dual infeasible (unbounded), 3 iteration limit,
  * 4 numerical trouble. z (length rows) are the multipliers in Clarabel's convention A'z + c = 0.
@@ -307,8 +306,7 @@ static int ipm_solve(IPM *w, const double *Av, const double *b, const double *c,
     memcpy(z, sl2 + n + p, mc * sizeof(double));
     shift_into_cone(w, z);
     double tau = 1.0, kap = 1.0;
-    double resy0 = fmax(1.0, nrm2(w->beq, p)), resz0 = fmax(1.0, nrm2(w->h, mc));
-    double normq = norm_inf(c, n), normb = fmax(norm_inf(w->beq, p), norm_inf(w->h, mc));
+    double resx0 = fmax(1.0, nrm2(c, n)), resy0 = fmax(1.0, nrm2(w->beq, p)), resz0 = fmax(1.0, nrm2(w->h, mc));
     int status = ST_MAXIT, it;
     double D1 = (double)w->degree + 1.0;
     for (it = 0; it <= w->maxit; it++) {
@@ -326,19 +324,20 @@ static int ipm_solve(IPM *w, const double *Av, const double *b, const double *c,
         double sz = dot(s, z, mc);
         double mu = (sz + tau * kap) / D1;
         double pcost = cx / tau, dcost = -(by + hz) / tau;
-        /* the optimality test of Clarabel, the reference: infinity norms, the residuals relative to the
-         * data and to the iterate, the gap absolute or relative to the smaller objective */
-        double itau = 1.0 / tau, nx = norm_inf(x, n) * itau, ns = norm_inf(s, mc) * itau;
-        double nz = fmax(norm_inf(y, p), norm_inf(z, mc)) * itau;
-        double pres = fmax(norm_inf(w->ry, p), norm_inf(w->rz, mc)) * itau / fmax(1.0, normb + nx + ns);
-        double dres = norm_inf(w->rx, n) * itau / fmax(1.0, normq + nx + nz);
-        double gap = fabs(pcost - dcost), relgap = gap / fmax(1.0, fmin(fabs(pcost), fabs(dcost)));
-        if (kap <= tau && pres < w->feastol && dres < w->feastol && (gap < w->abstol || relgap < w->reltol)) {
+        /* optimality as ECOS: residuals relative to the data (Clarabel's relative-to-the-iterate test,
+         * without its equilibration, stops earlier here but 1e-6 away from Clarabel's objective) */
+        double pres = fmax(nrm2(w->ry, p) / resy0, nrm2(w->rz, mc) / resz0) / tau;
+        double dres = nrm2(w->rx, n) / resx0 / tau;
+        double gap = sz / (tau * tau);
+        double relgap = INFINITY;
+        if (pcost < 0) relgap = gap / -pcost;
+        else if (dcost > 0) relgap = gap / dcost;
+        if (pres < w->feastol && dres < w->feastol && (gap < w->abstol || relgap < w->reltol)) {
             status = ST_SOLVED;
             break;
         }
         /* a Farkas certificate w = (y, z): b'w < 0 and ||A'w|| small against -b'w and ||w|| (as Clarabel) */
-        if (by + hz < -w->abstol && hresx / fmax(1.0, nz * tau) < -w->feastol * (by + hz)) {
+        if (by + hz < -w->abstol && hresx / fmax(1.0, fmax(norm_inf(y, p), norm_inf(z, mc))) < -w->feastol * (by + hz)) {
             status = ST_PINF;
             break;
         }
