@@ -270,13 +270,15 @@ static void newton(IPM *w, const double *dxr, const double *dyr, const double *d
     newton_finish(w, w->sol, dtr, dkr, tau, kap, den, dtau_out, dkap_out);
 }
 
-static int ipm_solve(IPM *w, const double *Av, const double *b, const double *c, double *xo, double *zo, double *so,
+static int ipm_solve(IPM *w, const double *Av, const double *b, const double *c_in, double *xo, double *zo, double *so,
                      int *iters) {
     int n = w->n, p = w->p, mc = w->mc, N = w->N;
     memcpy(w->Av, Av, w->nnz * sizeof(double));
     memcpy(w->beq, b, p * sizeof(double));
     memcpy(w->h, b + p, mc * sizeof(double));
-    memcpy(w->cv, c, n * sizeof(double));
+    memcpy(w->cv, c_in, n * sizeof(double));
+    equilibrate(w); /* from here on Av, beq, h, cv are the equilibrated data */
+    const double *c = w->cv;
     kkt_fill_const(w);
     double *x = w->x, *y = w->y, *z = w->z, *s = w->s;
     /* initial point: W = I */
@@ -290,7 +292,10 @@ static int ipm_solve(IPM *w, const double *Av, const double *b, const double *c,
         }
     }
     kkt_fill(w);
-    if (ldl_factor(w)) return ST_NUMERR;
+    if (ldl_factor(w)) {
+        *iters = 0;
+        return ST_NUMERR;
+    }
     double *r = w->rhs, *sl = w->sol;
     memset(r, 0, n * sizeof(double));
     memcpy(r + n, w->beq, p * sizeof(double));
@@ -306,7 +311,8 @@ static int ipm_solve(IPM *w, const double *Av, const double *b, const double *c,
     memcpy(z, sl2 + n + p, mc * sizeof(double));
     shift_into_cone(w, z);
     double tau = 1.0, kap = 1.0;
-    double resx0 = fmax(1.0, nrm2(c, n)), resy0 = fmax(1.0, nrm2(w->beq, p)), resz0 = fmax(1.0, nrm2(w->h, mc));
+    double resy0 = fmax(1.0, nrm2(w->beq, p)), resz0 = fmax(1.0, nrm2(w->h, mc));
+    double normq = norm_inf(c, n), normb = fmax(norm_inf(w->beq, p), norm_inf(w->h, mc));
     int status = ST_MAXIT, it;
     double D1 = (double)w->degree + 1.0;
     for (it = 0; it <= w->maxit; it++) {
@@ -324,10 +330,12 @@ static int ipm_solve(IPM *w, const double *Av, const double *b, const double *c,
         double sz = dot(s, z, mc);
         double mu = (sz + tau * kap) / D1;
         double pcost = cx / tau, dcost = -(by + hz) / tau;
-        /* optimality as ECOS: residuals relative to the data (Clarabel's relative-to-the-iterate test,
-         * without its equilibration, stops earlier here but 1e-6 away from Clarabel's objective) */
-        double pres = fmax(nrm2(w->ry, p) / resy0, nrm2(w->rz, mc) / resz0) / tau;
-        double dres = nrm2(w->rx, n) / resx0 / tau;
+        /* optimality as Clarabel (on the equilibrated data): infinity-norm residuals relative to the data
+         * and to the iterate, the gap absolute or relative */
+        double itau = 1.0 / tau, nx = norm_inf(x, n) * itau, ns = norm_inf(s, mc) * itau;
+        double nyz = fmax(norm_inf(y, p), norm_inf(z, mc));
+        double pres = fmax(norm_inf(w->ry, p), norm_inf(w->rz, mc)) * itau / fmax(1.0, normb + nx + ns);
+        double dres = norm_inf(w->rx, n) * itau / fmax(1.0, normq + nx + nyz * itau);
         double gap = sz / (tau * tau);
         double relgap = INFINITY;
         if (pcost < 0) relgap = gap / -pcost;
@@ -337,7 +345,7 @@ static int ipm_solve(IPM *w, const double *Av, const double *b, const double *c,
             break;
         }
         /* a Farkas certificate w = (y, z): b'w < 0 and ||A'w|| small against -b'w and ||w|| (as Clarabel) */
-        if (by + hz < -w->abstol && hresx / fmax(1.0, fmax(norm_inf(y, p), norm_inf(z, mc))) < -w->feastol * (by + hz)) {
+        if (by + hz < -w->abstol && hresx / fmax(1.0, nyz) < -w->feastol * (by + hz)) {
             status = ST_PINF;
             break;
         }
@@ -422,11 +430,13 @@ static int ipm_solve(IPM *w, const double *Av, const double *b, const double *c,
     if (status == ST_SOLVED) sc = 1.0 / tau;
     else if (status == ST_PINF) sc = 1.0 / -(dot(w->beq, y, p) + dot(w->h, z, mc));
     else if (status == ST_DINF) sc = 1.0 / -dot(c, x, n);
-    for (int i = 0; i < n; i++) xo[i] = x[i] * sc;
-    for (int i = 0; i < p; i++) zo[i] = y[i] * sc;
+    /* undo the equilibration: x = D x~, z = E z~, s = s~ / E (certificates: b'z and c'x are invariant) */
+    const double *D = w->D, *E = w->E;
+    for (int i = 0; i < n; i++) xo[i] = x[i] * sc * D[i];
+    for (int i = 0; i < p; i++) zo[i] = y[i] * sc * E[i];
     for (int i = 0; i < mc; i++) {
-        zo[p + i] = z[i] * sc;
-        so[p + i] = s[i] * sc;
+        zo[p + i] = z[i] * sc * E[p + i];
+        so[p + i] = s[i] * sc / E[p + i];
     }
     for (int i = 0; i < p; i++) so[i] = 0;
     return status;
@@ -446,13 +456,13 @@ static void Solver_dealloc(SolverObject *self) {
 
 
 static int Solver_init(SolverObject *self, PyObject *args, PyObject *kw) {
-    static char *kwlist[] = {"n",      "indptr", "indices", "p",    "l",       "socdims", "feastol",
-                             "abstol", "reltol", "maxit",   "delta", "refine", "verbose", NULL};
-    int n, p, l, maxit = 60, nref = 3, verbose = 0;
+    static char *kwlist[] = {"n",      "indptr", "indices", "p",      "l",       "socdims",     "feastol",
+                             "abstol", "reltol", "maxit",   "delta", "refine", "verbose", "equilibrate", NULL};
+    int n, p, l, maxit = 60, nref = 3, verbose = 0, equil = 3;
     double feastol = 1e-8, abstol = 1e-8, reltol = 1e-8, delta = 1e-9;
     PyObject *oip, *oix, *osd;
-    if (!PyArg_ParseTupleAndKeywords(args, kw, "iOOiiO|dddidii", kwlist, &n, &oip, &oix, &p, &l, &osd, &feastol,
-                                     &abstol, &reltol, &maxit, &delta, &nref, &verbose))
+    if (!PyArg_ParseTupleAndKeywords(args, kw, "iOOiiO|dddidiii", kwlist, &n, &oip, &oix, &p, &l, &osd, &feastol,
+                                     &abstol, &reltol, &maxit, &delta, &nref, &verbose, &equil))
         return -1;
     Py_buffer bip, bix, bsd;
     if (socp_get_buf(oip, &bip, (Py_ssize_t)(n + 1) * 8, 0, "indptr")) return -1;
@@ -485,6 +495,7 @@ static int Solver_init(SolverObject *self, PyObject *args, PyObject *kw) {
     self->w.delta = delta;
     self->w.nref = nref;
     self->w.verbose = verbose;
+    self->w.equil = equil < 0 ? 0 : equil;
     self->ready = 1;
     return 0;
 }

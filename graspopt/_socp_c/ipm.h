@@ -39,7 +39,9 @@ typedef struct {
     double *x, *y, *z, *s, *dx, *dy, *dz, *ds, *x1, *y1, *z1;
     double *lam, *W2, *wbar, *eta, *rhs, *sol, *res, *tmp, *dsa, *dza, *dsc;
     double *rx, *ry, *rz, *h, *beq, *cv, *t1, *t2, *t3;
-    double *Av; /* current A values */
+    double *Av; /* current A values (equilibrated) */
+    double *D, *E; /* Ruiz equilibration: columns (n) and rows (rows); A_eq = diag(E) A diag(D) */
+    int equil;     /* rounds of equilibration per solve (0: none) */
 } IPM;
 
 /* kkt.c: set-up (elimination order, fixed fill pattern, work arrays) and the KKT system */
@@ -51,5 +53,6 @@ void kkt_fill(IPM *w);                        /* plus -W'W on the cone block, on
 int ldl_factor(IPM *w);                       /* L D L' with the fixed pattern; -1 on a non-finite pivot */
 void kkt_solve(IPM *w, const double *rhs, double *sol);
 void kkt_solve2(IPM *w, const double *r1, const double *r2, double *s1, double *s2);
+void equilibrate(IPM *w); /* scale Av, beq, h, cv in place (Ruiz, infinity norms); D, E kept for unscaling */
 
 #endif

@@ -195,7 +195,7 @@ int ipm_setup(IPM *w, int n, const long long *indptr, const long long *indices, 
     free(touched);
     if (rc) return rc;
     int N = w->N, R = w->rows;
-    size_t nwork = 2 * (size_t)(N + w->nnzL) + 9 * (size_t)N + (size_t)w->l + 1 + 5 * (size_t)n + 5 * (size_t)p + 17 * (size_t)w->mc +
+    size_t nwork = 2 * (size_t)(N + w->nnzL) + 9 * (size_t)N + (size_t)w->l + 1 + 6 * (size_t)n + 6 * (size_t)p + 17 * (size_t)w->mc +
                    (size_t)soctot + (size_t)w->l + (size_t)nsoc + 1 + (size_t)w->nnz;
     (void)R;
     w->work = calloc(nwork + 64, sizeof(double));
@@ -241,6 +241,8 @@ int ipm_setup(IPM *w, int n, const long long *indptr, const long long *indices, 
     TAKE(w->ry, p);
     TAKE(w->rz, w->mc);
     TAKE(w->h, w->mc);
+    TAKE(w->D, n);
+    TAKE(w->E, w->rows);
     TAKE(w->beq, p);
     TAKE(w->t1, w->mc);
     TAKE(w->t2, w->mc);
@@ -253,6 +255,7 @@ int ipm_setup(IPM *w, int n, const long long *indptr, const long long *indices, 
     w->eps_dyn = 1e-13;
     w->maxit = 60;
     w->nref = 3;
+    w->equil = 3;
     return 0;
 }
 
@@ -430,4 +433,41 @@ void kkt_solve2(IPM *w, const double *r1, const double *r2, double *s1, double *
         kkt_solve(w, r2, s2);
     } else
         ldl_solve2(w, r1, r2, s1, s2);
+}
+
+/* Ruiz equilibration (as Clarabel's default, fewer rounds): each round divides every column and row of
+ * A by the square root of its largest |entry|, one factor per second-order cone so that the cones are
+ * kept; the accumulated factors stay within [1e-4, 1e4]. b and c follow (E b, D c). */
+void equilibrate(IPM *w) {
+    int n = w->n, R = w->rows, p = w->p;
+    double *D = w->D, *E = w->E, *Av = w->Av, *cn = w->tmp, *rn = w->tmp + n; /* tmp has N = n + rows */
+    for (int i = 0; i < n; i++) D[i] = 1.0;
+    for (int i = 0; i < R; i++) E[i] = 1.0;
+    for (int round = 0; round < w->equil; round++) {
+        memset(cn, 0, (size_t)(n + R) * sizeof(double));
+        for (int c = 0; c < n; c++)
+            for (int k = w->acolptr[c]; k < w->acolptr[c + 1]; k++) {
+                double a = fabs(Av[k]);
+                int r = w->arow[k];
+                if (a > cn[c]) cn[c] = a;
+                if (a > rn[r]) rn[r] = a;
+            }
+        for (int q = 0; q < w->nsoc; q++) {
+            double *blk = rn + p + w->socstart[q], m = 0;
+            for (int i = 0; i < w->socdim[q]; i++) m = blk[i] > m ? blk[i] : m;
+            for (int i = 0; i < w->socdim[q]; i++) blk[i] = m;
+        }
+        for (int i = 0; i < n + R; i++) { /* the factor of this round, kept within the total's bounds */
+            double *tot = i < n ? D + i : E + (i - n), f = cn[i] > 0 ? 1.0 / sqrt(cn[i]) : 1.0;
+            double t = *tot * f;
+            t = t < 1e-4 ? 1e-4 : (t > 1e4 ? 1e4 : t);
+            cn[i] = t / *tot;
+            *tot = t;
+        }
+        for (int c = 0; c < n; c++)
+            for (int k = w->acolptr[c]; k < w->acolptr[c + 1]; k++) Av[k] *= rn[w->arow[k]] * cn[c];
+    }
+    for (int i = 0; i < p; i++) w->beq[i] *= E[i];
+    for (int i = 0; i < w->mc; i++) w->h[i] *= E[p + i];
+    for (int i = 0; i < n; i++) w->cv[i] *= D[i];
 }
