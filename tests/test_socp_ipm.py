@@ -265,3 +265,26 @@ def test_failed_reinitialisation_leaves_no_solver():
     # min x0 + x1  s.t.  x >= -1 (rows: -x + s = 1, s >= 0): the optimum is x = (-1, -1)
     st, _ = s.solve(-np.ones(2), np.ones(2), np.ones(2), x, z, sl)
     assert st == 0 and np.allclose(x, [-1.0, -1.0], atol=1e-7)
+
+
+@pytest.mark.parametrize("seed", range(8))
+def test_badly_scaled_programs_match_clarabel(seed):
+    """The generic programs with rows and columns rescaled over 8 orders of magnitude (one factor per
+    second-order cone, so the cones stay the same): the equilibrated solver still meets Clarabel's
+    objective to 1e-7, and its answer maps back to the unscaled program's (x = D x', z = E z')."""
+    A, b, q, cones = random_conic(seed)
+    rng = np.random.default_rng(100 + seed)
+    D = 10.0 ** rng.uniform(-4, 4, A.shape[1])
+    E = np.concatenate(
+        [np.full(d, 10.0 ** rng.uniform(-4, 4)) if k == "soc" else 10.0 ** rng.uniform(-4, 4, d) for k, d in cones]
+    )
+    As = sparse.csc_matrix(sparse.diags(E) @ A @ sparse.diags(D))
+    As.sort_indices()
+    bs, qs = E * b, D * q  # x = D x', so q'x = (D q)'x'
+    ref = _clarabel(A, b, q, cones)
+    ipm = _socp_c.ConicIPM(As.shape[1], As.indptr, As.indices, cones)
+    r = ipm.solve(As.data, bs, qs)
+    assert r.status == "Solved"
+    assert abs(qs @ r.x - ref.obj_val) <= 1e-7 * max(1.0, abs(ref.obj_val))
+    # back to the unscaled program: A'z + q = 0 with z = E z'
+    assert np.max(np.abs(A.T @ (E * r.z) + q)) < 1e-6 * max(1.0, np.abs(q).max())
