@@ -41,7 +41,7 @@ typedef struct {
     double *rx, *ry, *rz, *h, *beq, *cv, *t1, *t2, *t3;
     double *Av; /* current A values (equilibrated) */
     double *D, *E; /* Ruiz equilibration: columns (n) and rows (rows); A_eq = diag(E) A diag(D) */
-    int equil;     /* rounds of equilibration per solve (0: none) */
+    int equil;     /* most rounds of equilibration per solve (0: none) */
 } IPM;
 
 /* kkt.c: set-up (elimination order, fixed fill pattern, work arrays) and the KKT system */

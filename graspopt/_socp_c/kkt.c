@@ -3,6 +3,9 @@
  * refinement against the exact (unregularised) matrix. */
 #include "ipm.h"
 
+/* equilibration stops once every row and column norm of the scaled A lies within [EQ_LO, 1 / EQ_LO] */
+#define EQ_LO 0.5
+
 /* ------------------------------------------------------------------ set-up */
 
 static int order_and_pattern(IPM *w, const char *touched) {
@@ -255,7 +258,7 @@ int ipm_setup(IPM *w, int n, const long long *indptr, const long long *indices, 
     w->eps_dyn = 1e-13;
     w->maxit = 60;
     w->nref = 3;
-    w->equil = 3;
+    w->equil = 10;
     return 0;
 }
 
@@ -435,9 +438,12 @@ void kkt_solve2(IPM *w, const double *r1, const double *r2, double *s1, double *
         ldl_solve2(w, r1, r2, s1, s2);
 }
 
-/* Ruiz equilibration (as Clarabel's default, fewer rounds): each round divides every column and row of
- * A by the square root of its largest |entry|, one factor per second-order cone so that the cones are
- * kept; the accumulated factors stay within [1e-4, 1e4]. b and c follow (E b, D c). */
+/* Ruiz equilibration, as Clarabel's default: each round divides every column and row of A by the square
+ * root of its largest |entry| (one factor per second-order cone, so that the cones are kept), until every
+ * norm lies within [1/2, 2] or after w->equil rounds (10); the accumulated factors stay within [1e-4, 1e4].
+ * b and c follow. Measured: 9.24 -> 7.86 iterations on the STU design SOCPs, with the termination test
+ * as accurate as before (worst objective 3.8e-9 from Clarabel at 1e-10); the 3-D cup family needs about
+ * one iteration more (9.5 without equilibration, 10.9 with). */
 void equilibrate(IPM *w) {
     int n = w->n, R = w->rows, p = w->p;
     double *D = w->D, *E = w->E, *Av = w->Av, *cn = w->tmp, *rn = w->tmp + n; /* tmp has N = n + rows */
@@ -457,6 +463,9 @@ void equilibrate(IPM *w) {
             for (int i = 0; i < w->socdim[q]; i++) m = blk[i] > m ? blk[i] : m;
             for (int i = 0; i < w->socdim[q]; i++) blk[i] = m;
         }
+        int balanced = 1; /* every non-empty row and column norm within [EQ_LO, 1 / EQ_LO]: done */
+        for (int i = 0; i < n + R && balanced; i++) balanced = cn[i] == 0 || (cn[i] >= EQ_LO && cn[i] <= 1.0 / EQ_LO);
+        if (balanced) break;
         for (int i = 0; i < n + R; i++) { /* the factor of this round, kept within the total's bounds */
             double *tot = i < n ? D + i : E + (i - n), f = cn[i] > 0 ? 1.0 / sqrt(cn[i]) : 1.0;
             double t = *tot * f;

@@ -84,6 +84,13 @@ def _scalar(n: int) -> float:
 def _socp_rate(method: str, n: int, solver: str | None = None) -> float:
     """Designs per second of the SOCP holding force (``method`` of :class:`SOCPHolding`: ``"fast"`` the
     batch path, ``"fast-serial"`` one solve per SOCP, ``"cvxpy-rebuild"``; ``solver`` the back-end)."""
+    count, t0, t1 = _socp_window(method, n, solver)
+    return count / (t1 - t0)
+
+
+def _socp_window(method: str, n: int, solver: str | None = None) -> tuple[int, float, float]:
+    """:func:`_socp_rate`'s timed evaluation: ``(designs, start, end)`` on the system-wide monotonic
+    clock (``time.perf_counter`` is CLOCK_MONOTONIC on Linux, so windows of two processes compare)."""
     from graspopt.design.stu import closed_forms
     from graspopt.design.stu_socp import SOCPHolding
     from graspopt.io.schema import parse_spec
@@ -99,15 +106,16 @@ def _socp_rate(method: str, n: int, solver: str | None = None) -> float:
     h.cases({k: v[:2] for k, v in p.items()}, _take(d, 2))  # warm-up: builds the solvers
     t0 = time.perf_counter()
     h.cases(p, d)
-    return len(idx) / (time.perf_counter() - t0)
+    return len(idx), t0, time.perf_counter()
 
 
 def _rate2(ex: ProcessPoolExecutor, method: str, n: int, solver: str | None = None) -> float:
-    """Designs per second on 2 worker processes (each its own n designs; wall time of the slower)."""
-    list(ex.map(_socp_rate, [method] * 2, [4, 4], [solver] * 2))  # warm the workers
-    t0 = time.perf_counter()
-    list(ex.map(_socp_rate, [method] * 2, [n, n], [solver] * 2))
-    return 2 * n / (time.perf_counter() - t0)
+    """Designs per second on 2 worker processes, each evaluating its own n designs: all designs over the
+    wall time from the first worker's start of evaluation to the last one's end (the same timed region
+    as the 1-process row, so the workers' data generation and closed forms are not counted)."""
+    list(ex.map(_socp_window, [method] * 2, [4, 4], [solver] * 2))  # warm the workers
+    wins = list(ex.map(_socp_window, [method] * 2, [n, n], [solver] * 2))
+    return sum(w[0] for w in wins) / (max(w[2] for w in wins) - min(w[1] for w in wins))
 
 
 def _take(d: Any, k: int) -> Any:
