@@ -5,6 +5,7 @@
 
 /* equilibration stops once every row and column norm of the scaled A lies within [EQ_LO, 1 / EQ_LO] */
 #define EQ_LO 0.5
+#define EQ_EXP 13 /* the accumulated factors stay within 2^-13 .. 2^13 (about 1e-4 .. 1e4) */
 
 /* ------------------------------------------------------------------ set-up */
 
@@ -439,11 +440,12 @@ void kkt_solve2(IPM *w, const double *r1, const double *r2, double *s1, double *
 }
 
 /* Ruiz equilibration, as Clarabel's default: each round divides every column and row of A by the square
- * root of its largest |entry| (one factor per second-order cone, so that the cones are kept), until every
- * norm lies within [1/2, 2] or after w->equil rounds (10); the accumulated factors stay within [1e-4, 1e4].
- * b and c follow. Measured: 9.24 -> 7.86 iterations on the STU design SOCPs, with the termination test
- * as accurate as before (worst objective 3.8e-9 from Clarabel at 1e-10); the 3-D cup family needs about
- * one iteration more (9.5 without equilibration, 10.9 with). */
+ * root of its largest |entry|, rounded to a power of two so that the scaling itself is exact (one factor
+ * per second-order cone, so that the cones are kept), until every norm lies within [1/2, 2] or after
+ * w->equil rounds (10); the accumulated factors stay within 2^-13 .. 2^13.
+ * b and c follow. Measured: 9.24 -> 8.16 iterations on the STU design SOCPs (worst objective 4.4e-9 from
+ * Clarabel at 1e-10 over 1800 of them), 3-D cup family 9.5 as without equilibration (square-root factors
+ * not rounded to powers of two: STU 7.86, 3-D 10.9). */
 void equilibrate(IPM *w) {
     int n = w->n, R = w->rows, p = w->p;
     double *D = w->D, *E = w->E, *Av = w->Av, *cn = w->tmp, *rn = w->tmp + n; /* tmp has N = n + rows */
@@ -466,12 +468,16 @@ void equilibrate(IPM *w) {
         int balanced = 1; /* every non-empty row and column norm within [EQ_LO, 1 / EQ_LO]: done */
         for (int i = 0; i < n + R && balanced; i++) balanced = cn[i] == 0 || (cn[i] >= EQ_LO && cn[i] <= 1.0 / EQ_LO);
         if (balanced) break;
-        for (int i = 0; i < n + R; i++) { /* the factor of this round, kept within the total's bounds */
-            double *tot = i < n ? D + i : E + (i - n), f = cn[i] > 0 ? 1.0 / sqrt(cn[i]) : 1.0;
-            double t = *tot * f;
-            t = t < 1e-4 ? 1e-4 : (t > 1e4 ? 1e4 : t);
-            cn[i] = t / *tot;
-            *tot = t;
+        for (int i = 0; i < n + R; i++) { /* this round's factor, kept within the total's bounds */
+            double *tot = i < n ? D + i : E + (i - n);
+            int e = 0, te = 0;
+            if (cn[i] > 0) frexp(cn[i], &e); /* norm = m 2^e, m in [1/2, 1): 2^-floor(e/2) brings it to [1/2, 2) */
+            frexp(*tot, &te);                /* tot = 2^(te - 1) exactly (a power of two) */
+            int k = -(e >= 0 ? e / 2 : -((1 - e) / 2)), t = te - 1 + k;
+            if (t > EQ_EXP) k -= t - EQ_EXP;
+            if (t < -EQ_EXP) k += -EQ_EXP - t;
+            cn[i] = ldexp(1.0, k);
+            *tot = ldexp(*tot, k);
         }
         for (int c = 0; c < n; c++)
             for (int k = w->acolptr[c]; k < w->acolptr[c + 1]; k++) Av[k] *= rn[w->arow[k]] * cn[c];
