@@ -12,9 +12,10 @@
  *     [ A_eq  0     0       ]       removed again by iterative refinement against the exact matrix)
  *     [ G     0   -W'W      ]
  *
- * is factored as L D L' with a fill pattern fixed at set-up: a minimum-degree elimination order
- * (cone rows first, then the variables they touch, then the equality rows, then free variables) is
- * simulated once and every update of the numeric factorisation is an indexed multiply-subtract.
+ * is factored as L D L' with a fill pattern fixed at set-up: a minimum-degree elimination order (any
+ * order is stable for the regularised, quasi-definite matrix; grouping the cone rows first, as before,
+ * cost 19-27 % more updates on the STU design SOCPs) is simulated once and every update of the numeric
+ * factorisation is an indexed multiply-subtract.
  *
  * Files: this one (cones, the method, the Python Solver type), kkt.c (set-up and the KKT linear algebra,
  * ipm.h), values.c (FastSOCP's data kernels, values.h).

@@ -9,15 +9,15 @@
 
 /* ------------------------------------------------------------------ set-up */
 
-static int order_and_pattern(IPM *w, const char *touched) {
+static int order_and_pattern(IPM *w) {
     int N = w->N, n = w->n, p = w->p;
     unsigned char *adj = calloc((size_t)N * N, 1);
-    int *deg = calloc(N, sizeof(int)), *group = malloc(N * sizeof(int)), *done = calloc(N, sizeof(int));
+    int *deg = calloc(N, sizeof(int)), *done = calloc(N, sizeof(int));
     int *nb = malloc(N * sizeof(int));
     int *colcount = calloc(N + 1, sizeof(int));
     int **cols = calloc(N, sizeof(int *));
     int *pos = NULL, rc = -1; /* every exit goes through `out`, which frees the scratch */
-    if (!adj || !deg || !group || !done || !nb || !colcount || !cols) goto out;
+    if (!adj || !deg || !done || !nb || !colcount || !cols) goto out;
     for (int k = 0; k < w->nnz; k++) {
         int a = w->acol[k], b = n + w->arow[k];
         adj[(size_t)a * N + b] = adj[(size_t)b * N + a] = 1;
@@ -31,16 +31,12 @@ static int order_and_pattern(IPM *w, const char *touched) {
     for (int i = 0; i < N; i++) {
         adj[(size_t)i * N + i] = 0;
         for (int j = 0; j < N; j++) deg[i] += adj[(size_t)i * N + j];
-        if (i >= n + p) group[i] = 0;
-        else if (i < n && touched[i]) group[i] = 1;
-        else if (i >= n) group[i] = 2;
-        else group[i] = 3;
     }
     for (int k = 0; k < N; k++) {
         int best = -1;
         for (int i = 0; i < N; i++) {
             if (done[i]) continue;
-            if (best < 0 || group[i] < group[best] || (group[i] == group[best] && deg[i] < deg[best])) best = i;
+            if (best < 0 || deg[i] < deg[best]) best = i; /* minimum degree (quasi-definite: any order is stable) */
         }
         int v = best, cnt = 0;
         w->perm[k] = v;
@@ -133,7 +129,6 @@ out:
     free(pos);
     free(adj);
     free(deg);
-    free(group);
     free(done);
     free(nb);
     free(colcount);
@@ -179,24 +174,15 @@ int ipm_setup(IPM *w, int n, const long long *indptr, const long long *indices, 
     w->perm = malloc(w->N * sizeof(int));
     w->iperm = malloc(w->N * sizeof(int));
     w->sign = malloc(w->N * sizeof(int));
-    char *touched = calloc(n + 1, 1);
-    if (!w->acol || !w->acolptr || !w->arow || !w->apos || !w->socpos || !w->perm || !w->iperm || !w->sign || !touched) {
-        free(touched);
-        return -1;
-    }
+    if (!w->acol || !w->acolptr || !w->arow || !w->apos || !w->socpos || !w->perm || !w->iperm || !w->sign) return -1;
     for (int j = 0; j <= n; j++) w->acolptr[j] = (int)indptr[j];
     for (int j = 0; j < n; j++)
         for (long long k = indptr[j]; k < indptr[j + 1]; k++) {
             w->acol[k] = j;
             w->arow[k] = (int)indices[k];
-            if (indices[k] < 0 || indices[k] >= w->rows) {
-                free(touched);
-                return -3;
-            }
-            if (indices[k] >= p) touched[j] = 1;
+            if (indices[k] < 0 || indices[k] >= w->rows) return -3;
         }
-    int rc = order_and_pattern(w, touched);
-    free(touched);
+    int rc = order_and_pattern(w);
     if (rc) return rc;
     int N = w->N, R = w->rows;
     size_t nwork = 2 * (size_t)(N + w->nnzL) + 9 * (size_t)N + (size_t)w->l + 1 + 6 * (size_t)n + 6 * (size_t)p + 17 * (size_t)w->mc +
