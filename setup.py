@@ -10,7 +10,12 @@ setup(
     ext_modules=[
         Extension(
             "graspopt._socp_c._ipm",
-            sources=["graspopt/_socp_c/ipm.c", "graspopt/_socp_c/kkt.c", "graspopt/_socp_c/values.c"],
+            sources=[
+                "graspopt/_socp_c/ipm.c",
+                "graspopt/_socp_c/kkt.c",
+                "graspopt/_socp_c/module.c",
+                "graspopt/_socp_c/values.c",
+            ],
             depends=["graspopt/_socp_c/ipm.h", "graspopt/_socp_c/values.h"],
             extra_compile_args=["-O3", "-std=c99", "-fno-math-errno"],
         )

@@ -1,4 +1,5 @@
-"""A compiled interior-point solver for small second-order cone programs (the C source is ``ipm.c``).
+"""A compiled interior-point solver for small second-order cone programs (C sources: ``ipm.c`` the method,
+``kkt.c`` its KKT linear algebra, ``module.c`` the Python type, ``values.c`` FastSOCP's data kernels).
 
 It solves the compact conic form that :class:`graspopt.planning.socp.FastSOCP` writes::
 
@@ -7,8 +8,9 @@ It solves the compact conic form that :class:`graspopt.planning.socp.FastSOCP` w
 with ``K`` a product of zero cones (equalities), non-negative orthants and second-order cones in any
 order and of any sizes, ``A`` given once as a CSC pattern (``indptr``, ``indices``) and then only by
 its values. The method is the homogeneous self-dual interior-point method of ECOS / CVXOPT
-(Nesterov-Todd scaling, Mehrotra predictor-corrector) with a sparse LDL' factorisation whose fill
-pattern is fixed at set-up, so a re-solve allocates nothing and does no symbolic work. Infeasible
+(Nesterov-Todd scaling, Mehrotra predictor-corrector) on Ruiz-equilibrated data (power-of-two factors,
+so the scaling is exact), with a sparse LDL' factorisation whose fill pattern (minimum degree) is fixed
+at set-up, so a re-solve allocates nothing and does no symbolic work. Infeasible
 and unbounded problems end with a certificate (status ``"PrimalInfeasible"``/``"DualInfeasible"``).
 
 Statuses use Clarabel's names: ``"Solved"``, ``"PrimalInfeasible"``, ``"DualInfeasible"``,

@@ -55,4 +55,8 @@ void kkt_solve(IPM *w, const double *rhs, double *sol);
 void kkt_solve2(IPM *w, const double *r1, const double *r2, double *s1, double *s2);
 void equilibrate(IPM *w); /* scale Av, beq, h, cv in place (Ruiz, infinity norms); D, E kept for unscaling */
 
+/* ipm.c: one solve (data copied in, equilibrated, solved, unscaled into xo, zo, so); the status code */
+int ipm_solve(IPM *w, const double *Av, const double *b, const double *c, double *xo, double *zo, double *so,
+              int *iters);
+
 #endif
