@@ -291,6 +291,17 @@ class ForceSolution:
         }
 
 
+def layout_of(problem: ForceProblem) -> dict[str, Any]:
+    """The layout keywords of a solver for ``problem`` (beside its sizes ``m`` and ``K``): objective,
+    torque rows, torsion and ring-bending variables."""
+    return {
+        "objective": problem.objective,
+        "torque": problem.torque,
+        "torsion": problem.torsion,
+        "bending": problem.bending,
+    }
+
+
 def _values_one(fast: FastSOCP, prob: ForceProblem, pref: float) -> tuple:
     global _values_one
     from graspopt.planning.socp_values import values_one
@@ -435,15 +446,7 @@ class FastSOCP:
     @classmethod
     def for_problem(cls, problem: ForceProblem, **kw: Any) -> FastSOCP:
         """Build the structure for ``problem``'s sizes and load its data."""
-        fast = cls(
-            problem.m,
-            problem.K,
-            objective=problem.objective,
-            torque=problem.torque,
-            torsion=problem.torsion,
-            bending=problem.bending,
-            **kw,
-        )
+        fast = cls(problem.m, problem.K, **layout_of(problem), **kw)
         fast.update(problem)
         return fast
 

@@ -10,7 +10,7 @@ import time
 import numpy as np
 
 from graspopt.errors import Infeasible, InvalidInput, SolverFailed
-from graspopt.planning.socp import OBJECTIVES, ForceProblem, ForceSolution, _diagnose, _wrench_columns
+from graspopt.planning.socp import OBJECTIVES, ForceProblem, ForceSolution, _diagnose, _wrench_columns, layout_of
 
 __all__ = ["CvxpySOCP"]
 
@@ -96,14 +96,7 @@ class CvxpySOCP:
 
     @classmethod
     def for_problem(cls, problem: ForceProblem) -> CvxpySOCP:
-        ref = cls(
-            problem.m,
-            problem.K,
-            objective=problem.objective,
-            torque=problem.torque,
-            torsion=problem.torsion,
-            bending=problem.bending,
-        )
+        ref = cls(problem.m, problem.K, **layout_of(problem))
         ref.update(problem)
         return ref
 
