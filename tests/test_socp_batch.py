@@ -88,3 +88,66 @@ def test_stu_study_batch_equals_serial_holding():
     ok = ~np.isnan(serial)
     assert ok.sum() > 30
     np.testing.assert_allclose(batch[ok], serial[ok], rtol=0, atol=1e-9)
+
+
+def test_stu_design_batch_agrees_with_clarabel_at_tight_tolerance():
+    """The STU study's SOCPs (3 per design: BOHE at R_max and R_min, SOHE), solved in one compiled batch
+    per contact count, against Clarabel at 1e-10 one by one: the same feasible/infeasible split and the
+    same holding force to 1e-7 (relative, at least 1 N)."""
+    from graspopt.bench.design import MUS, _designs
+    from graspopt.design.stu import closed_forms
+    from graspopt.design.stu_socp import LOADS, SOCPHolding, _angles_batch, planar_arrays
+    from graspopt.io.schema import parse_spec
+    from graspopt.planning.conic import ClarabelBackend
+
+    st = parse_spec("study-settings", {"method": "socp"}, kind="stu-geometry")
+    p = _designs(400, seed=7)
+    d = closed_forms(p, MUS, vacuum=st.vacuum, fn_max=st.fn_max, fn_max_sohe=st.fn_max_sohe)
+    keep = np.flatnonzero(d.solvable)[:60]
+    p = {k: v[keep] for k, v in p.items()}
+    d = closed_forms(p, MUS, vacuum=st.vacuum, fn_max=st.fn_max, fn_max_sohe=st.fn_max_sohe)
+    h = SOCPHolding(st, MUS)
+    area2 = 2 * np.pi * p["cup_radius"] ** 2
+    jobs = [(0.5 * d.alpha[:, None], d.r_sohe, area2, st.fn_max_sohe)]
+    for n in np.unique(p["cup_sets"]).astype(int):
+        sel = np.flatnonzero(p["cup_sets"] == n)
+        phi_max, phi_min = _angles_batch(0.5 * p["theta"][sel], n, p["l_end"][sel], d.r_max_bohe[sel])
+        jobs += [
+            (phi_max, d.r_max_bohe[sel], area2[sel], st.fn_max),
+            (phi_min, d.r_min_bohe[sel], area2[sel], st.fn_max),
+        ]
+    n_solved = n_infeasible = 0
+    for phi, radius, a2, fn_max in jobs:
+        B = phi.shape[0]
+        fast = FastSOCP.for_problem(h._canonical(phi.shape[1]))
+        arrays = planar_arrays(phi, mu=h.mu, cup_area2=a2, radius=radius, fn_max=fn_max)
+        data, b, _ = fast.values_batch(
+            **arrays,
+            loads=np.broadcast_to(LOADS, (B, *LOADS.shape)),
+            gravity=np.zeros((B, 3)),
+            vacuum=np.full(B, st.vacuum),
+            vacuum_max=np.full(B, 80e3),
+            safety_factor=np.ones(B),
+        )
+        res = solve_batch(fast, data, b, 80e3)
+        ref = ClarabelBackend(
+            fast.n,
+            fast._indptr,
+            fast._indices,
+            fast.cones,
+            {"tol_gap_abs": 1e-10, "tol_gap_rel": 1e-10, "tol_feas": 1e-10},
+        )
+        for i in range(B):
+            ref.load(np.ascontiguousarray(data[i]), b[i], fast._q)
+            r = ref.solve()
+            assert r.status in ("Solved", "AlmostSolved", "PrimalInfeasible"), r.status
+            if r.status == "AlmostSolved":  # Clarabel could not reach 1e-10 here: no tight reference value
+                assert res.status[i] == "Solved"
+                continue
+            assert res.status[i] == r.status
+            if r.status == "Solved":
+                n_solved += 1
+                assert abs(res.t[i] - r.x[0]) <= 1e-7 * max(1.0, abs(r.x[0]))
+            else:
+                n_infeasible += 1
+    assert n_solved > 100 and n_infeasible > 10  # both kinds are exercised
