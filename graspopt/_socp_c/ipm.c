@@ -318,10 +318,14 @@ int ipm_solve(IPM *w, const double *Av, const double *b, const double *c_in, dou
         /* residuals (my sign convention: r = M [x;y;z;tau] - [0;0;s;kap]) */
         residual_parts(w, w->rx, w->ry, w->rz); /* rx = A'y + G'z, ry = -Ax, rz = -Gx */
         double hresx = norm_inf(w->rx, n); /* A'y + G'z without the tau term: the certificate residual */
-        double hresy = nrm2(w->ry, p), hresz_sum = 0;
-        for (int i = 0; i < mc; i++) hresz_sum += (w->rz[i] - s[i]) * (w->rz[i] - s[i]); /* -Gx - s */
-        double hresz = sqrt(hresz_sum);
         double cx = dot(c, x, n), by = dot(w->beq, y, p), hz = dot(w->h, z, mc);
+        double hresy = 0, hresz = 0; /* the unboundedness certificate's residuals, needed only when c'x < 0 */
+        if (cx < 0) {
+            double hz2 = 0;
+            for (int i = 0; i < mc; i++) hz2 += (w->rz[i] - s[i]) * (w->rz[i] - s[i]); /* -Gx - s */
+            hresy = nrm2(w->ry, p);
+            hresz = sqrt(hz2);
+        }
         for (int i = 0; i < n; i++) w->rx[i] += c[i] * tau;
         for (int i = 0; i < p; i++) w->ry[i] += w->beq[i] * tau;
         for (int i = 0; i < mc; i++) w->rz[i] += w->h[i] * tau - s[i];

@@ -245,7 +245,7 @@ int ipm_setup(IPM *w, int n, const long long *indptr, const long long *indices, 
     w->eps_dyn = 1e-13;
     w->maxit = 60;
     w->nref = 3;
-    w->equil = 10;
+    w->equil = 4;
     return 0;
 }
 
@@ -428,7 +428,7 @@ void kkt_solve2(IPM *w, const double *r1, const double *r2, double *s1, double *
 /* Ruiz equilibration, as Clarabel's default: each round divides every column and row of A by the square
  * root of its largest |entry|, rounded to a power of two so that the scaling itself is exact (one factor
  * per second-order cone, so that the cones are kept), until every norm lies within [1/2, 2] or after
- * w->equil rounds (10); the accumulated factors stay within 2^-13 .. 2^13.
+ * w->equil rounds (4); the accumulated factors stay within 2^-13 .. 2^13.
  * b and c follow. Measured: 9.24 -> 8.16 iterations on the STU design SOCPs (worst objective 4.4e-9 from
  * Clarabel at 1e-10 over 1800 of them), 3-D cup family 9.5 as without equilibration (square-root factors
  * not rounded to powers of two: STU 7.86, 3-D 10.9). */

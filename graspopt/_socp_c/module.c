@@ -20,7 +20,7 @@ static void Solver_dealloc(SolverObject *self) {
 static int Solver_init(SolverObject *self, PyObject *args, PyObject *kw) {
     static char *kwlist[] = {"n",      "indptr", "indices", "p",      "l",       "socdims",     "feastol",
                              "abstol", "reltol", "maxit",   "delta", "refine", "verbose", "equilibrate", NULL};
-    int n, p, l, maxit = 60, nref = 3, verbose = 0, equil = 10;
+    int n, p, l, maxit = 60, nref = 3, verbose = 0, equil = 4;
     double feastol = 1e-8, abstol = 1e-8, reltol = 1e-8, delta = 1e-9;
     PyObject *oip, *oix, *osd;
     if (!PyArg_ParseTupleAndKeywords(args, kw, "iOOiiO|dddidiii", kwlist, &n, &oip, &oix, &p, &l, &osd, &feastol,
