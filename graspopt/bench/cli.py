@@ -4,6 +4,11 @@
   interpreter (median of several runs), against the same command with the modules the plan path
   imported before imports were made lazy (CasADi, SciPy's optimize and integrate, all planners) —
   measured in the same run.
+  ``extra``: ``plan_in_process_s``, the plan alone (``graspopt.plan`` on the loaded problem, first call in
+  a fresh process after the planner's imports: the hand model from URDF, the wrap, the nonlinear hold
+  states, the SOCPs and the 1 mm slip analysis), so start-up and planning can be told apart; ``cpu_s`` /
+  ``cpu_min_s`` the process's CPU time (user + system; median, least) and ``baseline_cpu_s`` the
+  baseline's, which other jobs on a shared machine inflate much less than the wall time.
 - ``cli.import_time``: ``python -X importtime`` of the same command: the total import time and, in
   ``extra``, the largest top-level packages (cumulative, ms), against the bare interpreter start-up.
 """
@@ -12,6 +17,7 @@ from __future__ import annotations
 
 import compileall
 import os
+import resource
 import statistics
 import subprocess
 import sys
@@ -23,6 +29,13 @@ from graspopt.bench import BenchRow
 NAME = "cli"
 PROBLEM = "stu_soccer_ball.toml"
 _RUN = "import sys; from graspopt.cli import main; sys.exit(main(['plan', {path!r}]))"
+#: the plan alone in a fresh process (the CLI's one-thread OpenBLAS, the planner's modules imported first)
+_PLAN_ONLY = (
+    "import os; os.environ.setdefault('OPENBLAS_NUM_THREADS', '1'); import time, graspopt; "
+    "import graspopt.planning.registry as r; p = graspopt.load_problem({path!r}); r._load(('stu-hand', "
+    "'half-enveloping')); import graspopt.planning.stu_slip, graspopt.mechanics.stu_hold, graspopt.planning.socp; "
+    "t = time.perf_counter(); graspopt.plan(p); print('PLAN_S=%r' % (time.perf_counter() - t))"
+)
 _EAGER = "import casadi, scipy.optimize, scipy.integrate; import graspopt.planning.registry as r; r._load(); "
 
 
@@ -34,18 +47,37 @@ def _problem() -> Path | None:
     return None
 
 
-def _wall(code: str, runs: int, *, importtime: bool = False) -> tuple[float, str]:
-    """Median wall seconds of ``python -c code`` (output discarded), and the last run's stderr."""
+def _wall(code: str, runs: int, *, importtime: bool = False, cpu: list[float] | None = None) -> tuple[float, str]:
+    """Median wall seconds of ``python -c code`` (output discarded), and the last run's stderr; ``cpu`` collects
+    each run's CPU seconds (user + system of the child: less sensitive than wall time to other jobs)."""
     times, err = [], ""
     args = [sys.executable] + (["-X", "importtime"] if importtime else []) + ["-c", code]
     for _ in range(runs):
+        r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
         t0 = time.perf_counter()
         r = subprocess.run(args, capture_output=True, text=True, timeout=120)
         times.append(time.perf_counter() - t0)
+        r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        if cpu is not None:
+            cpu.append(r1.ru_utime - r0.ru_utime + r1.ru_stime - r0.ru_stime)
         if r.returncode != 0:
             raise RuntimeError(f"`{code}` exited {r.returncode}: {r.stderr.strip()[-300:]}")
         err = r.stderr
     return statistics.median(times), err
+
+
+def _plan_only(path: Path, runs: int) -> float:
+    """Median seconds of the plan alone (:data:`_PLAN_ONLY`), each in a fresh interpreter."""
+    out = []
+    for _ in range(runs):
+        r = subprocess.run(
+            [sys.executable, "-c", _PLAN_ONLY.format(path=str(path))], capture_output=True, text=True, timeout=120
+        )
+        line = [ln for ln in r.stdout.splitlines() if ln.startswith("PLAN_S=")]
+        if r.returncode != 0 or not line:
+            raise RuntimeError(f"plan-only run exited {r.returncode}: {r.stderr.strip()[-300:]}")
+        out.append(float(line[-1][len("PLAN_S=") :]))
+    return statistics.median(out)
 
 
 def _imports(stderr: str) -> tuple[float, dict[str, float]]:
@@ -74,9 +106,12 @@ def run(quick: bool = False) -> list[BenchRow]:
     # otherwise compile every graspopt module from source in each run: +0.1-0.3 s here)
     compileall.compile_dir(str(Path(__file__).resolve().parents[1]), quiet=1)
     _wall(code, 1)  # warm the file cache
-    t_plan, _ = _wall(code, runs)
-    t_eager, _ = _wall(_EAGER + code, 1 if quick else runs)
+    cpu_plan: list[float] = []
+    cpu_eager: list[float] = []
+    t_plan, _ = _wall(code, runs, cpu=cpu_plan)
+    t_eager, _ = _wall(_EAGER + code, 1 if quick else runs, cpu=cpu_eager)
     t_bare, _ = _wall("pass", 1 if quick else runs)
+    t_plan_only = _plan_only(path, 1 if quick else 3)
     _, err = _wall(code, 1, importtime=True)
     total, largest = _imports(err)
     _, err_bare = _wall("pass", 1, importtime=True)
@@ -92,7 +127,15 @@ def run(quick: bool = False) -> list[BenchRow]:
             t_eager,
             t_eager / t_plan,
             "<= 0.3 s",
-            {"bare_interpreter_s": t_bare, "runs": runs, "load1": load},
+            {
+                "bare_interpreter_s": t_bare,
+                "plan_in_process_s": t_plan_only,
+                "cpu_s": statistics.median(cpu_plan),
+                "cpu_min_s": min(cpu_plan),
+                "baseline_cpu_s": statistics.median(cpu_eager),
+                "runs": runs,
+                "load1": load,
+            },
             key="cli.plan_stu",
         ),
         BenchRow(
