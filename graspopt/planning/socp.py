@@ -2,8 +2,9 @@
 
 Shared by every planner. Two public steps (build, then solve), two implementations of one model:
 
-- :class:`CvxpySOCP`: the readable cvxpy + Clarabel reference (DPP-parameterised, so it can also be
-  re-solved by changing parameters); tests compare everything against it.
+- :class:`~graspopt.planning.socp_cvxpy.CvxpySOCP` (its own module, which imports cvxpy): the readable
+  cvxpy + Clarabel reference (DPP-parameterised, so it can also be re-solved by changing parameters);
+  tests compare everything against it.
 - :class:`FastSOCP`: the fast re-solve path for sweeps and control loops. It writes the conic form
   ``min q'x  s.t.  A x + s = b,  s ∈ K`` once, with a fixed sparsity pattern, and hands it to a
   solver back-end (:mod:`graspopt.planning.conic`): by default the compiled interior-point method of
@@ -57,7 +58,7 @@ import math
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
-from functools import cached_property
+from functools import cached_property, partial
 from typing import Any
 
 import numpy as np
@@ -69,7 +70,6 @@ __all__ = [
     "ForceProblem",
     "ForceSolution",
     "FastSOCP",
-    "CvxpySOCP",
     "solve_force",
     "OBJECTIVES",
     "unit_loads",
@@ -291,6 +291,25 @@ class ForceSolution:
         }
 
 
+def layout_of(problem: ForceProblem) -> dict[str, Any]:
+    """The layout keywords of a solver for ``problem`` (beside its sizes ``m`` and ``K``): objective,
+    torque rows, torsion and ring-bending variables."""
+    return {
+        "objective": problem.objective,
+        "torque": problem.torque,
+        "torsion": problem.torsion,
+        "bending": problem.bending,
+    }
+
+
+def _values_one(fast: FastSOCP, prob: ForceProblem, pref: float) -> tuple:
+    global _values_one
+    from graspopt.planning.socp_values import values_one
+
+    _values_one = values_one  # later calls go straight there
+    return values_one(fast, prob, pref)
+
+
 def _wrench_columns(cs: ContactSet, torque: bool) -> tuple[np.ndarray, ...]:
     """Per-contact wrench columns, each (E, m): t1, t2, ρ n (torsion), n (E = 6 or 3).
 
@@ -427,15 +446,7 @@ class FastSOCP:
     @classmethod
     def for_problem(cls, problem: ForceProblem, **kw: Any) -> FastSOCP:
         """Build the structure for ``problem``'s sizes and load its data."""
-        fast = cls(
-            problem.m,
-            problem.K,
-            objective=problem.objective,
-            torque=problem.torque,
-            torsion=problem.torsion,
-            bending=problem.bending,
-            **kw,
-        )
+        fast = cls(problem.m, problem.K, **layout_of(problem), **kw)
         fast.update(problem)
         return fast
 
@@ -542,10 +553,8 @@ class FastSOCP:
     def _values(self, prob: ForceProblem, pref: float | None = None) -> tuple[np.ndarray, np.ndarray]:
         """Constraint values (in CSC order) and right-hand side for ``prob``; keeps the source vector
         (the wrench columns of the solution are views into it)."""
-        from graspopt.planning.socp_values import values_one
-
         pref = self._pref if pref is None else pref
-        data, b, src, nonzero = values_one(self, prob, pref)
+        data, b, src, nonzero = _values_one(self, prob, pref)
         if (nonzero[0] and not self.torsion) or (nonzero[1] and not self.bending):
             self._check(prob, nonzero)  # raises
         self._src = src
@@ -617,7 +626,6 @@ class FastSOCP:
         pref = float(problem.vacuum_max)
         data, b = self._values(problem, pref)
         self._pref = pref
-        q = self._q
         self._problem = problem
         self._vacuum = float(problem.vacuum)
         if self._solver is None:
@@ -626,7 +634,7 @@ class FastSOCP:
             t0 = time.perf_counter()
             self._solver = make_backend(self.solver, self.n, self._indptr, self._indices, self.cones, self._settings)
             self.build_s = time.perf_counter() - t0
-        self._solver.load(data, b, q)
+        self._solver.load(data, b, self._q, copy=False)  # b is fresh from _values: no copy needed
 
     @property
     def cones(self) -> list[tuple[str, int]]:
@@ -662,7 +670,9 @@ class FastSOCP:
         """
         if self._solver is None or self._problem is None:
             raise InvalidInput("FastSOCP.solve: call update(problem) first", key="problem")
-        sol = self._solver.solve()
+        sol = self._solver.solve_raw()  # (x, z, iterations, solver, seconds) when solved, else a ConicResult
+        if type(sol) is tuple:
+            return self._lazy(self._problem, *sol)
         dt = sol.solve_s
         status = sol.status
         prob = self._problem
@@ -681,242 +691,59 @@ class FastSOCP:
 
     def _extract(self, prob: ForceProblem, sol: Any, dt: float) -> ForceSolution:
         """The solution: scalars now, arrays on first access (:mod:`graspopt.planning.socp_lazy`)."""
-        from graspopt.planning.socp_lazy import LazyForceSolution
-        from graspopt.planning.socp_values import wrench_views
+        return self._lazy(prob, sol.x, sol.z, sol.iterations, sol.solver, dt)
 
-        K, m, nv, E = self.K, self.m, self.nv, self.E
-        x = sol.x
-        z = sol.z
-        t = float(x[0])
+    def _lazy(self, prob: ForceProblem, x: np.ndarray, z: np.ndarray, iterations: int, solver: str, dt: float) -> Any:
+        global _LazyForceSolution
+        if _LazyForceSolution is None:
+            from graspopt.planning.socp_lazy import LazyForceSolution
+
+            _LazyForceSolution = LazyForceSolution
         vacuum = float(x[1]) * self._pref if self.objective == "min_vacuum" else self._vacuum
-        src = self._src
-        z0, soc0, nf, jb, p_rows, torsion, bending = (
-            self._n_zero,
-            self._soc0,
-            self.nf,
-            self._jb,
-            self._p_rows,
-            self.torsion,
-            self.bending,
-        )
-
-        def fill() -> dict[str, Any]:
-            cs = prob.contacts
-            blk = x[2:].reshape(K, m, nv)
-            u = blk[:, :, nv - 1]
-            eqd = z[1 : 1 + K * E].reshape(K, E)
-            if p_rows is not None:
-                vac_lo, vac_d = float(z[p_rows[0]]), float(z[p_rows[1]])
-            else:
-                vac_lo, vac_d = 0.0, abs(float(z[0]))
-            return {
-                "push": cs.fn_min[None, :] + (cs.fn_max - cs.fn_min)[None, :] * u,
-                "friction": blk[:, :, 0:2],
-                "torsion_scaled": blk[:, :, 2] if torsion else np.zeros((K, m)),
-                # the sensitivity of the objective to load k is its multiplier times the load
-                "load_duals": np.abs((eqd[:, :3] * prob.loads).sum(axis=1)),
-                "cone_duals": z[soc0 : soc0 + K * m * nf : nf].reshape(K, m),
-                "lo_duals": z[z0 : z0 + K * m].reshape(K, m),
-                "hi_duals": z[z0 + K * m : z0 + 2 * K * m].reshape(K, m),
-                "vac_dual": vac_d,
-                "vac_lo_dual": vac_lo,
-                "bending": blk[:, :, jb : jb + 2] if bending else None,
-                "wrench": wrench_views(self, src),
-            }
-
-        return LazyForceSolution.make(
-            fill,
+        return _LazyForceSolution.make(
+            partial(_solution_arrays, self, prob, x, z, self._src),
             status="optimal",
             objective=self.objective,
-            t=t,
+            t=float(x[0]),
             vacuum=vacuum,
             solve_s=dt,
-            iterations=sol.iterations,
-            solver=sol.solver,
+            iterations=iterations,
+            solver=solver,
             problem=prob,
         )
 
 
-# ---------------------------------------------------------------- the cvxpy reference
+_LazyForceSolution: Any = None
 
 
-class CvxpySOCP:
-    """The readable reference: the same model written in cvxpy, solved by Clarabel.
+def _solution_arrays(fast: FastSOCP, prob: ForceProblem, x: np.ndarray, z: np.ndarray, src: np.ndarray) -> dict:
+    """The array fields of a :class:`ForceSolution` from the raw solver vectors ``x`` and ``z``."""
+    from graspopt.planning.socp_values import wrench_views
 
-    Parameterised (DPP), so ``update(problem)`` + ``solve()`` re-solves without re-writing the model
-    (cvxpy still re-canonicalises cheaply and calls Clarabel from scratch); building a new
-    :class:`CvxpySOCP` per problem is the "rebuild" baseline. The push ``F_N`` is its own variable
-    here (the fast path substitutes ``F_N = fn_min + Δ u``), so the two are independent formulations.
-    """
-
-    def __init__(
-        self,
-        m: int,
-        K: int = 1,
-        *,
-        objective: str = "max_load",
-        torque: bool = False,
-        torsion: bool = False,
-        bending: bool = False,
-    ) -> None:
-        import cvxpy as cp
-
-        if objective not in OBJECTIVES:
-            raise InvalidInput(f"objective = {objective!r}: expected one of {OBJECTIVES}", key="objective")
-        self.m, self.K, self.objective, self.torque, self.torsion = m, K, objective, torque, torsion
-        self.bending = bending
-        E = 6 if torque else 3
-        self.E = E
-        P = self.par = {
-            "w1": cp.Parameter((E, m)),
-            "w2": cp.Parameter((E, m)),
-            "wt": cp.Parameter((E, m)),
-            "wb1": cp.Parameter((E, m)),  # ring bending about t1 / t2 (torque rows only)
-            "wb2": cp.Parameter((E, m)),
-            "M": cp.Parameter(m, nonneg=True),
-            "wn": cp.Parameter((E, m)),
-            "wS": cp.Parameter(E),  # wn @ (S P_ref): the suction wrench per unit p
-            "mu": cp.Parameter(m, nonneg=True),
-            "muS": cp.Parameter(m, nonneg=True),  # μ S P_ref
-            "lo": cp.Parameter(m),
-            "hi": cp.Parameter(m),
-            "loads": cp.Parameter((K, 3)),
-            "g": cp.Parameter(3),
-            "fix": cp.Parameter(),  # p (form a) or t (form b)
-            "pmax": cp.Parameter(),
-        }
-        self.t = cp.Variable()
-        self.p = cp.Variable()
-        self.ft = [cp.Variable((m, 2)) for _ in range(K)]
-        self.tau = [cp.Variable(m) for _ in range(K)] if torsion else None
-        self.bend = [cp.Variable((m, 2)) for _ in range(K)] if bending else None
-        self.fn = [cp.Variable(m) for _ in range(K)]
-        cons: dict[str, list] = {"eq": [], "lo": [], "hi": [], "cone": [], "bend": [], "fix": [], "plo": [], "phi": []}
-        for k in range(K):
-            body = cp.hstack([self.ft[k], cp.reshape(self.tau[k], (m, 1), order="C")]) if torsion else self.ft[k]
-            cons["cone"].append(cp.SOC(cp.multiply(P["mu"], self.fn[k]) + P["muS"] * self.p, body, axis=1))
-            cons["lo"].append(self.fn[k] >= P["lo"])
-            cons["hi"].append(self.fn[k] <= P["hi"])
-            w = P["w1"] @ self.ft[k][:, 0] + P["w2"] @ self.ft[k][:, 1] + P["wn"] @ self.fn[k] - P["wS"] * self.p
-            if torsion:
-                w = w + P["wt"] @ self.tau[k]
-            if bending:
-                w = w + P["wb1"] @ self.bend[k][:, 0] + P["wb2"] @ self.bend[k][:, 1]
-                cons["bend"].append(cp.SOC(P["M"], self.bend[k], axis=1))
-            load = P["loads"][k] * self.t + P["g"]
-            if torque:
-                load = cp.hstack([load, np.zeros(3)])
-            cons["eq"].append(w + load == 0)
-        if objective == "max_load":
-            cons["fix"].append(self.p == P["fix"])
-            obj = cp.Maximize(self.t)
-        else:
-            cons["fix"].append(self.t == P["fix"])
-            cons["plo"].append(self.p >= 0)
-            cons["phi"].append(self.p <= P["pmax"])
-            obj = cp.Minimize(self.p)
-        self.cons = cons
-        self.prob = cp.Problem(obj, [c for group in cons.values() for c in group])
-        self._problem: ForceProblem | None = None
-
-    @classmethod
-    def for_problem(cls, problem: ForceProblem) -> CvxpySOCP:
-        ref = cls(
-            problem.m,
-            problem.K,
-            objective=problem.objective,
-            torque=problem.torque,
-            torsion=problem.torsion,
-            bending=problem.bending,
-        )
-        ref.update(problem)
-        return ref
-
-    def is_dpp(self) -> bool:
-        return bool(self.prob.is_dpp())
-
-    def update(self, problem: ForceProblem) -> None:
-        """Set every parameter from ``problem``."""
-        cs = problem.contacts
-        w1, w2, wt, wn = _wrench_columns(cs, self.torque)
-        pref = float(problem.vacuum_max)
-        P = self.par
-        P["w1"].value, P["w2"].value, P["wt"].value, P["wn"].value = w1, w2, wt, wn
-        wb1, wb2 = np.zeros_like(w1), np.zeros_like(w1)
-        if self.torque:
-            wb1[3:], wb2[3:] = cs.frames[:, :, 0].T, cs.frames[:, :, 1].T
-        P["wb1"].value, P["wb2"].value, P["M"].value = wb1, wb2, cs.bending_limit
-        P["wS"].value = wn @ (cs.suction_area * pref)
-        P["mu"].value = cs.mu
-        P["muS"].value = cs.mu * cs.suction_area * pref
-        P["lo"].value, P["hi"].value = cs.fn_min, cs.fn_max
-        P["loads"].value = problem.loads
-        P["g"].value = problem.gravity
-        P["fix"].value = problem.vacuum / pref if self.objective == "max_load" else problem.safety_factor
-        P["pmax"].value = 1.0
-        self._pref = pref
-        self._problem = problem
-
-    def feasible(self) -> bool:
-        self.prob.solve(solver="CLARABEL")
-        return self.prob.status in ("optimal", "optimal_inaccurate")
-
-    def solve(self, *, diagnose: bool = True) -> ForceSolution:
-        """Solve; raises :class:`Infeasible` (with the group) or :class:`SolverFailed`."""
-        import cvxpy as cp
-
-        prob = self._problem
-        if prob is None:
-            raise InvalidInput("CvxpySOCP.solve: call update(problem) first", key="problem")
-        t0 = time.perf_counter()
-        try:
-            self.prob.solve(solver="CLARABEL")
-        except cp.error.SolverError as e:
-            raise SolverFailed(f"cvxpy/Clarabel failed: {e}", status="error", problem=prob) from None
-        dt = time.perf_counter() - t0
-        st = self.prob.status
-        if st in ("infeasible", "infeasible_inaccurate"):
-            group, why = _diagnose(prob, lambda p: CvxpySOCP.for_problem(p).feasible()) if diagnose else ("unknown", "")
-            raise Infeasible(f"resistible-force SOCP infeasible ({group}): {why}", group=group, problem=prob)
-        if st not in ("optimal", "optimal_inaccurate"):
-            raise SolverFailed(f"cvxpy/Clarabel status {st}", status=st, problem=prob)
-        K, m = self.K, self.m
-        ft = np.array([v.value for v in self.ft])
-        tau_s = np.array([v.value for v in self.tau]) if self.torsion else np.zeros((K, m))
-        bend = np.array([v.value for v in self.bend]) if self.bending else None
-        push = np.array([v.value for v in self.fn])
-        c = self.cons
-        load_duals = np.array([abs(float(np.asarray(e.dual_value)[:3] @ prob.loads[k])) for k, e in enumerate(c["eq"])])
-        cone_d = np.array([np.asarray(cc.dual_value[0]).reshape(m) for cc in c["cone"]])
-        lo_d = np.array([np.asarray(cc.dual_value).reshape(m) for cc in c["lo"]])
-        hi_d = np.array([np.asarray(cc.dual_value).reshape(m) for cc in c["hi"]])
-        if self.objective == "min_vacuum":
-            vac_d, vac_lo = float(c["phi"][0].dual_value), float(c["plo"][0].dual_value)
-            vacuum = float(self.p.value) * self._pref
-        else:
-            vac_d, vac_lo = abs(float(c["fix"][0].dual_value)), 0.0
-            vacuum = prob.vacuum
-        stats = self.prob.solver_stats
-        return ForceSolution(
-            status="optimal",
-            objective=self.objective,
-            t=float(self.t.value),
-            vacuum=vacuum,
-            push=push,
-            friction=ft,
-            torsion_scaled=tau_s,
-            load_duals=load_duals,
-            cone_duals=cone_d,
-            lo_duals=lo_d,
-            hi_duals=hi_d,
-            vac_dual=vac_d,
-            vac_lo_dual=vac_lo,
-            solve_s=dt,
-            iterations=int(stats.num_iters or 0) if stats is not None else 0,
-            solver="cvxpy-clarabel",
-            problem=prob,
-            bending=bend,
-        )
+    K, m, nv, E = fast.K, fast.m, fast.nv, fast.E
+    z0, soc0, nf, jb, p_rows = fast._n_zero, fast._soc0, fast.nf, fast._jb, fast._p_rows
+    cs = prob.contacts
+    blk = x[2:].reshape(K, m, nv)
+    u = blk[:, :, nv - 1]
+    eqd = z[1 : 1 + K * E].reshape(K, E)
+    if p_rows is not None:
+        vac_lo, vac_d = float(z[p_rows[0]]), float(z[p_rows[1]])
+    else:
+        vac_lo, vac_d = 0.0, abs(float(z[0]))
+    return {
+        "push": cs.fn_min[None, :] + (cs.fn_max - cs.fn_min)[None, :] * u,
+        "friction": blk[:, :, 0:2],
+        "torsion_scaled": blk[:, :, 2] if fast.torsion else np.zeros((K, m)),
+        # the sensitivity of the objective to load k is its multiplier times the load
+        "load_duals": np.abs((eqd[:, :3] * prob.loads).sum(axis=1)),
+        "cone_duals": z[soc0 : soc0 + K * m * nf : nf].reshape(K, m),
+        "lo_duals": z[z0 : z0 + K * m].reshape(K, m),
+        "hi_duals": z[z0 + K * m : z0 + 2 * K * m].reshape(K, m),
+        "vac_dual": vac_d,
+        "vac_lo_dual": vac_lo,
+        "bending": blk[:, :, jb : jb + 2] if fast.bending else None,
+        "wrench": wrench_views(fast, src),
+    }
 
 
 def solve_force(problem: ForceProblem, *, method: str = "fast") -> ForceSolution:
@@ -924,6 +751,8 @@ def solve_force(problem: ForceProblem, *, method: str = "fast") -> ForceSolution
     if method == "fast":
         return FastSOCP.for_problem(problem).solve()
     if method == "cvxpy":
+        from graspopt.planning.socp_cvxpy import CvxpySOCP
+
         return CvxpySOCP.for_problem(problem).solve()
     raise InvalidInput(f"method = {method!r}: expected 'fast' or 'cvxpy'", key="method")
 
@@ -932,3 +761,13 @@ def unit_loads(directions: Sequence[Sequence[float]]) -> np.ndarray:
     """Normalise load directions, shape (K, 3)."""
     d = np.atleast_2d(np.asarray(directions, dtype=float))
     return d / np.linalg.norm(d, axis=1, keepdims=True)
+
+
+def __getattr__(name: str) -> Any:
+    """``CvxpySOCP`` lives in :mod:`graspopt.planning.socp_cvxpy` (imported on first use, so importing
+    this module never needs cvxpy)."""
+    if name == "CvxpySOCP":
+        from graspopt.planning.socp_cvxpy import CvxpySOCP
+
+        return CvxpySOCP
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
