@@ -8,7 +8,7 @@ Independent numbers:
   weight; moment balance forces Σ f_t = 0), so the 6.151 N figure is not taken on trust;
 - the acceptance figures of issue 10: every direction holds at 0.9 x its planned force (the force at
   1 mm of slide of the planner's model beyond first slip), and the median sim/planned ratio is at most 1.5
-  (measured on a sample of 8 of the 22 objects, 19 directions: min 0.907, median 0.998, max 1.546).
+  (measured over the 29 objects, 61 directions: min 0.927, quartiles 0.967 / 1.002 / 1.025, max 1.084).
 
 MuJoCo's result is never compared with itself; the plan's numbers are the ones under test.
 """
