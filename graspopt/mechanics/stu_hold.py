@@ -26,7 +26,7 @@ wire tensions)::
   MuJoCo enforces too). A straight root (BOHE: every joint before the tangent point P is at 0 in the wrap) is
   pushed outward by the object where the tendon's torque does not hold it; the limit then holds those joints.
   ``HoldState.statics.locked`` marks them, and :func:`~graspopt.mechanics.stu_statics.statics_maps` keeps
-  them locked (``δq_j = 0``); :func:`~graspopt.mechanics.stu_statics.limit_reaction` gives their torque.
+  them locked (``δq_j = 0``); a locked joint's finger-row residual is the limit's torque on it (>= 0).
 
 **Solution**: a quasi-Newton method on the tangent matrix of
 :func:`~graspopt.mechanics.stu_statics.tangent_system` (FK, Jacobians, frames and lever arms at the

@@ -84,8 +84,6 @@ __all__ = [
     "statics_at_wrap",
     "statics_maps",
     "tangent_system",
-    "lock_rows",
-    "limit_reaction",
 ]
 
 SIDES = ("right", "left")
@@ -395,7 +393,10 @@ def statics_maps(
     rhs[nq + nu :, 0] = -st.D.T @ st.q
     rhs[nq + nu :, 1] = 1.0
     rhs[nq : nq + 3, 2:] = -dirs.T
-    lock_rows(st, M, rhs)
+    if st.locked is not None:  # a joint at its lower limit stays there: q_j + δq_j = 0 (tangent_system's row)
+        j = np.flatnonzero(st.locked)
+        rhs[j] = 0.0
+        rhs[j, 0] = -st.q[j]
     try:
         Z = np.linalg.solve(M, rhs)
     except np.linalg.LinAlgError as e:  # pragma: no cover - singular only for broken geometry
@@ -470,35 +471,18 @@ def tangent_system(
     M[nq : nq + nu, :nq] = Au.T @ kAq
     M[nq : nq + nu, nq : nq + nu] = -(Au.T @ kAu)
     M[nq + nu :, :nq] = st.D.T
-    lock_rows(st, M)
+    _lock_rows(st, M)
     return M, Aq, Au, kc
 
 
-def lock_rows(st: FingerStatics, M: np.ndarray, rhs: np.ndarray | None = None) -> None:
-    """In place: the rows of joints at their lower limit (``st.locked``) become ``δq_j = 0`` in ``M``
-    (and 0 in ``rhs``, any number of columns): the limit's reaction takes the joint's equilibrium row."""
+def _lock_rows(st: FingerStatics, M: np.ndarray) -> None:
+    """In place: the rows of joints at their lower limit (``st.locked``) become ``δq_j = ...`` in ``M``: the
+    limit's reaction takes the joint's equilibrium row (the right-hand side is the caller's)."""
     if st.locked is None or not np.any(st.locked):
         return
     j = np.flatnonzero(st.locked)
     M[j, :] = 0.0
     M[j, j] = 1.0
-    if rhs is not None:
-        rhs[j] = 0.0
-
-
-def limit_reaction(st: FingerStatics, dq: np.ndarray, lam: np.ndarray, w: np.ndarray) -> np.ndarray:
-    """Per joint, the torque [N m] its lower limit exerts (>= 0 where the limit holds the joint; 0 for a
-    free joint), from the finger rows ``K (q + δq) - D λ + Σ_c J_cᵀ R_c w_c`` at a state."""
-    if st.locked is None or not np.any(st.locked):
-        return np.zeros(st.nq)
-    nw = w.shape[1]
-    fin = st.k * (st.q + dq) - st.D @ lam
-    for c in range(st.m):
-        R = st.frames[c]
-        fin += st.J[c, :3].T @ (R @ w[c, :3])
-        if nw == 6:
-            fin += st.J[c, 3:].T @ (R @ w[c, 3:])
-    return np.where(st.locked, fin, 0.0)
 
 
 def _skew(v: np.ndarray) -> np.ndarray:
