@@ -113,10 +113,14 @@ def force_at_slip(
     locked = np.zeros(nq, dtype=bool) if st.locked is None else np.asarray(st.locked, dtype=bool).copy()
 
     bases: dict[tuple, tuple[np.ndarray, np.ndarray]] = {}
+    last: list = []  # (matrix, inverse) of the last base built: a neighbour for a rank-one update
 
     def base_solution() -> tuple[np.ndarray, np.ndarray]:
         """The inverse of the sticking system's matrix (slack wires: λ = 0 rows; locked joints: q_j + δq_j = 0
-        rows) and its solution (n0, 2) for the two right-hand sides; one per set of slack wires and locked joints."""
+        rows) and its solution (n0, 2) for the two right-hand sides; one per set of slack wires and locked joints.
+        A set that differs from the last one built by one row (a joint released or locked, a wire gone slack)
+        updates that inverse by Sherman-Morrison instead of inverting again (the releases of a straight root
+        come one joint at a time)."""
         key = (tuple(sorted(slack)), tuple(np.flatnonzero(locked).tolist()))
         if key not in bases:
             M, b = M0.copy(), np.stack([rhs0, rhs1], axis=1)
@@ -129,7 +133,20 @@ def force_at_slip(
                 M[j, :] = 0.0
                 M[j, j] = 1.0
                 b[j, 0], b[j, 1] = -st.q[j], 0.0
-            Minv = np.linalg.inv(M)
+            Minv = None
+            if last:
+                M_prev, inv_prev = last
+                rows = np.flatnonzero(np.any(M != M_prev, axis=1))
+                if rows.size == 1:  # M = M_prev + e_r vᵀ
+                    r = int(rows[0])
+                    v = M[r] - M_prev[r]
+                    vA = v @ inv_prev
+                    den = 1.0 + vA[r]
+                    if abs(den) > 1e-8:
+                        Minv = inv_prev - np.outer(inv_prev[:, r], vA) / den
+            if Minv is None:
+                Minv = np.linalg.inv(M)
+            last[:] = [M, Minv]
             bases[key] = (Minv, Minv @ b)
         return bases[key]
 
