@@ -192,11 +192,12 @@ def _binding(
 def optimise_design(ev: Any, study: Any, table: Any, i_best: int, hold_min: float) -> dict[str, Any]:
     """Optimise from the best grid point of each cup-set count; return the report (file units).
 
-    ``ev`` is the :class:`~graspopt.design.stu.STUGeometryEvaluator`, ``table`` the study's results,
+    ``ev`` is the :class:`~graspopt.design.stu_study.STUGeometryEvaluator`, ``table`` the study's results,
     ``i_best`` the row of the best grid point, ``hold_min`` [N] the holding force to keep (the NLP
     enforces it; the study's other ``[constraints]`` are checked on the re-scored design).
     """
-    from graspopt.design.stu import _file_params, _si_params, closed_forms
+    from graspopt.design.stu import closed_forms
+    from graspopt.design.stu_study import _file_params, _si_params
 
     st = ev.settings
     axes = {a.key: a for a in study.axes}

@@ -78,7 +78,7 @@ def planar_arrays(
 class SOCPHolding:
     """Holding force of STU designs from the resistible-force SOCP (fast path), per case.
 
-    Build once per process (:class:`~graspopt.design.stu.STUGeometryEvaluator` does); :meth:`cases`
+    Build once per process (:class:`~graspopt.design.stu_study.STUGeometryEvaluator` does); :meth:`cases`
     re-solves the cached solvers for a batch. ``method``: ``"fast"`` (default: all SOCPs of one size
     in one call, :func:`graspopt.planning.socp_batch.solve_batch`), ``"fast-serial"`` (one
     :meth:`hold` per SOCP, the same numbers; the reference for the batch) or ``"cvxpy-rebuild"``.

@@ -67,7 +67,7 @@ __all__ = [
 
 #: study kind → module that registers its specs and evaluator (imported on demand).
 STUDY_KINDS: dict[str, str] = {
-    "stu-geometry": "graspopt.design.stu",
+    "stu-geometry": "graspopt.design.stu_study",
     "fluid-fingertip": "graspopt.design.fluid",
     "sheet-stiffness": "graspopt.design.sheet",
 }
