@@ -29,12 +29,12 @@ the full linear statics as cvxpy equalities (no elimination), for tests and the 
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
+from graspopt._validate import nonneg, positive
 from graspopt.errors import Infeasible, InvalidInput, SolverFailed
 from graspopt.mechanics.stu_statics import StaticsMaps
 
@@ -65,7 +65,7 @@ class StaticsProblem:
     def __post_init__(self) -> None:
         if self.objective not in OBJECTIVES:
             raise InvalidInput(f"objective = {self.objective!r}: expected one of {OBJECTIVES}", key="objective")
-        for k in ("mu", "cup_area", "vacuum", "stroke", "force"):
+        for k, unit in (("mu", None), ("cup_area", "mm2"), ("vacuum", "kPa"), ("stroke", "mm"), ("force", "N")):
             v = getattr(self, k)
             if v is None and k == "stroke":
                 if self.objective == "max_load":
@@ -74,10 +74,8 @@ class StaticsProblem:
                     f"StaticsProblem.stroke = None: a free stroke needs objective 'max_load', not {self.objective!r}",
                     key="stroke",
                 )
-            if not (math.isfinite(v) and v >= 0):
-                raise InvalidInput(f"StaticsProblem.{k} = {v!r}: expected finite >= 0 (SI)", key=k, value=v)
-        if not (math.isfinite(self.vacuum_max) and self.vacuum_max > 0):
-            raise InvalidInput(f"vacuum_max = {self.vacuum_max!r} Pa: expected > 0", key="vacuum_max")
+            nonneg(v, k, unit, owner="StaticsProblem")
+        positive(self.vacuum_max, "vacuum_max", "kPa", owner="StaticsProblem")
         if self.states is None:
             object.__setattr__(self, "states", tuple(range(self.maps.directions.shape[0])))
 
