@@ -196,7 +196,6 @@ def optimise_design(ev: Any, study: Any, table: Any, i_best: int, hold_min: floa
     ``i_best`` the row of the best grid point, ``hold_min`` [N] the holding force to keep (the NLP
     enforces it; the study's other ``[constraints]`` are checked on the re-scored design).
     """
-    from graspopt.design.stu import closed_forms
     from graspopt.design.stu_study import _file_params, _si_params
 
     st = ev.settings
@@ -214,17 +213,7 @@ def optimise_design(ev: Any, study: Any, table: Any, i_best: int, hold_min: floa
             continue
         start_file = table.row(i0)["params"]
         start = _si_params(start_file)
-        d0 = closed_forms(
-            {k: np.array([val]) for k, val in start.items()},
-            ev.mus,
-            vacuum=st.vacuum,
-            fn_max=st.fn_max,
-            fn_max_sohe=st.fn_max_sohe,
-            k_end=st.k_end,
-            k_pitch=st.k_pitch,
-            k_seal=st.k_seal,
-            per_object=True,
-        )
+        d0 = ev.closed({k: np.array([val]) for k, val in start.items()}, per_object=True)
         prob = build_problem(st, ev.mus, n, bounds, hold_min)
         x0 = [start[k] / _SCALE[k] for k in _ORDER] + [float(d0.beta[0])]
         x0 += [float(val) for val in d0.fn_cases[:, :, 0].ravel()] + [float(d0.holding[0])]

@@ -156,7 +156,8 @@ class STUGeometryEvaluator(Evaluator):
                 expected="at least one [[objects]] table",
             )
 
-    def closed(self, p: Mapping[str, Any]) -> Designs:
+    def closed(self, p: Mapping[str, Any], *, per_object: bool = False) -> Designs:
+        """The closed forms of designs ``p`` with this study's settings (``per_object``: keep each object's cases)."""
         st: Any = self.settings
         return closed_forms(
             p,
@@ -167,6 +168,7 @@ class STUGeometryEvaluator(Evaluator):
             k_end=st.k_end,
             k_pitch=st.k_pitch,
             k_seal=st.k_seal,
+            per_object=per_object,
         )
 
     def evaluate(self, params: Mapping[str, NDArray[np.float64]]) -> Batch:
