@@ -10,8 +10,7 @@ import numpy as np
 import pytest
 
 from graspopt.design import stu
-from graspopt.design.study import parse_study
-from graspopt.io.schema import parse_spec
+from graspopt.design.study import parse_study, study_settings
 from graspopt.mechanics import stu as M
 
 MUS = (0.35, 0.8)
@@ -180,7 +179,7 @@ def test_study_beats_table2_and_optimisation_improves_on_the_best_grid_point(tmp
 def test_socp_holding_agrees_with_cvxpy_rebuild_and_is_monotone_in_mu():
     from graspopt.design.stu_socp import SOCPHolding
 
-    st = parse_spec("study-settings", {"method": "socp"}, kind="stu-geometry")
+    st = study_settings("stu-geometry", {"method": "socp"})
     p = {k: np.array([v]) for k, v in stu.TABLE2.items()}
     d = stu.closed_forms(p, MUS, vacuum=st.vacuum, fn_max=st.fn_max, fn_max_sohe=st.fn_max_sohe)
     fast = SOCPHolding(st, [0.4]).cases(p, d)
@@ -200,7 +199,7 @@ def test_statics_holding_is_the_planners_certificate(tmp_path):
     import graspopt
     from graspopt.design.stu_statics_holding import StaticsHolding
 
-    st = parse_spec("study-settings", {"method": "statics"}, kind="stu-geometry")
+    st = study_settings("stu-geometry", {"method": "statics"})
     p = {k: np.array([v]) for k, v in stu.TABLE2.items()}
     d = stu.closed_forms(p, [0.4], vacuum=st.vacuum, fn_max=st.fn_max, fn_max_sohe=st.fn_max_sohe)
     low = StaticsHolding(st, [0.4]).cases(p, d)

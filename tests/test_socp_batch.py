@@ -77,9 +77,9 @@ def test_stu_study_batch_equals_serial_holding():
     from graspopt.bench.design import MUS, _designs
     from graspopt.design.stu import closed_forms
     from graspopt.design.stu_socp import SOCPHolding
-    from graspopt.io.schema import parse_spec
+    from graspopt.design.study import study_settings
 
-    st = parse_spec("study-settings", {"method": "socp"}, kind="stu-geometry")
+    st = study_settings("stu-geometry", {"method": "socp"})
     p = _designs(120, seed=4)
     d = closed_forms(p, MUS, vacuum=st.vacuum, fn_max=st.fn_max, fn_max_sohe=st.fn_max_sohe)
     batch = SOCPHolding(st, MUS, method="fast").cases(p, d)
@@ -97,10 +97,10 @@ def test_stu_design_batch_agrees_with_clarabel_at_tight_tolerance():
     from graspopt.bench.design import MUS, _designs
     from graspopt.design.stu import closed_forms
     from graspopt.design.stu_socp import LOADS, SOCPHolding, _angles_batch, planar_arrays
-    from graspopt.io.schema import parse_spec
+    from graspopt.design.study import study_settings
     from graspopt.planning.conic import ClarabelBackend
 
-    st = parse_spec("study-settings", {"method": "socp"}, kind="stu-geometry")
+    st = study_settings("stu-geometry", {"method": "socp"})
     p = _designs(400, seed=7)
     d = closed_forms(p, MUS, vacuum=st.vacuum, fn_max=st.fn_max, fn_max_sohe=st.fn_max_sohe)
     keep = np.flatnonzero(d.solvable)[:60]
@@ -151,3 +151,21 @@ def test_stu_design_batch_agrees_with_clarabel_at_tight_tolerance():
             else:
                 n_infeasible += 1
     assert n_solved > 100 and n_infeasible > 10  # both kinds are exercised
+
+
+def test_design_bench_workload_runs_in_a_fresh_process():
+    """``graspopt bench --only design`` runs in a process that has imported nothing else: the study's file
+    sections must be registered by the bench itself (the suite failed with "kind = 'stu-geometry':
+    expected one of (none)" after the study module was split). 40 designs on both SOCP paths."""
+    import subprocess
+    import sys
+
+    code = (
+        "from graspopt.bench.design import _socp_window\n"
+        "for method in ('fast', 'fast-serial'):\n"
+        "    count, t0, t1 = _socp_window(method, 40)\n"
+        "    assert count == 40 and t1 > t0, (method, count)\n"
+        "print('ok')\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr[-2000:]

@@ -93,9 +93,9 @@ def _socp_window(method: str, n: int, solver: str | None = None) -> tuple[int, f
     clock (``time.perf_counter`` is CLOCK_MONOTONIC on Linux, so windows of two processes compare)."""
     from graspopt.design.stu import closed_forms
     from graspopt.design.stu_socp import SOCPHolding
-    from graspopt.io.schema import parse_spec
+    from graspopt.design.study import study_settings
 
-    st: Any = parse_spec("study-settings", {"method": "socp"}, kind="stu-geometry")
+    st: Any = study_settings("stu-geometry", {"method": "socp"})
     p = _designs(4 * n, seed=2 + os.getpid() % 1000)
     d = closed_forms(p, MUS, vacuum=st.vacuum, fn_max=st.fn_max, fn_max_sohe=st.fn_max_sohe)
     idx = np.flatnonzero(d.solvable)[:n]

@@ -63,6 +63,7 @@ __all__ = [
     "load_study",
     "parse_study",
     "design_fields",
+    "study_settings",
 ]
 
 #: study kind → module that registers its specs and evaluator (imported on demand).
@@ -187,6 +188,14 @@ def _import_kind(kind: str, file: str | None) -> None:
             expected=", ".join(sorted(STUDY_KINDS)),
         )
     importlib.import_module(STUDY_KINDS[kind])
+
+
+def study_settings(kind: str, table: Mapping[str, Any] | None = None) -> Any:
+    """The ``[settings]`` spec of study ``kind`` from ``table`` (defaults where keys are missing), with the
+    kind's module imported first: what scripts and benches use instead of ``parse_spec`` on a kind that
+    may not be registered yet."""
+    _import_kind(kind, None)
+    return parse_spec(SETTINGS, dict(table or {}), kind=kind)
 
 
 def design_fields(kind: str) -> dict[str, Any]:
