@@ -73,7 +73,8 @@ def test_batch_with_clarabel_matches_its_one_at_a_time_solves():
         assert abs(res.t[i] - t) <= 1e-7 * max(1.0, abs(t))
 
 
-def test_stu_study_batch_equals_serial_holding():
+@pytest.mark.parametrize(("batch_method", "serial_method"), [("fast", "fast-serial"), ("full", "full-serial")])
+def test_stu_study_batch_equals_serial_holding(batch_method, serial_method):
     from graspopt.bench.design import MUS, _designs
     from graspopt.design.stu import closed_forms
     from graspopt.design.stu_socp import SOCPHolding
@@ -82,18 +83,21 @@ def test_stu_study_batch_equals_serial_holding():
     st = study_settings("stu-geometry", {"method": "socp"})
     p = _designs(120, seed=4)
     d = closed_forms(p, MUS, vacuum=st.vacuum, fn_max=st.fn_max, fn_max_sohe=st.fn_max_sohe)
-    batch = SOCPHolding(st, MUS, method="fast").cases(p, d)
-    serial = SOCPHolding(st, MUS, method="fast-serial").cases(p, d)
+    batch = SOCPHolding(st, MUS, method=batch_method).cases(p, d)
+    serial = SOCPHolding(st, MUS, method=serial_method).cases(p, d)
     assert np.array_equal(np.isnan(batch), np.isnan(serial))
     ok = ~np.isnan(serial)
     assert ok.sum() > 30
     np.testing.assert_allclose(batch[ok], serial[ok], rtol=0, atol=1e-9)
 
 
-def test_stu_design_batch_agrees_with_clarabel_at_tight_tolerance():
-    """The STU study's SOCPs (3 per design: BOHE at R_max and R_min, SOHE), solved in one compiled batch
-    per contact count, against Clarabel at 1e-10 one by one: the same feasible/infeasible split and the
-    same holding force to 1e-7 (relative, at least 1 N)."""
+@pytest.mark.parametrize("method", ["fast", "full"])
+def test_stu_design_batch_agrees_with_clarabel_at_tight_tolerance(method):
+    """The STU study's SOCPs (3 per design: BOHE at R_max and R_min, SOHE) through :class:`SOCPHolding`,
+    against Clarabel at 1e-10 on the FULL SOCP (both fingers' contacts, FastSOCP's conic form), one by one:
+    the same feasible/infeasible split and the same holding force to 1e-7 (relative, at least 1 N).
+    ``"fast"`` (the default) solves the mirror-halved SOCP, so this is the check that the halving keeps the
+    optimum; ``"full"`` batches the full SOCP itself."""
     from graspopt.bench.design import MUS, _designs
     from graspopt.design.stu import closed_forms
     from graspopt.design.stu_socp import LOADS, SOCPHolding, _angles_batch, planar_arrays
@@ -106,21 +110,21 @@ def test_stu_design_batch_agrees_with_clarabel_at_tight_tolerance():
     keep = np.flatnonzero(d.solvable)[:60]
     p = {k: v[keep] for k, v in p.items()}
     d = closed_forms(p, MUS, vacuum=st.vacuum, fn_max=st.fn_max, fn_max_sohe=st.fn_max_sohe)
-    h = SOCPHolding(st, MUS)
+    d.feasible[:] = True  # solve every design's SOCPs, as the bench does (the reference solves them all)
+    h = SOCPHolding(st, MUS, method=method)
+    got = h.cases(p, d)
     area2 = 2 * np.pi * p["cup_radius"] ** 2
-    jobs = [(0.5 * d.alpha[:, None], d.r_sohe, area2, st.fn_max_sohe)]
+    all_idx = np.arange(keep.size)
+    jobs = [(2, all_idx, 0.5 * d.alpha[:, None], d.r_sohe, st.fn_max_sohe)]
     for n in np.unique(p["cup_sets"]).astype(int):
         sel = np.flatnonzero(p["cup_sets"] == n)
         phi_max, phi_min = _angles_batch(0.5 * p["theta"][sel], n, p["l_end"][sel], d.r_max_bohe[sel])
-        jobs += [
-            (phi_max, d.r_max_bohe[sel], area2[sel], st.fn_max),
-            (phi_min, d.r_min_bohe[sel], area2[sel], st.fn_max),
-        ]
+        jobs += [(0, sel, phi_max, d.r_max_bohe[sel], st.fn_max), (1, sel, phi_min, d.r_min_bohe[sel], st.fn_max)]
     n_solved = n_infeasible = 0
-    for phi, radius, a2, fn_max in jobs:
+    for case, sel, phi, radius, fn_max in jobs:
         B = phi.shape[0]
         fast = FastSOCP.for_problem(h._canonical(phi.shape[1]))
-        arrays = planar_arrays(phi, mu=h.mu, cup_area2=a2, radius=radius, fn_max=fn_max)
+        arrays = planar_arrays(phi, mu=h.mu, cup_area2=area2[sel], radius=radius, fn_max=fn_max)
         data, b, _ = fast.values_batch(
             **arrays,
             loads=np.broadcast_to(LOADS, (B, *LOADS.shape)),
@@ -129,7 +133,6 @@ def test_stu_design_batch_agrees_with_clarabel_at_tight_tolerance():
             vacuum_max=np.full(B, 80e3),
             safety_factor=np.ones(B),
         )
-        res = solve_batch(fast, data, b, 80e3)
         ref = ClarabelBackend(
             fast.n,
             fast._indptr,
@@ -141,15 +144,15 @@ def test_stu_design_batch_agrees_with_clarabel_at_tight_tolerance():
             ref.load(np.ascontiguousarray(data[i]), b[i], fast._q)
             r = ref.solve()
             assert r.status in ("Solved", "AlmostSolved", "PrimalInfeasible"), r.status
+            value = got[case, 0, sel[i]]
             if r.status == "AlmostSolved":  # Clarabel could not reach 1e-10 here: no tight reference value
-                assert res.status[i] == "Solved"
                 continue
-            assert res.status[i] == r.status
-            if r.status == "Solved":
+            if r.status == "Solved" and r.x[0] > 0:
                 n_solved += 1
-                assert abs(res.t[i] - r.x[0]) <= 1e-7 * max(1.0, abs(r.x[0]))
-            else:
-                n_infeasible += 1
+                assert abs(value - r.x[0]) <= 1e-7 * max(1.0, abs(r.x[0])), (case, i, value, r.x[0])
+            else:  # infeasible (or a negative optimum): holds 0 N
+                n_infeasible += r.status == "PrimalInfeasible"
+                assert value == 0.0, (case, i, value, r.status)
     assert n_solved > 100 and n_infeasible > 10  # both kinds are exercised
 
 
@@ -169,3 +172,24 @@ def test_design_bench_workload_runs_in_a_fresh_process():
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr[-2000:]
+
+
+def test_mirror_socp_refuses_a_contact_set_that_is_not_symmetric():
+    """The halving is exact only for mirror-symmetric sets: a left contact moved, a left cup of another
+    size, or a load out of the x-z plane is refused (one clear message), not silently halved."""
+    from graspopt.design.stu_mirror import right_half
+    from graspopt.design.stu_socp import LOADS, planar_arrays
+    from graspopt.errors import InvalidInput
+
+    phi = np.array([[0.9, 0.5, 0.1]])
+    a = planar_arrays(phi, mu=0.4, cup_area2=np.array([1e-4]), radius=np.array([0.05]), fn_max=5.0)
+    g = np.zeros(3)
+    half = right_half(a, LOADS, g)
+    assert half["frames"].shape == (1, 3, 3, 3) and np.array_equal(half["mu"], a["mu"][:, :3])
+    moved = {**a, "positions": a["positions"].copy()}
+    moved["positions"][0, 4, 2] += 1e-4
+    other_cup = {**a, "suction_area": a["suction_area"].copy()}
+    other_cup["suction_area"][0, 5] *= 1.1
+    for arrays, loads in ((moved, LOADS), (other_cup, LOADS), (a, np.array([[0.0, 1.0, 0.0]]))):
+        with pytest.raises(InvalidInput, match="not symmetric"):
+            right_half(arrays, loads, g)

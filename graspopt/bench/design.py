@@ -4,14 +4,17 @@
   (11), (13), (14), (16), (18); 4 objects x 3 sizes per design, the push maximised per case) in one
   process and on 2 worker processes, against the scalar :mod:`graspopt.mechanics.stu` functions
   called per design (same outputs);
-- the SOCP-based holding force (3 resistible-force SOCPs per design): the batch path (every SOCP
-  of one contact count in one call of the compiled solver, :mod:`graspopt.planning.socp_batch`) in
-  one process and in 2 worker processes (one per core), against the previous path measured in the
-  same run (one :class:`~graspopt.planning.socp.FastSOCP` Clarabel re-solve per SOCP, same process
-  count) and a serial cvxpy rebuild (a new :class:`~graspopt.planning.socp_cvxpy.CvxpySOCP` per SOCP).
+- the SOCP-based holding force (3 resistible-force SOCPs per design, every sampled design solved, the
+  geometrically infeasible ones too): the default path (the SOCPs halved by the grasp's mirror symmetry,
+  :mod:`graspopt.design.stu_mirror`, every SOCP of one contact count in one call of the compiled solver) in
+  one process and in 2 worker processes (one per core, median of 3 runs), against the previous path
+  measured in the same run (one :class:`~graspopt.planning.socp.FastSOCP` Clarabel re-solve per full SOCP,
+  same process count), the full SOCPs on the same batch path (what the halving gains), and a serial cvxpy
+  rebuild (a new :class:`~graspopt.planning.socp_cvxpy.CvxpySOCP` per SOCP).
 
 Keys: ``design.closed_forms.1proc``/``.2proc``, ``design.stu_socp.1proc``/``.2proc``,
-``design.stu_socp.serial`` (one-at-a-time compiled solver) and ``design.stu_socp.cvxpy``.
+``design.stu_socp.full_batch``/``.full_batch.2proc``, ``design.stu_socp.serial`` (one-at-a-time compiled
+solver, halved SOCPs) and ``design.stu_socp.cvxpy``.
 """
 
 from __future__ import annotations
@@ -109,13 +112,22 @@ def _socp_window(method: str, n: int, solver: str | None = None) -> tuple[int, f
     return len(idx), t0, time.perf_counter()
 
 
-def _rate2(ex: ProcessPoolExecutor, method: str, n: int, solver: str | None = None) -> float:
+def _rate2(ex: ProcessPoolExecutor, method: str, n: int, solver: str | None = None, rep: int = 1) -> float:
     """Designs per second on 2 worker processes, each evaluating its own n designs: all designs over the
     wall time from the first worker's start of evaluation to the last one's end (the same timed region
-    as the 1-process row, so the workers' data generation and closed forms are not counted)."""
+    as the 1-process row, so the workers' data generation and closed forms are not counted); the median
+    of ``rep`` such runs."""
     list(ex.map(_socp_window, [method] * 2, [4, 4], [solver] * 2))  # warm the workers
-    wins = list(ex.map(_socp_window, [method] * 2, [n, n], [solver] * 2))
-    return sum(w[0] for w in wins) / (max(w[2] for w in wins) - min(w[1] for w in wins))
+    rates = []
+    for _ in range(rep):
+        wins = list(ex.map(_socp_window, [method] * 2, [n, n], [solver] * 2))
+        rates.append(sum(w[0] for w in wins) / (max(w[2] for w in wins) - min(w[1] for w in wins)))
+    return sorted(rates)[len(rates) // 2]
+
+
+def _rate1(method: str, n: int, solver: str | None = None, rep: int = 1) -> float:
+    """:func:`_socp_rate` in this process, the median of ``rep`` runs."""
+    return sorted(_socp_rate(method, n, solver) for _ in range(rep))[rep // 2]
 
 
 def _take(d: Any, k: int) -> Any:
@@ -138,14 +150,16 @@ def run(quick: bool = False) -> list[BenchRow]:
             t0 = time.perf_counter()
             inner2 = list(ex.map(_sweep, [n, n]))
             walls.append((time.perf_counter() - t0, max(inner2)))
-        batch2 = _rate2(ex, "fast", n_batch)
-        base2 = _rate2(ex, "fast-serial", n_base, "clarabel")
+        batch2 = _rate2(ex, "fast", n_batch, rep=3)
+        full2 = _rate2(ex, "full", n_batch, rep=3)
+        base2 = _rate2(ex, "full-serial", n_base, "clarabel")
     walls.sort()
     two = 2 * n / walls[len(walls) // 2][1]
     n_scalar = 300 if quick else 2000
     scalar = n_scalar / _scalar(n_scalar)
-    batch1 = _socp_rate("fast", n_batch)
-    base1 = _socp_rate("fast-serial", n_base, "clarabel")
+    batch1 = _rate1("fast", n_batch, rep=3)
+    full1 = _rate1("full", n_batch, rep=3)
+    base1 = _socp_rate("full-serial", n_base, "clarabel")
     serial = _socp_rate("fast-serial", n_base)
     n_cv = 6 if quick else 20
     cv = _socp_rate("cvxpy-rebuild", n_cv)
@@ -176,10 +190,10 @@ def run(quick: bool = False) -> list[BenchRow]:
         ),
         BenchRow(
             NAME,
-            "STU SOCP holding force, batch (3 SOCPs/design), 1 process",
+            "STU SOCP holding force, mirror-halved SOCPs, batch (3 SOCPs/design), 1 process",
             batch1,
             "1/s",
-            "one FastSOCP Clarabel re-solve per SOCP, 1 process",
+            "one FastSOCP Clarabel re-solve per full SOCP, 1 process",
             base1,
             batch1 / base1,
             extra={"designs": n_batch, "baseline_designs": n_base, "load1": load},
@@ -187,10 +201,10 @@ def run(quick: bool = False) -> list[BenchRow]:
         ),
         BenchRow(
             NAME,
-            "STU SOCP holding force, batch, 2 processes",
+            "STU SOCP holding force, mirror-halved SOCPs, batch, 2 processes",
             batch2,
             "1/s",
-            "one FastSOCP Clarabel re-solve per SOCP, 2 processes",
+            "one FastSOCP Clarabel re-solve per full SOCP, 2 processes",
             base2,
             batch2 / base2,
             target=">= 10000 designs/s on 2 cores",
@@ -199,10 +213,32 @@ def run(quick: bool = False) -> list[BenchRow]:
         ),
         BenchRow(
             NAME,
+            "STU SOCP holding force, mirror-halved vs full SOCPs, batch, 1 process",
+            batch1,
+            "1/s",
+            "full SOCPs (FastSOCP form), same batch path",
+            full1,
+            batch1 / full1,
+            extra={"designs": n_batch, "load1": load},
+            key="design.stu_socp.full_batch",
+        ),
+        BenchRow(
+            NAME,
+            "STU SOCP holding force, mirror-halved vs full SOCPs, batch, 2 processes",
+            batch2,
+            "1/s",
+            "full SOCPs (FastSOCP form), same batch path, 2 processes",
+            full2,
+            batch2 / full2,
+            extra={"designs": 2 * n_batch, "load1": load},
+            key="design.stu_socp.full_batch.2proc",
+        ),
+        BenchRow(
+            NAME,
             "STU SOCP holding force, compiled solver one SOCP at a time, 1 process",
             serial,
             "1/s",
-            "one FastSOCP Clarabel re-solve per SOCP, 1 process",
+            "one FastSOCP Clarabel re-solve per full SOCP, 1 process",
             base1,
             serial / base1,
             extra={"designs": n_base, "load1": load},

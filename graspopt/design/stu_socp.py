@@ -27,7 +27,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from graspopt.errors import Infeasible
+from graspopt.errors import Infeasible, InvalidInput
 
 __all__ = ["SOCPHolding", "planar_contact_set", "LOADS"]
 
@@ -76,20 +76,33 @@ def planar_arrays(
 
 
 class SOCPHolding:
-    """Holding force of STU designs from the resistible-force SOCP (fast path), per case.
+    """Holding force of STU designs from the resistible-force SOCP, per case.
 
     Build once per process (:class:`~graspopt.design.stu_study.STUGeometryEvaluator` does); :meth:`cases`
-    re-solves the cached solvers for a batch. ``method``: ``"fast"`` (default: all SOCPs of one size
-    in one call, :func:`graspopt.planning.socp_batch.solve_batch`), ``"fast-serial"`` (one
-    :meth:`hold` per SOCP, the same numbers; the reference for the batch) or ``"cvxpy-rebuild"``.
+    re-solves the cached solvers for a batch. ``method``:
+
+    - ``"fast"`` (default): the SOCP halved by the grasp's mirror symmetry (:mod:`graspopt.design.stu_mirror`,
+      the same optimum), every SOCP of one size in one call of the compiled solver;
+    - ``"fast-serial"``: the same SOCPs one at a time (the reference for the batch: the same numbers);
+    - ``"full"``: the full SOCP (:class:`~graspopt.planning.socp.FastSOCP`, both fingers' contacts), batched
+      (:func:`graspopt.planning.socp_batch.solve_batch`); ``"full-serial"``: one :meth:`hold` per SOCP
+      (``solver`` its back-end; ``"clarabel"`` is the bench's baseline);
+    - ``"cvxpy-rebuild"``: a new cvxpy problem per SOCP.
     """
 
+    METHODS = ("fast", "fast-serial", "full", "full-serial", "cvxpy-rebuild")
+
     def __init__(self, settings: Any, mus: Sequence[float], *, method: str = "fast", solver: str | None = None) -> None:
+        if method not in self.METHODS:
+            raise InvalidInput(
+                f"SOCPHolding: method = {method!r}: expected one of {', '.join(self.METHODS)}", key="method"
+            )
         self.settings = settings
         self.mu = float(min(mus))
         self.method = method
         self.solver = solver  # FastSOCP back-end (None: the default, the compiled IPM when built)
         self._fast: dict[int, Any] = {}
+        self._mirror: dict[int, Any] = {}
         self.n_solves = 0
 
     def _solver(self, prob: Any) -> Any:
@@ -117,7 +130,8 @@ class SOCPHolding:
         return ForceProblem(cs, loads=LOADS, vacuum=st.vacuum, vacuum_max=max(st.vacuum, 80e3))
 
     def hold(self, phi: NDArray[np.float64], *, radius: float, cup_area2: float, fn_max: float) -> float:
-        """Largest force [N] resisted both along F1 and F2 by contacts at angles ``phi`` [rad]."""
+        """Largest force [N] resisted both along F1 and F2 by contacts at angles ``phi`` [rad] (the full SOCP,
+        one problem)."""
         from graspopt.planning.socp import ForceProblem
 
         st = self.settings
@@ -139,8 +153,9 @@ class SOCPHolding:
         l_end = np.asarray(params["l_end"], dtype=float)
         out = np.full((3, 1, theta.size), np.nan)
         feas = np.flatnonzero(d.feasible)
-        if self.method == "fast":
-            self._cases_batch(out, feas, theta, nsets, rc, l_end, d)
+        if self.method in ("fast", "fast-serial", "full"):
+            for job in self._jobs(feas, theta, nsets, rc, l_end, d):
+                self._solve_job(out, *job)
             return out
         st = self.settings
         for i in feas:
@@ -153,47 +168,67 @@ class SOCPHolding:
             )
         return out
 
-    def _cases_batch(self, out, feas, theta, nsets, rc, l_end, d) -> None:  # noqa: ANN001 - arrays of cases()
-        """:meth:`cases` with every SOCP of one contact count solved in one call."""
+    def _jobs(self, feas, theta, nsets, rc, l_end, d) -> list[tuple]:  # noqa: ANN001 - arrays of cases()
+        """The SOCPs of a batch grouped by contact count: ``(case, design indices, phi (B, n), radius (B,),
+        cup area 2S (B,), fn_max)``."""
+        st = self.settings
+        area2 = 2.0 * np.pi * rc**2
+        jobs = []
+        for n in np.unique(nsets[feas]):
+            idx = feas[nsets[feas] == n]
+            phi_max, phi_min = _angles_batch(0.5 * theta[idx], int(n), l_end[idx], d.r_max_bohe[idx])
+            jobs.append((0, idx, phi_max, d.r_max_bohe[idx], area2[idx], st.fn_max))
+            jobs.append((1, idx, phi_min, d.r_min_bohe[idx], area2[idx], st.fn_max))
+        if feas.size:
+            jobs.append((2, feas, 0.5 * d.alpha[feas][:, None], d.r_sohe[feas], area2[feas], st.fn_max_sohe))
+        return [j for j in jobs if j[1].size]
+
+    def _solve_job(self, out, case, idx, phi, radius, area2, fn_max) -> None:  # noqa: ANN001 - see _jobs
+        """Solve one group of :meth:`_jobs` with this holding's method and write ``out[case, 0, idx]``."""
         from graspopt.planning.socp import FastSOCP
         from graspopt.planning.socp_batch import solve_batch
 
         st = self.settings
-        area2 = 2.0 * np.pi * rc**2
         vmax = max(st.vacuum, 80e3)
-        jobs = []  # (case, design indices, phi (B, n), radius (B,), fn_max)
-        for n in np.unique(nsets[feas]):
-            idx = feas[nsets[feas] == n]
-            phi_max, phi_min = _angles_batch(0.5 * theta[idx], int(n), l_end[idx], d.r_max_bohe[idx])
-            jobs.append((0, idx, phi_max, d.r_max_bohe[idx], st.fn_max))
-            jobs.append((1, idx, phi_min, d.r_min_bohe[idx], st.fn_max))
-        if feas.size:
-            jobs.append((2, feas, 0.5 * d.alpha[feas][:, None], d.r_sohe[feas], st.fn_max_sohe))
-        for case, idx, phi, radius, fn_max in jobs:
-            if not idx.size:
-                continue
-            m = 2 * phi.shape[1]
-            fast = self._fast.get(m)
+        B, n = phi.shape
+        a = planar_arrays(phi, mu=self.mu, cup_area2=area2, radius=np.asarray(radius), fn_max=fn_max)
+        loads = np.broadcast_to(LOADS, (B, *LOADS.shape))
+        gravity = np.zeros((B, 3))
+        if self.method == "full":
+            fast = self._fast.get(2 * n)
             if fast is None:
-                fast = self._fast[m] = FastSOCP.for_problem(self._canonical(m // 2), solver=self.solver)
-            a = planar_arrays(phi, mu=self.mu, cup_area2=area2[idx], radius=np.asarray(radius), fn_max=fn_max)
-            B = idx.size
+                fast = self._fast[2 * n] = FastSOCP.for_problem(self._canonical(n), solver=self.solver)
             data, b, _ = fast.values_batch(
                 **a,
-                loads=np.broadcast_to(LOADS, (B, *LOADS.shape)),
-                gravity=np.zeros((B, 3)),
+                loads=loads,
+                gravity=gravity,
                 vacuum=np.full(B, st.vacuum),
                 vacuum_max=np.full(B, vmax),
                 safety_factor=np.ones(B),
             )
             res = solve_batch(fast, data, b, vmax)
-            self.n_solves += B
-            bad = ~res.solved & (res.status != "PrimalInfeasible")
-            if bad.any():
-                from graspopt.errors import SolverFailed
+            status, t = res.status, res.t
+        else:
+            from graspopt.design.stu_mirror import MirrorSOCP, right_half
 
-                raise SolverFailed(f"STU SOCP batch: status {res.status[bad][0]}", status=str(res.status[bad][0]))
-            out[case, 0, idx] = np.where(res.solved, np.maximum(res.t, 0.0), 0.0)
+            mir = self._mirror.get(n)
+            if mir is None:
+                mir = self._mirror[n] = MirrorSOCP(n, LOADS.shape[0], solver=self.solver or "ipm")
+            data, b = mir.values(right_half(a, LOADS, gravity[0]), loads, gravity, np.full(B, st.vacuum))
+            if self.method == "fast":
+                status, t, _ = mir.solve(data, b)
+            else:  # one SOCP per call
+                pairs = [mir.solve_one(data[j], b[j]) for j in range(B)]
+                status = np.array([p[0] for p in pairs])
+                t = np.array([p[1] for p in pairs])
+        self.n_solves += B
+        solved = np.isin(status, ("Solved", "AlmostSolved"))
+        bad = ~solved & (status != "PrimalInfeasible")
+        if bad.any():
+            from graspopt.errors import SolverFailed
+
+            raise SolverFailed(f"STU SOCP batch: status {status[bad][0]}", status=str(status[bad][0]))
+        out[case, 0, idx] = np.where(solved, np.maximum(t, 0.0), 0.0)
 
 
 def _angles(h: float, n: int, l_end: float, r_max: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:

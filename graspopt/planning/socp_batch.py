@@ -20,7 +20,7 @@ import numpy as np
 
 from graspopt.planning.socp import FastSOCP
 
-__all__ = ["BatchResult", "solve_batch", "batch_arrays"]
+__all__ = ["BatchResult", "solve_batch", "solve_conic_batch", "batch_arrays"]
 
 log = logging.getLogger(__name__)
 
@@ -46,48 +46,80 @@ class BatchResult:
 def solve_batch(fast: FastSOCP, data: np.ndarray, b: np.ndarray, vacuum_max: np.ndarray | float) -> BatchResult:
     """Solve B problems given by ``fast.values_batch(...)``'s ``data`` (B, nnz) and ``b`` (B, rows).
     ``vacuum_max`` [Pa] (scalar or (B,)) converts form b's scaled vacuum back to Pa."""
-    from graspopt import _socp_c
-    from graspopt.planning.conic import ClarabelBackend
-
-    B = data.shape[0]
-    q = fast._q
-    if fast.solver == "ipm" and _socp_c.available():
-        ipm = getattr(fast, "_batch_ipm", None)
-        if ipm is None:
-            ipm = fast._batch_ipm = _socp_c.ConicIPM(fast.n, fast._indptr, fast._indices, fast.cones)
-        code, x, z, _, _ = ipm.solve_batch(data, b, q)
-        redo = np.flatnonzero(code >= 3)
-        if redo.size:  # the same method with refined KKT solves, then Clarabel for what is left
-            from graspopt.planning.conic import refined_ipm
-
-            rip = getattr(fast, "_batch_ipm_refined", None)
-            if rip is None:
-                rip = fast._batch_ipm_refined = refined_ipm(ipm, fast._indptr, fast._indices, fast.cones)
-            c2, x2, z2, _, _ = rip.solve_batch(data[redo], b[redo], q)
-            code[redo], x[redo], z[redo] = c2, x2, z2
-            redo = np.flatnonzero(code >= 3)
-        status = np.array(_socp_c.STATUS, dtype=object)[code]
-    else:
-        x, z = np.zeros((B, fast.n)), np.zeros((B, fast.n_rows))
-        status = np.empty(B, dtype=object)
-        redo = np.arange(B)
-    ref = None
-    for i in redo:  # Clarabel finishes what the fast solver could not (or everything, solver="clarabel")
-        if ref is None:
-            ref = ClarabelBackend(fast.n, fast._indptr, fast._indices, fast.cones, fast._settings)
-        ref.load(np.ascontiguousarray(data[i]), b[i], q)
-        r = ref.solve()
-        status[i], x[i], z[i] = r.status, r.x, r.z
-    n_fb = int(redo.size) if fast.solver == "ipm" else 0
-    if n_fb:
-        log.debug("solve_batch: %d of %d problems re-solved by Clarabel", n_fb, B)
+    status, x, z, n_fb = solve_conic_batch(
+        fast,
+        fast.n,
+        fast._indptr,
+        fast._indices,
+        fast.cones,
+        fast._q,
+        data,
+        b,
+        solver=fast.solver,
+        settings=fast._settings,
+    )
     ok = np.isin(status, ("Solved", "AlmostSolved"))
     t = np.where(ok, x[:, 0], np.nan)
     if fast.objective == "min_vacuum":
         vac = np.where(ok, x[:, 1] * np.asarray(vacuum_max, dtype=float), np.nan)
     else:
         vac = np.where(ok, b[:, 0] * np.asarray(vacuum_max, dtype=float), np.nan)
-    return BatchResult(status.astype(str), t, vac, x, z, n_fb)
+    return BatchResult(status, t, vac, x, z, n_fb)
+
+
+def solve_conic_batch(
+    owner: object,
+    n: int,
+    indptr: np.ndarray,
+    indices: np.ndarray,
+    cones: list[tuple[str, int]],
+    q: np.ndarray,
+    data: np.ndarray,
+    b: np.ndarray,
+    *,
+    solver: str = "ipm",
+    settings: dict | None = None,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
+    """B conic problems ``min q'x, A x + s = b, s in cones`` of one CSC pattern (``data`` (B, nnz), ``b``
+    (B, rows)): the compiled method in one C loop, the same method with refined KKT solves for what it could
+    not finish, then Clarabel one by one (or Clarabel for all, ``solver="clarabel"``). The solvers are kept
+    on ``owner`` for the next call. Returns ``(status (B,) Clarabel names, x (B, n), z (B, rows), number
+    of problems re-solved by Clarabel)``."""
+    from graspopt import _socp_c
+    from graspopt.planning.conic import ClarabelBackend
+
+    B = data.shape[0]
+    if solver == "ipm" and _socp_c.available():
+        ipm = getattr(owner, "_batch_ipm", None)
+        if ipm is None:
+            ipm = owner._batch_ipm = _socp_c.ConicIPM(n, indptr, indices, cones)  # type: ignore[attr-defined]
+        code, x, z, _, _ = ipm.solve_batch(data, b, q)
+        redo = np.flatnonzero(code >= 3)
+        if redo.size:  # the same method with refined KKT solves, then Clarabel for what is left
+            from graspopt.planning.conic import refined_ipm
+
+            rip = getattr(owner, "_batch_ipm_refined", None)
+            if rip is None:
+                rip = owner._batch_ipm_refined = refined_ipm(ipm, indptr, indices, cones)  # type: ignore[attr-defined]
+            c2, x2, z2, _, _ = rip.solve_batch(data[redo], b[redo], q)
+            code[redo], x[redo], z[redo] = c2, x2, z2
+            redo = np.flatnonzero(code >= 3)
+        status = np.array(_socp_c.STATUS, dtype=object)[code]
+    else:
+        x, z = np.zeros((B, n)), np.zeros((B, b.shape[1]))
+        status = np.empty(B, dtype=object)
+        redo = np.arange(B)
+    ref = None
+    for i in redo:  # Clarabel finishes what the fast solver could not (or everything, solver="clarabel")
+        if ref is None:
+            ref = ClarabelBackend(n, indptr, indices, cones, settings or {})
+        ref.load(np.ascontiguousarray(data[i]), b[i], q)
+        r = ref.solve()
+        status[i], x[i], z[i] = r.status, r.x, r.z
+    n_fb = int(redo.size) if solver == "ipm" else 0
+    if n_fb:
+        log.debug("solve_batch: %d of %d problems re-solved by Clarabel", n_fb, B)
+    return status.astype(str), x, z, n_fb
 
 
 def batch_arrays(problems: list) -> dict[str, np.ndarray]:
