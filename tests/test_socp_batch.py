@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 from graspopt.errors import Infeasible
-from graspopt.planning.socp import FastSOCP
 from graspopt.planning.socp_batch import batch_arrays, solve_batch
+from graspopt.planning.socp_fast import FastSOCP
 from tests.test_socp_core import random_problem
 from tests.test_socp_ipm import stu_problem
 

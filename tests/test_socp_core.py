@@ -13,8 +13,9 @@ from hypothesis import strategies as st
 from graspopt.errors import Infeasible, InvalidInput
 from graspopt.mechanics import stu
 from graspopt.mechanics.contact import Contact, ContactSet, PointContact, SoftPatchContact, SuctionCupContact
-from graspopt.planning.socp import FastSOCP, ForceProblem, solve_force
+from graspopt.planning.socp import ForceProblem, solve_force
 from graspopt.planning.socp_cvxpy import CvxpySOCP
+from graspopt.planning.socp_fast import FastSOCP
 
 S = math.pi * 0.005**2
 

@@ -25,7 +25,8 @@ from scipy import sparse
 from graspopt import _socp_c
 from graspopt.errors import Infeasible
 from graspopt.mechanics import stu
-from graspopt.planning.socp import FastSOCP, ForceProblem
+from graspopt.planning.socp import ForceProblem
+from graspopt.planning.socp_fast import FastSOCP
 from tests.test_socp_core import random_problem
 
 

@@ -11,8 +11,9 @@ import numpy as np
 import pytest
 
 from graspopt.mechanics.contact import Contact, ContactSet, RingSuctionContact
-from graspopt.planning.socp import FastSOCP, ForceProblem
+from graspopt.planning.socp import ForceProblem
 from graspopt.planning.socp_batch import batch_arrays
+from graspopt.planning.socp_fast import FastSOCP
 from graspopt.planning.socp_values import layout, source_numpy
 from tests.test_socp_core import random_problem
 

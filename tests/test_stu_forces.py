@@ -18,7 +18,8 @@ from scipy.optimize import brentq
 
 from graspopt.errors import Infeasible
 from graspopt.mechanics import stu
-from graspopt.planning.socp import FastSOCP, ForceProblem
+from graspopt.planning.socp import ForceProblem
+from graspopt.planning.socp_fast import FastSOCP
 
 G = stu.HandGeometry()
 S = math.pi * 0.005**2  # one cup of 5 mm radius [m²]

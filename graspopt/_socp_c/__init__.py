@@ -1,7 +1,7 @@
 """A compiled interior-point solver for small second-order cone programs (C sources: ``ipm.c`` the method,
 ``kkt.c`` its KKT linear algebra, ``module.c`` the Python type, ``values.c`` FastSOCP's data kernels).
 
-It solves the compact conic form that :class:`graspopt.planning.socp.FastSOCP` writes::
+It solves the compact conic form that :class:`graspopt.planning.socp_fast.FastSOCP` writes::
 
     minimise  q'x   subject to   A x + s = b,   s in K
 

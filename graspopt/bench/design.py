@@ -8,7 +8,7 @@
   geometrically infeasible ones too): the default path (the SOCPs halved by the grasp's mirror symmetry,
   :mod:`graspopt.design.stu_mirror`, every SOCP of one contact count in one call of the compiled solver) in
   one process and in 2 worker processes (one per core, median of 3 runs), against the previous path
-  measured in the same run (one :class:`~graspopt.planning.socp.FastSOCP` Clarabel re-solve per full SOCP,
+  measured in the same run (one :class:`~graspopt.planning.socp_fast.FastSOCP` Clarabel re-solve per full SOCP,
   same process count), the full SOCPs on the same batch path (what the halving gains), and a serial cvxpy
   rebuild (a new :class:`~graspopt.planning.socp_cvxpy.CvxpySOCP` per SOCP).
 

@@ -1,4 +1,4 @@
-"""Resistible-force SOCP re-solve speed: :class:`~graspopt.planning.socp.FastSOCP` (compact conic form,
+"""Resistible-force SOCP re-solve speed: :class:`~graspopt.planning.socp_fast.FastSOCP` (compact conic form,
 data updated into a fixed pattern) with each solver back-end, against a cvxpy rebuild and a cvxpy DPP
 re-solve measured in the same run.
 
@@ -86,8 +86,8 @@ def _measure(m: int, quick: bool, family: str) -> list[BenchRow]:
     import os
 
     from graspopt.planning.conic import default_solver
-    from graspopt.planning.socp import FastSOCP
     from graspopt.planning.socp_cvxpy import CvxpySOCP
+    from graspopt.planning.socp_fast import FastSOCP
 
     probs = problems(m) if family == "3d" else stu_problems(m)
     default = default_solver()

@@ -156,7 +156,8 @@ def run_forces(args) -> int:
 
     from graspopt.errors import Infeasible
     from graspopt.mechanics import stu
-    from graspopt.planning.socp import FastSOCP, ForceProblem
+    from graspopt.planning.socp import ForceProblem
+    from graspopt.planning.socp_fast import FastSOCP
 
     g = _hand(args)
     for flag, v in (("--mu", args.mu), ("--fn-n", args.fn_n), ("--vacuum-kpa", args.vacuum_kpa)):

@@ -33,7 +33,8 @@ def _sweep_forces(spec: Any, radius: float, vacua: np.ndarray) -> dict[str, np.n
     from graspopt.kinematics.wrap import wrap_bohe
     from graspopt.mechanics import stu
     from graspopt.mechanics.stu_statics import statics_at_wrap, statics_maps
-    from graspopt.planning.socp import FastSOCP, ForceProblem
+    from graspopt.planning.socp import ForceProblem
+    from graspopt.planning.socp_fast import FastSOCP
     from graspopt.planning.stu_socp import StaticsProblem, StaticsSOCP
 
     S = math.pi * CUP_R**2

@@ -21,7 +21,7 @@ in ``b``), per load ``k`` and right contact ``i`` with ``F_N = fn_min + Δ u``, 
     soc        ‖(f_t1, f_t2)‖ <= μ_i (fn_min_i + Δ_i u + P S_i)
     objective  max t
 
-Half the variables and rows of :class:`~graspopt.planning.socp.FastSOCP`'s form of the same problem, and no
+Half the variables and rows of :class:`~graspopt.planning.socp_fast.FastSOCP`'s form of the same problem, and no
 vacuum column coupling every row: the compiled method takes about half the time per SOCP
 (``graspopt bench --only design``: ``design.stu_socp.1proc`` against ``design.stu_socp.full_batch``).
 Tests check the optimum against the full problem solved by Clarabel.

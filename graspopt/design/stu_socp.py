@@ -1,6 +1,6 @@
 """SOCP-based holding force of STU designs through the planner's fast re-solve path.
 
-Adapter from a batch of designs to :class:`graspopt.planning.socp.FastSOCP` (the STU engineer's
+Adapter from a batch of designs to :class:`graspopt.planning.socp_fast.FastSOCP` (the STU engineer's
 Clarabel fast path): one solver per contact count ``m = 2n`` is built once per process and re-solved
 with each design's numbers (``update`` + ``solve``); nothing is rebuilt between designs.
 
@@ -84,7 +84,7 @@ class SOCPHolding:
     - ``"fast"`` (default): the SOCP halved by the grasp's mirror symmetry (:mod:`graspopt.design.stu_mirror`,
       the same optimum), every SOCP of one size in one call of the compiled solver;
     - ``"fast-serial"``: the same SOCPs one at a time (the reference for the batch: the same numbers);
-    - ``"full"``: the full SOCP (:class:`~graspopt.planning.socp.FastSOCP`, both fingers' contacts), batched
+    - ``"full"``: the full SOCP (:class:`~graspopt.planning.socp_fast.FastSOCP`, both fingers' contacts), batched
       (:func:`graspopt.planning.socp_batch.solve_batch`); ``"full-serial"``: one :meth:`hold` per SOCP
       (``solver`` its back-end; ``"clarabel"`` is the bench's baseline);
     - ``"cvxpy-rebuild"``: a new cvxpy problem per SOCP.
@@ -106,8 +106,8 @@ class SOCPHolding:
         self.n_solves = 0
 
     def _solver(self, prob: Any) -> Any:
-        from graspopt.planning.socp import FastSOCP
         from graspopt.planning.socp_cvxpy import CvxpySOCP
+        from graspopt.planning.socp_fast import FastSOCP
 
         if self.method == "cvxpy-rebuild":  # the baseline: a new cvxpy problem per design
             return CvxpySOCP.for_problem(prob)
@@ -185,8 +185,8 @@ class SOCPHolding:
 
     def _solve_job(self, out, case, idx, phi, radius, area2, fn_max) -> None:  # noqa: ANN001 - see _jobs
         """Solve one group of :meth:`_jobs` with this holding's method and write ``out[case, 0, idx]``."""
-        from graspopt.planning.socp import FastSOCP
         from graspopt.planning.socp_batch import solve_batch
+        from graspopt.planning.socp_fast import FastSOCP
 
         st = self.settings
         vmax = max(st.vacuum, 80e3)

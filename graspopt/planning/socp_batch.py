@@ -1,6 +1,6 @@
 """Many resistible-force SOCPs of one structure in one call (design studies).
 
-:meth:`FastSOCP.values_batch <graspopt.planning.socp.FastSOCP.values_batch>` writes the numbers of B
+:meth:`FastSOCP.values_batch <graspopt.planning.socp_fast.FastSOCP.values_batch>` writes the numbers of B
 problems at once (arrays with a leading batch axis, the same formulas as the one-problem path);
 :func:`solve_batch` solves them in one C loop of the compiled interior-point method
 (:mod:`graspopt._socp_c`, GIL released) and re-solves any problem it could not finish with Clarabel,
@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from graspopt.planning.socp import FastSOCP
+from graspopt.planning.socp_fast import FastSOCP
 
 __all__ = ["BatchResult", "solve_batch", "solve_conic_batch", "batch_arrays"]
 

@@ -1,4 +1,4 @@
-"""The numbers of :class:`~graspopt.planning.socp.FastSOCP`'s conic form, in one pass.
+"""The numbers of :class:`~graspopt.planning.socp_fast.FastSOCP`'s conic form, in one pass.
 
 Every value of ``A`` (in CSC order) and of ``b`` is either a constant (0, 1, -1) or one entry of a
 short *source* vector computed from the problem's data (per problem, length ``S``)::

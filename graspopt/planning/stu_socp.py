@@ -19,7 +19,7 @@ The ring model's limits (a cup of rim radius r): a bending moment M tilts the ri
 combined elliptically with the tangential force as in Dex-Net 3.0's suction ring (Mahler et al., 2018),
 whose separate material limit ``π r κ`` on bending is :class:`graspopt.mechanics.contact.RingSuctionContact`.
 
-Clarabel data (the same compact standard form as :class:`graspopt.planning.socp.FastSOCP`:
+Clarabel data (the same compact standard form as :class:`graspopt.planning.socp_fast.FastSOCP`:
 ``min q'x  s.t.  A x + s = b, s ∈ K``, ``P = 0``): :meth:`StaticsSOCP.standard_form` returns
 ``(P, q, A, b, cones)`` with cones ``[ZeroConeT, NonnegativeConeT, SecondOrderConeT...]``. ``A`` has a
 fixed dense pattern (three columns), so a new geometry of the same sizes only overwrites numbers

@@ -163,7 +163,8 @@ def paper_references(wrap, hand, mode: str, mu: float, fn: float, vacuum: float,
     Returns ``(f1, f2, f1_socp, f2_socp, shape)``; ``nan`` where a value does not exist.
     """
     from graspopt.mechanics import stu
-    from graspopt.planning.socp import FastSOCP, ForceProblem
+    from graspopt.planning.socp import ForceProblem
+    from graspopt.planning.socp_fast import FastSOCP
 
     if mode == "bohe":
         set_phi = wrap.angles[0 : len(wrap.angles) // 2 : 2]  # right finger, one angle per cup set
