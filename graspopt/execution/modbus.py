@@ -154,6 +154,8 @@ class ModbusGripper:
     def __init__(self, config: ModbusConfig | None = None, **kwargs) -> None:
         self.config = cfg = config if config is not None else ModbusConfig(**kwargs)
         self.period = cfg.period
+        # the per-unit labels of the messages a failed read names (built once, not on every tick)
+        self._labels = {u: (f"read status (unit {u})", f"read position (unit {u})") for u in cfg.drive_units}
         self._client = None
         self._t0 = 0.0
         self._deadline = 0.0
@@ -283,11 +285,12 @@ class ModbusGripper:
             self._deadline = now
         pos = []
         for unit, direction in zip(cfg.drive_units, cfg.directions, strict=True):
-            st = self._regs(f"read status (unit {unit})", c.read_holding_registers, REG_OUTPUT_STATUS, 4, unit, 3)
+            status_label, position_label = self._labels[unit]
+            st = self._regs(status_label, c.read_holding_registers, REG_OUTPUT_STATUS, 4, unit, 3)
             status = join32(st[0], st[1])
             if status & OUT_ALM_A:
                 raise DriverError(f"Modbus drive unit {unit}: alarm {join32(st[2], st[3]):#x} (ALM-A)")
-            fb = self._regs(f"read position (unit {unit})", c.read_holding_registers, REG_FEEDBACK_POSITION, 2, unit, 3)
+            fb = self._regs(position_label, c.read_holding_registers, REG_FEEDBACK_POSITION, 2, unit, 3)
             pos.append(direction * join32(fb[0], fb[1]) / cfg.steps_per_m)
         io = self._regs("read I/O inputs", c.read_input_registers, IR_PRESSURE, IR_COUNT, cfg.io_unit, 4)
         seq = (io[IR_SEQ] << 16) | io[IR_SEQ + 1]
