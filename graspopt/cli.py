@@ -16,6 +16,8 @@ the ``logging`` tree, which prints nothing unless ``-v`` is given.
 from __future__ import annotations
 
 import argparse
+import atexit
+import gc
 import importlib
 import logging
 import os
@@ -169,8 +171,31 @@ def _command_module_exists(name: str) -> bool:
     return not name.startswith("_") and any(m.name == name for m in pkgutil.iter_modules(pkg.__path__))
 
 
+_FROZEN = False
+
+
+def _startup_done(collect: bool) -> None:
+    """After start-up (parser and command module imported): the objects made so far (modules, functions,
+    classes) live until the process ends, so the first call moves them to the cyclic collector's permanent
+    generation (``gc.freeze``), where later collections, and the final ones at exit (``atexit``), do not scan
+    them again (about 20 ms of `graspopt plan`'s collections at start-up, 20 ms at exit); ``collect``
+    re-enables the collector."""
+    global _FROZEN
+    if not _FROZEN:
+        _FROZEN = True
+        gc.freeze()
+        atexit.register(gc.freeze)  # at exit: what the command made need not be scanned either
+    if collect:
+        gc.enable()
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    parser = _parser(argv)
+    collect = gc.isenabled()
+    gc.disable()  # start-up: imports make no garbage worth scanning for (see _startup_done)
+    try:
+        parser = _parser(argv)
+    finally:
+        _startup_done(collect)
     args = parser.parse_args(argv)
     _setup_logging(args.verbose)
     if not getattr(args, "func", None):
