@@ -102,9 +102,9 @@ class RobotModel:
             self._split = _split_chains(self.model)
         return self._split
 
-    def _by_chain(self, ids: list[int]) -> list[tuple[_Chain, list[int], list[int]]]:
-        """``[(chain, positions in ids, the chain's frame ids), ...]`` for whole-model frame ids (cached per
-        id list: the same cups are asked for at every Newton iterate)."""
+    def _by_chain(self, ids: list[int]) -> list[tuple[_Chain, slice | list[int], list[int]]]:
+        """``[(chain, positions in ids (a slice where contiguous), the chain's frame ids), ...]`` for whole-model
+        frame ids (cached per id list: the same cups are asked for at every Newton iterate)."""
         key = tuple(ids)
         groups = self._groups.get(key)
         if groups is None:
@@ -115,7 +115,7 @@ class RobotModel:
                 ks, subs = by.setdefault(c, ([], []))
                 ks.append(k)
                 subs.append(chains[c].frame_ids[fid])
-            groups = self._groups[key] = [(chains[c], ks, subs) for c, (ks, subs) in by.items()]
+            groups = self._groups[key] = [(chains[c], _as_slice(ks), subs) for c, (ks, subs) in by.items()]
         return groups
 
     def _placements(self, q: np.ndarray, ids: list[int], *, jacobians: Any = None):
@@ -126,20 +126,22 @@ class RobotModel:
         jac = None if jacobians is None else np.zeros((len(ids), 6, self.nv))
         for ch, ks, subs in self._by_chain(ids):
             model, data = ch.model, ch.data
-            qc = q[ch.qi]
+            qc = q[ch.qs]
             if jacobians is None:
                 pin.forwardKinematics(model, data, qc)
             else:
                 pin.computeJointJacobians(model, data, qc)  # also the joint placements
-            placed = [pin.updateFramePlacement(model, data, f) for f in subs]
-            pos[ks] = [M.translation for M in placed]
-            rot[ks] = [M.rotation for M in placed]
+            # one 4 x 4 array per frame (its position and rotation), one stacking per chain
+            H = np.array([pin.updateFramePlacement(model, data, f).homogeneous for f in subs])
+            pos[ks] = H[:, :3, 3]
+            rot[ks] = H[:, :3, :3]
             if jac is not None:
-                Jc = np.array([pin.getFrameJacobian(model, data, f, jacobians) for f in subs]).reshape(len(ks), 6, -1)
-                if isinstance(ch.vs, slice):
+                Jc = np.array([pin.getFrameJacobian(model, data, f, jacobians) for f in subs])
+                Jc = Jc.reshape(len(subs), 6, -1)  # (a one-dof chain's Jacobians come as vectors)
+                if isinstance(ch.vs, slice) and isinstance(ks, slice):
                     jac[ks, :, ch.vs] = Jc
                 else:
-                    jac[np.ix_(ks, range(6), ch.vs)] = Jc
+                    jac[np.ix_(np.arange(len(ids))[ks], range(6), ch.vs)] = Jc
         return pos, rot, jac
 
     # --- structure -----------------------------------------------------------------------
@@ -311,10 +313,19 @@ class _Chain:
     #: ``vi`` as a slice where it is one contiguous range (the usual case: cheaper to scatter into)
     vs: slice | np.ndarray = field(init=False)
 
+    #: ``qi`` likewise
+    qs: slice | np.ndarray = field(init=False)
+
     def __post_init__(self) -> None:
-        vi = self.vi
-        contiguous = vi.size and np.array_equal(vi, np.arange(vi[0], vi[0] + vi.size))
-        self.vs = slice(int(vi[0]), int(vi[0]) + vi.size) if contiguous else vi
+        self.vs, self.qs = _as_slice(self.vi), _as_slice(self.qi)
+
+
+def _as_slice(idx: Any) -> Any:
+    """``idx`` (int indices) as the slice it spans when it is one contiguous increasing range, else as given."""
+    n = len(idx)
+    if n and all(int(idx[k]) == int(idx[0]) + k for k in range(n)):
+        return slice(int(idx[0]), int(idx[0]) + n)
+    return idx
 
 
 def _split_chains(model: pin.Model) -> list[_Chain]:
