@@ -449,16 +449,15 @@ def tangent_system(
     kc = np.tile(_contact_stiffness(st, nw), m)  # (m nw,)
     Aq = np.zeros((m, nw, nq))
     Au = np.zeros((m, nw, nu))
-    for c in range(m):
-        Rt = st.frames[c].T
-        Aq[c, :3] = Rt @ st.J[c, :3]
-        Au[c, :3, :3] = Rt
+    Rt = np.asarray(st.frames).transpose(0, 2, 1)  # per cup R_cᵀ (all cups at once: stacked products)
+    Aq[:, :3] = Rt @ st.J[:, :3]
+    Au[:, :3, :3] = Rt
+    if moment_balance:
+        Au[:, :3, 3:] = -(Rt @ _skews(np.asarray(st.r)))
+    if ring:
+        Aq[:, 3:] = Rt @ st.J[:, 3:]
         if moment_balance:
-            Au[c, :3, 3:] = -(Rt @ _skew(st.r[c]))
-        if ring:
-            Aq[c, 3:] = Rt @ st.J[c, 3:]
-            if moment_balance:
-                Au[c, 3:, 3:] = Rt
+            Au[:, 3:, 3:] = Rt
     Aq = Aq.reshape(m * nw, nq)
     Au = Au.reshape(m * nw, nu)
     kAq, kAu = kc[:, None] * Aq, kc[:, None] * Au
@@ -487,3 +486,11 @@ def _lock_rows(st: FingerStatics, M: np.ndarray) -> None:
 
 def _skew(v: np.ndarray) -> np.ndarray:
     return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
+
+
+def _skews(r: np.ndarray) -> np.ndarray:
+    """The cross-product matrices ``[r_c]×`` (m, 3, 3) of the rows of ``r`` (m, 3)."""
+    sk = np.zeros((r.shape[0], 3, 3))
+    sk[:, 0, 1], sk[:, 0, 2], sk[:, 1, 2] = -r[:, 2], r[:, 1], -r[:, 0]
+    sk[:, 1, 0], sk[:, 2, 0], sk[:, 2, 1] = r[:, 2], -r[:, 1], r[:, 0]
+    return sk
