@@ -9,11 +9,13 @@ suction-cup links (``*_cup_*``), the naming of :mod:`graspopt.kinematics.urdf`.
 
 from __future__ import annotations
 
-import xml.etree.ElementTree as ET
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from graspopt.errors import InvalidInput
+
+if TYPE_CHECKING:  # the XML parser is imported only to read a URDF path (start-up: built-in names need none)
+    import xml.etree.ElementTree as ET
 
 __all__ = ["check_model_key", "MAX_URDF_BYTES"]
 
@@ -61,6 +63,8 @@ def check_model_key(gripper: Any, file: str | None = None) -> None:
         raw = path.read_bytes()
     except OSError as e:
         raise bad(f"cannot read ({e.strerror or e})") from None
+    import xml.etree.ElementTree as ET
+
     try:
         root = ET.fromstring(raw.decode("utf-8"))
     except UnicodeDecodeError:
