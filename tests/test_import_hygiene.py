@@ -76,20 +76,46 @@ def _modules_after_stu_plan(prefixes: tuple[str, ...]) -> set[str]:
 
 
 def test_stu_plan_does_not_import_other_tasks_models():
-    """Loading a problem file reads every kind's spec (the registry is discovered), but the STU plan must not
-    import the fragile-object model, the fluid fingertip or numpy.typing (their spec needs only the class
-    ranges: graspopt.mechanics.fragile_ranges), nor the sheet, execution, design, validation or viewer code."""
-    mods = _modules_after_stu_plan(("graspopt.", "numpy.typing"))
+    """Loading a problem file imports the spec modules that declare its own kinds (the registry is still
+    discovered: every module is imported for a kind none of those declares), so the STU plan must not import
+    the fragile or sheet specs (nor the fragile class ranges they read), the fragile-object model, the fluid
+    fingertip or numpy.typing, nor the sheet, execution, design, validation or viewer code."""
+    mods = _modules_after_stu_plan(("graspopt.", "numpy.typing", "xml"))
     unwanted = {
         "graspopt.mechanics.fragile_class",
         "graspopt.mechanics.objects",
         "graspopt.mechanics.fluid_fingertip",
+        "graspopt.mechanics.fragile_ranges",
+        "graspopt.io.specs.fragile",
+        "graspopt.io.specs.sheet",
         "numpy.typing",
+        "xml.etree.ElementTree",  # the model-key check parses only a URDF path, not the built-in name
     }
     assert not mods & unwanted, sorted(mods & unwanted)
     other = ("graspopt.execution", "graspopt.design", "graspopt.mechanics.sheet", "graspopt.validation", "graspopt.viz")
     assert not [m for m in mods if m.startswith(other)]
-    assert "graspopt.mechanics.fragile_ranges" in mods  # the fragile spec's ranges, loaded with the specs
+    assert {"graspopt.io.specs.grippers", "graspopt.io.specs.stu"} <= mods  # the kinds of the file
+
+
+def test_an_undeclared_kind_still_discovers_every_spec_module():
+    """A kind no spec module's source declares imports them all, so the error lists every kind."""
+    code = (
+        "import sys\n"
+        "from graspopt.errors import InvalidInput\n"
+        "from graspopt.io.schema import spec_class\n"
+        "try:\n"
+        "    spec_class('object', 'no-such-kind')\n"
+        "except InvalidInput as e:\n"
+        "    print('MSG=' + str(e))\n"
+        "print('MODS=' + ','.join(sorted(m for m in sys.modules if m.startswith('graspopt.io.specs.'))))\n"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, timeout=120, check=True
+    ).stdout
+    msg = [ln for ln in out.splitlines() if ln.startswith("MSG=")][-1]
+    mods = set([ln for ln in out.splitlines() if ln.startswith("MODS=")][-1][len("MODS=") :].split(","))
+    assert {"graspopt.io.specs.fragile", "graspopt.io.specs.sheet", "graspopt.io.specs.stu"} <= mods
+    assert "fragile" in msg and "sheet" in msg and "sphere" in msg
 
 
 def test_fast_socp_solve_needs_neither_scipy_nor_clarabel():

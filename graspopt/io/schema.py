@@ -18,8 +18,10 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import re
 from collections.abc import Mapping, Sequence
 from dataclasses import MISSING, dataclass, field, fields
+from pathlib import Path
 from typing import Any, ClassVar
 
 from graspopt._units import UNITS
@@ -314,7 +316,8 @@ def kinds(section: str) -> list[str]:
 
 
 def spec_class(section: str, kind: str) -> type[Spec]:
-    _load_builtin_specs()
+    if kind not in _REGISTRY.get(section, {}):
+        _load_builtin_specs((section, kind))
     try:
         return _REGISTRY[section][kind]
     except KeyError:
@@ -326,20 +329,36 @@ def spec_class(section: str, kind: str) -> type[Spec]:
 
 
 _loaded = False
+#: a built-in spec module's declarations ``@spec("section", "kind")``, read from its source
+_DECLARED = re.compile(r"""@spec\(\s*["']([^"']+)["']\s*,\s*["']([^"']+)["']\s*\)""")
 
 
-def _load_builtin_specs() -> None:
+def _load_builtin_specs(key: tuple[str, str] | None = None) -> None:
+    """Import the built-in spec modules (:mod:`graspopt.io.specs`). With ``key`` (section, kind), first only the
+    modules whose source declares it, and every module only if none of them registers it (a problem file
+    imports the specs of its own kinds, not, say, the fragile objects' class ranges: start-up)."""
     global _loaded
     if _loaded:
         return
-    _loaded = True
     import importlib
     import pkgutil
 
     import graspopt.io.specs as pkg
 
-    for mod in pkgutil.iter_modules(pkg.__path__):
-        importlib.import_module(f"{pkg.__name__}.{mod.name}")
+    names = [mod.name for mod in pkgutil.iter_modules(pkg.__path__)]
+    if key is not None:
+        for name in names:
+            try:
+                src = (Path(pkg.__path__[0]) / f"{name}.py").read_text(encoding="utf-8")
+            except OSError:  # no source next to the package (a zipped install): the whole discovery below
+                break
+            if key in _DECLARED.findall(src):
+                importlib.import_module(f"{pkg.__name__}.{name}")
+        if key[1] in _REGISTRY.get(key[0], {}):
+            return
+    _loaded = True
+    for name in names:
+        importlib.import_module(f"{pkg.__name__}.{name}")
 
 
 def parse_spec(
