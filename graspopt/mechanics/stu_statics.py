@@ -201,17 +201,19 @@ def finger_statics(
 
     nq = model.nq
     names = model.joint_names
+    iq = {jn: model.joint_index(jn) for jn in names}
     D = np.zeros((nq, 2))
     for i, side in enumerate(SIDES):
         for jn in names:
             if jn.startswith(f"{side}_j"):
-                D[model.joint_index(jn), i] = params.tendon_arm
+                D[iq[jn], i] = params.tendon_arm
     k = np.zeros(nq)
+    n_seg = {side: sum(1 for other in names if other.startswith(f"{side}_j")) for side in SIDES}
+    k_side = {side: params.finger_stiffness(n, segment_length, root_joints) for side, n in n_seg.items() if n}
     for jn in names:
         side, _, idx = jn.partition("_j")
         if side in SIDES and idx.isdigit():
-            n_seg = sum(1 for other in names if other.startswith(f"{side}_j"))
-            k[model.joint_index(jn)] = params.finger_stiffness(n_seg, segment_length, root_joints)[int(idx)]
+            k[iq[jn]] = k_side[side][int(idx)]
     if np.any(k <= 0):
         raise InvalidInput("finger statics: the model has joints outside the two fingers' chains", key="model")
     J, R, r = [], [], []
