@@ -93,10 +93,10 @@ def _first_exit_by_scan(a0, a1, c0, c1, t0, t_max=50.0):
 
 
 def test_cone_crossings_in_closed_form_match_a_scan():
-    """The stage's cone events come from a quadratic (stu_slip._cone_exit); a dense scan of the cone
+    """The stage's cone events come from a quadratic (stu_slip._cone_exit_row); a dense scan of the cone
     function with bisection (written here) must find the same first crossing (1e-9 relative), including
     cones that are left, never left, left at once, and the degenerate ||a1|| = |c1| case."""
-    from graspopt.planning.stu_slip import _cone_exit
+    from graspopt.planning.stu_slip import _cone_exit_row
 
     rng = np.random.default_rng(3)
     cases = []
@@ -113,7 +113,7 @@ def test_cone_crossings_in_closed_form_match_a_scan():
         (np.array([0.5, 0.0, 0.0]), np.array([1.0, 0.0, 0.0]), 1.0, 0.0, 0.3),  # from t0 = 0.3
     ]
     for a0, a1, c0, c1, t0 in cases:
-        got = _cone_exit(a0[None], a1[None], np.array([c0]), np.array([c1]), t0)[0]
+        got = _cone_exit_row(a0.tolist(), a1.tolist(), c0, c1, t0)
         want = _first_exit_by_scan(a0, a1, c0, c1, t0)
         if math.isinf(want):
             assert got > 50.0 or math.isinf(got), (a0, a1, c0, c1)

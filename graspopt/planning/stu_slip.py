@@ -196,8 +196,8 @@ def force_at_slip(
         key)``; ties go in the order lost, slack, let_go, slip, cone."""
         found: list[tuple[float, int, str, Any]] = []
         # the object is lost: its centre has moved `lost` from the hold
-        du0, du1 = X[nq : nq + 3, 0] - u_hold[:3], X[nq : nq + 3, 1]
-        t_lost = float(_cone_exit(du0[None], du1[None], np.array([lost]), np.zeros(1), t0)[0])
+        du0, du1 = (X[nq : nq + 3, 0] - u_hold[:3]).tolist(), X[nq : nq + 3, 1].tolist()
+        t_lost = _cone_exit_row(du0, du1, lost, 0.0, t0)
         found.append((t_lost, 0, "lost", None))
         # a wire goes slack: its tension falls below 0
         for f in range(2):
@@ -228,11 +228,13 @@ def force_at_slip(
                 e = float(np.linalg.norm(dirs[key][:2]))
                 found.append((_rise(X[n0 + j, 0] * e, X[n0 + j, 1] * e, slip, t0), 3, "slip", key))
         # a sticking cup reaches its cone: ||scaled components|| > coef (f_n + P S) + 1e-12
+        b0, b1 = C0.tolist(), C1.tolist()
         for kind, (comps, scale, coef_n) in modes.items():
-            tc = _cone_exit(w0[:, comps] * scale, w1[:, comps] * scale, coef_n * C0 + 1e-12, coef_n * C1, t0)
+            a0, a1 = (w0[:, comps] * scale).tolist(), (w1[:, comps] * scale).tolist()
             for c in range(m):
                 if (c, kind) not in dirs:
-                    found.append((float(tc[c]), 4, "cone", (c, kind)))
+                    tc = _cone_exit_row(a0[c], a1[c], coef_n * b0[c] + 1e-12, coef_n * b1[c], t0)
+                    found.append((tc, 4, "cone", (c, kind)))
         t, _, ev, key = min(found, key=lambda f: (f[0], f[1]))
         return t, ev, key
 
@@ -285,22 +287,27 @@ def _rise(h0: float, h1: float, thr: float, t0: float) -> float:
     return max((thr - h0) / h1, t0) if h1 > 0 else math.inf
 
 
-def _cone_exit(a0: np.ndarray, a1: np.ndarray, c0: np.ndarray, c1: np.ndarray, t0: float) -> np.ndarray:
-    """Per row k, the first load t >= t0 at which ``||a0_k + t a1_k|| > c0_k + t c1_k`` (inf: never).
+def _cone_exit_row(a0: list[float], a1: list[float], c0: float, c1: float, t0: float) -> float:
+    """The first load t >= t0 at which ``||a0 + t a1|| > c0 + t c1`` (inf: never), in scalars (a cup's cone has
+    two or three components, the object's centre three: Python floats beat NumPy's per-call cost here).
 
     ``g(t) = ||a0 + t a1|| - (c0 + t c1)`` is convex, so the loads where the bound holds are one interval
     ``[r1, r2]``; the answer is t0 where the bound already fails at t0, else ``r2``. The interval's ends
     are roots of ``||a0 + t a1||² = (c0 + t c1)²`` at which ``c0 + t c1 >= 0``."""
-    A = np.einsum("kd,kd->k", a1, a1) - c1 * c1
-    B = 2.0 * (np.einsum("kd,kd->k", a0, a1) - c0 * c1)
-    Cq = np.einsum("kd,kd->k", a0, a0) - c0 * c0
-    ends = map(_upper_end, A.tolist(), B.tolist(), Cq.tolist(), c0.tolist(), c1.tolist())
-    g0 = np.sqrt(np.einsum("kd,kd->k", a0 + t0 * a1, a0 + t0 * a1)) - (c0 + t0 * c1)
-    return np.array([t0 if out else max(t0, e) for e, out in zip(ends, (g0 > 0).tolist(), strict=True)])
+    A = B = C = G = 0.0
+    for x, y in zip(a0, a1, strict=True):
+        A += y * y
+        B += x * y
+        C += x * x
+        z = x + t0 * y
+        G += z * z
+    if math.sqrt(G) - (c0 + t0 * c1) > 0:
+        return t0
+    return max(t0, _upper_end(A - c1 * c1, 2.0 * (B - c0 * c1), C - c0 * c0, c0, c1))
 
 
 def _upper_end(A: float, B: float, C: float, c0: float, c1: float) -> float:
-    """The upper end of ``{t : A t² + B t + C <= 0, c0 + t c1 >= 0}`` (one interval: see :func:`_cone_exit`);
+    """The upper end of ``{t : A t² + B t + C <= 0, c0 + t c1 >= 0}`` (one interval: see :func:`_cone_exit_row`);
     -inf when it is empty, inf when unbounded above."""
     if A == 0.0:  # ||a1|| = |c1|: the quadratic is linear
         if B > 0:
