@@ -5,8 +5,9 @@
   imported before imports were made lazy (CasADi, SciPy's optimize and integrate, all planners) —
   measured in the same run.
   ``extra``: ``plan_in_process_s``, the plan alone (``graspopt.plan`` on the loaded problem, first call in
-  a fresh process after the planner's imports: the hand model from URDF, the wrap, the nonlinear hold
-  states, the SOCPs and the 1 mm slip analysis), so start-up and planning can be told apart; ``cpu_s`` /
+  a fresh process after the planner's imports, Pinocchio's included (until this round it was imported
+  inside the timed call): the hand model from URDF, the wrap, the nonlinear hold states, the SOCPs and
+  the 1 mm slip analysis), so start-up and planning can be told apart; ``cpu_s`` /
   ``cpu_min_s`` the process's CPU time (user + system; median, least) and ``baseline_cpu_s`` the
   baseline's, which other jobs on a shared machine inflate much less than the wall time.
 - ``cli.import_time``: ``python -X importtime`` of the same command: the total import time and, in
@@ -33,7 +34,8 @@ _RUN = "import sys; from graspopt.cli import main; sys.exit(main(['plan', {path!
 _PLAN_ONLY = (
     "import os; os.environ.setdefault('OPENBLAS_NUM_THREADS', '1'); import time, graspopt; "
     "import graspopt.planning.registry as r; p = graspopt.load_problem({path!r}); r._load(('stu-hand', "
-    "'half-enveloping')); import graspopt.planning.stu_slip, graspopt.mechanics.stu_hold, graspopt.planning.socp; "
+    "'half-enveloping')); import graspopt.planning.stu_slip, graspopt.mechanics.stu_hold, graspopt.planning.socp, "
+    "graspopt.kinematics.model; "
     "t = time.perf_counter(); graspopt.plan(p); print('PLAN_S=%r' % (time.perf_counter() - t))"
 )
 _EAGER = "import casadi, scipy.optimize, scipy.integrate; import graspopt.planning.registry as r; r._load(); "
