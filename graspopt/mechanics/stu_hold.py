@@ -36,8 +36,9 @@ residual, at most every third iterate; Broyden's rank-one updates along each ste
 stiffness the tangent lacks (without it, the iteration can grow slowly in one mode near the solution:
 seen on a random 129 mm, 786 g ball, where Newton with a fresh tangent at every iterate does not settle
 from the winding path's extrapolated start). Should it not converge in ``QUASI_MAX_ITER`` iterations,
-Newton with the tangent at every iterate takes over from the same start. Started at the wrap (or a
-given state), step-limited to ``max_step`` rad. It stops when the residual is below ``tol`` (forces [N]
+Newton with the tangent at every iterate takes over from the same start. A pass whose active set is
+a guess (the wrap's, or one just changed) is solved to ``PASS_TOL`` first and on to ``tol`` only where
+its set holds there. Started at the wrap (or a given state), step-limited to ``max_step`` rad. It stops when the residual is below ``tol`` (forces [N]
 and moments [N m] per 50 mm lever, tendon length per 50 mm) and raises :class:`~graspopt.errors.Infeasible`
 (group ``"hold"``) when it does not converge.
 
@@ -79,6 +80,8 @@ LIMIT_TOL_NM = 1e-9
 REFRESH_RATIO = 0.25
 #: ... but at most every REFRESH_AFTER + 1 iterations (Broyden's updates in between)
 REFRESH_AFTER = 2
+#: the residual to which a pass right after a change of the active set is solved before its set is checked again
+PASS_TOL = 1e-4
 #: iterations of the quasi-Newton method before the solver falls back to Newton with the tangent at every iterate
 QUASI_MAX_ITER = 40
 
@@ -223,10 +226,16 @@ def nonlinear_hold(
     if start is not None and start.statics.locked is not None:
         locked = start.statics.locked.copy()
     it = 0
-    kw = dict(moment_balance=moment_balance, ring=ring, tol=tol, max_step=max_step)
-    for _ in range(ACTIVE_SET_MAX):  # active sets of the one-sided tendons and the joints' lower limits
+    kw = dict(moment_balance=moment_balance, ring=ring, max_step=max_step)
+    # a pass whose active set is a guess (just changed, or the wrap's empty set) is solved to PASS_TOL only:
+    # should its set change, that state is only the next pass's start; should it not, the pass goes on from
+    # there to ``tol``
+    loose = start is None
+    passes = 0
+    while passes < ACTIVE_SET_MAX:  # active sets of the one-sided tendons and the joints' lower limits
         # the quasi-Newton iteration first; should it not converge, Newton with the tangent at every iterate
         # from the same start
+        kw["tol"] = max(tol, PASS_TOL) if loose else tol
         out = _iterate(
             ev, q, u, lam, stroke, f_ext, slack, locked, quasi=True, max_iter=min(max_iter, QUASI_MAX_ITER), **kw
         )
@@ -241,10 +250,14 @@ def nonlinear_hold(
         length = st0.D.T @ q
         new = (slack & (length >= stroke - 1e-9)) | (~slack & (lam < -1e-9))
         new_locked = (locked & (reaction >= -LIMIT_TOL_NM)) | (~locked & (q < -1e-9))
-        if np.array_equal(new, slack) and np.array_equal(new_locked, locked):
+        same = np.array_equal(new, slack) and np.array_equal(new_locked, locked)
+        if same and norm <= tol:
             return HoldState(
                 q=q, u=u, lam=lam, w=w, statics=st, stroke=stroke, iterations=it, residual=norm, slack=slack.copy()
             )
+        if not same:
+            passes += 1  # (a loose pass whose set holds goes on to ``tol``: not a new set)
+        loose = not same
         slack, locked = new, new_locked
     raise Infeasible(
         f"finger statics: no hold state found at stroke {stroke * 1e3:.4g} mm (Newton residual {norm:.3g} after "
@@ -268,6 +281,8 @@ def _iterate(ev, q, u, lam, stroke, f_ext, slack, locked, *, quasi, max_iter, mo
     fresh = 0  # iterations since the tangent was evaluated
     norm, st, w, reaction = math.inf, None, None, np.zeros(nq)
     lk = locked.copy()
+    # the rows of B that are e_i (locked joints, slack wires; Broyden's updates keep them so): dx_i = -res_i
+    fixed = np.concatenate([np.flatnonzero(lk), nq + nu + np.flatnonzero(slack)])
     for k in range(1, max_iter + 1):
         res, st, w = ev(q, u, lam, stroke, f_ext)
         st = replace(st, locked=lk)
@@ -290,7 +305,7 @@ def _iterate(ev, q, u, lam, stroke, f_ext, slack, locked, *, quasi, max_iter, mo
             B += np.outer(res - res_prev - B @ dx, dx) / dd  # stiffness the tangent lacks)
         prev, res_prev = norm, res
         try:
-            dx = -np.linalg.solve(B, res)
+            dx = _solve_fixed(B, res, fixed)
         except np.linalg.LinAlgError:
             break
         big = float(np.max(np.abs(dx[:nq])))
@@ -300,6 +315,22 @@ def _iterate(ev, q, u, lam, stroke, f_ext, slack, locked, *, quasi, max_iter, mo
         u[:nu] += dx[nq : nq + nu]
         lam = lam + dx[nq + nu :]
     return q, u, lam, norm, (st, w, reaction), max_iter, False
+
+
+def _solve_fixed(B: np.ndarray, res: np.ndarray, fixed: np.ndarray) -> np.ndarray:
+    """``-B⁻¹ res`` where the rows ``fixed`` of ``B`` are unit rows ``e_i`` (so ``dx_i = -res_i``): the other
+    rows solved as the smaller system they leave (a straight root's locked joints: a quarter of the STU
+    hand's rows)."""
+    if not fixed.size:
+        return -np.linalg.solve(B, res)
+    free = np.ones(res.size, dtype=bool)
+    free[fixed] = False
+    fr = np.flatnonzero(free)
+    dx = np.empty_like(res)
+    dx[fixed] = -res[fixed]
+    Bf = B[fr]
+    dx[fr] = -np.linalg.solve(Bf[:, fr], res[fr] + Bf[:, fixed] @ dx[fixed])
+    return dx
 
 
 def winding_path(

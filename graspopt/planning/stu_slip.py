@@ -107,13 +107,14 @@ def force_at_slip(
 
     sliding: list[tuple[int, str]] = []
     dirs: dict[tuple[int, str], np.ndarray] = {}
+    slide_len: dict[tuple[int, str], float] = {}
     slack: set[int] = set()  # fingers whose wire went slack (a wire cannot push)
     # joints resting on their lower limit (the finger cannot bend outward): those of the hold state; one is
     # released where the limit would have to pull it, a free one locked where it reaches q = 0
     locked = np.zeros(nq, dtype=bool) if st.locked is None else np.asarray(st.locked, dtype=bool).copy()
 
     bases: dict[tuple, tuple[np.ndarray, np.ndarray]] = {}
-    last: list = []  # (matrix, inverse) of the last base built: a neighbour for a rank-one update
+    last: list = []  # (unit rows, inverse) of the last base built: a neighbour for a rank-one update
 
     def base_solution() -> tuple[np.ndarray, np.ndarray]:
         """The inverse of the sticking system's matrix (slack wires: λ = 0 rows; locked joints: q_j + δq_j = 0
@@ -123,30 +124,33 @@ def force_at_slip(
         come one joint at a time)."""
         key = (tuple(sorted(slack)), tuple(np.flatnonzero(locked).tolist()))
         if key not in bases:
-            M, b = M0.copy(), np.stack([rhs0, rhs1], axis=1)
-            for f in key[0]:
-                M[nq + nu + f, :] = 0.0
-                M[nq + nu + f, nq + nu + f] = 1.0
-                b[nq + nu + f] = 0.0  # both columns
+            unit = {nq + nu + f for f in key[0]} | set(key[1])  # the rows that are e_r
+            b = np.stack([rhs0, rhs1], axis=1)
+            b[[nq + nu + f for f in key[0]]] = 0.0  # both columns
             j = np.asarray(key[1], dtype=int)
             if j.size:
-                M[j, :] = 0.0
-                M[j, j] = 1.0
                 b[j, 0], b[j, 1] = -st.q[j], 0.0
             Minv = None
             if last:
-                M_prev, inv_prev = last
-                rows = np.flatnonzero(np.any(M != M_prev, axis=1))
-                if rows.size == 1:  # M = M_prev + e_r vᵀ
-                    r = int(rows[0])
-                    v = M[r] - M_prev[r]
+                unit_prev, inv_prev = last
+                rows = unit ^ unit_prev
+                if len(rows) == 1:  # M = M_prev + e_r vᵀ: row r turns from M0's row into e_r or back
+                    (r,) = rows
+                    v = -M0[r]
+                    v[r] += 1.0
+                    if r not in unit:
+                        v = -v
                     vA = v @ inv_prev
                     den = 1.0 + vA[r]
                     if abs(den) > 1e-8:
                         Minv = inv_prev - np.outer(inv_prev[:, r], vA) / den
             if Minv is None:
+                M = M0.copy()
+                idx = sorted(unit)
+                M[idx, :] = 0.0
+                M[idx, idx] = 1.0
                 Minv = np.linalg.inv(M)
-            last[:] = [M, Minv]
+            last[:] = [unit, Minv]
             bases[key] = (Minv, Minv @ b)
         return bases[key]
 
@@ -207,12 +211,12 @@ def force_at_slip(
         # residual K (q + δq) - D λ + A_qᵀ w, falls below 0) or a free joint reaches it (q + δq < 0)
         if limits:
             lk, fr = np.flatnonzero(locked), np.flatnonzero(~locked)
-            lam0, lam1 = X[nq + nu : nq + nu + 2, 0], X[nq + nu : nq + nu + 2, 1]
-            r0 = st.k[lk] * (st.q[lk] + X[lk, 0]) - st.D[lk] @ lam0 + Aq[:, lk].T @ W[0]
-            r1 = st.k[lk] * X[lk, 1] - st.D[lk] @ lam1 + Aq[:, lk].T @ W[1]
+            qt = st.q + X[:nq, 0]  # the joints at t = 0 of the stage's affine state
+            # every joint's finger-row residual (both columns at once), read at the locked ones
+            R = (st.k[:, None] * np.stack([qt, X[:nq, 1]], axis=1) - st.D @ X[nq + nu : nq + nu + 2] + (W @ Aq).T)[lk]
             for idx, t_j, kind in (
-                (lk, _rises(-r0, -r1, 1e-9, t0), "release"),
-                (fr, _rises(-(st.q[fr] + X[fr, 0]), -X[fr, 1], 1e-12, t0), "lock"),
+                (lk, _rises(-R[:, 0], -R[:, 1], 1e-9, t0), "release"),
+                (fr, _rises(-qt[fr], -X[fr, 1], 1e-12, t0), "lock"),
             ):
                 if idx.size:
                     i = int(np.argmin(t_j))
@@ -225,7 +229,7 @@ def force_at_slip(
         # a sliding cup has slid `slip`
         for j, key in enumerate(sliding):
             if key[1] == "friction":
-                e = float(np.linalg.norm(dirs[key][:2]))
+                e = slide_len[key]
                 found.append((_rise(X[n0 + j, 0] * e, X[n0 + j, 1] * e, slip, t0), 3, "slip", key))
         # a sticking cup reaches its cone: ||scaled components|| > coef (f_n + P S) + 1e-12
         b0, b1 = C0.tolist(), C1.tolist()
@@ -264,6 +268,7 @@ def force_at_slip(
             comps, scale, _ = modes[key[1]]
             f = (W[0] + t * W[1]).reshape(m, nw)[key[0], comps] * scale
             dirs[key] = f / max(float(np.linalg.norm(f)), 1e-15)
+            slide_len[key] = float(np.linalg.norm(dirs[key][:2]))  # translation per unit slide
             sliding.append(key)
         try:
             X, W = stage_solution()
@@ -336,10 +341,11 @@ def plan_slip_forces(problem: Any, plan: Any, *, slip: float = 1e-3, limits: boo
     """:func:`force_at_slip` along each direction of an STU ``plan`` of ``problem`` (name -> result).
 
     The statics are rebuilt at the plan's state: the wrap, the nonlinear hold at the plan's stroke
-    (:func:`graspopt.mechanics.stu_hold.nonlinear_hold`) and the maps linearised there, as the planner does.
+    (:func:`graspopt.mechanics.stu_hold.nonlinear_hold`, to the planner's tolerance) and the maps linearised
+    there, as the planner does.
     """
     from graspopt.kinematics.model import stu_model
-    from graspopt.mechanics.stu_hold import nonlinear_hold
+    from graspopt.mechanics.stu_hold import RELINEARISE_HOLD_TOL, nonlinear_hold
     from graspopt.mechanics.stu_statics import statics_at_wrap, statics_maps
 
     g, obj, task = problem.gripper, problem.object, problem.task
@@ -350,7 +356,9 @@ def plan_slip_forces(problem: Any, plan: Any, *, slip: float = 1e-3, limits: boo
     ring = val.get("cup_model") == "ring"
     mb = bool(val.get("moment_balance", True))
     dirs = np.array([d["direction"] for d in det["directions"]], dtype=float)
-    hold = nonlinear_hold(model, st, wrap.center, si["tendon_stroke"], gravity, moment_balance=mb, ring=ring)
+    hold = nonlinear_hold(
+        model, st, wrap.center, si["tendon_stroke"], gravity, moment_balance=mb, ring=ring, tol=RELINEARISE_HOLD_TOL
+    )
     maps = statics_maps(hold.statics, dirs, gravity, moment_balance=mb, ring=ring)
     out = {}
     for k, d in enumerate(det["directions"]):
