@@ -207,12 +207,14 @@ def nonlinear_hold(
     tol: float = 1e-6,
     max_iter: int = 200,
     max_step: float = 0.05,
+    locked: np.ndarray | None = None,
 ) -> HoldState:
     """The nonlinear statics (module docstring) at ``stroke`` [m] from the wrap's ``st0`` (a
     :class:`FingerStatics` at ``q_w``, zero cup force) and the object's ``center`` [m] at the wrap.
 
     ``gravity`` (3,) the weight [N]; ``load`` (3,) an extra force at the centre [N]; ``start`` a
-    previous solution to start from. Raises :class:`Infeasible` (``"hold"``) without convergence.
+    previous solution to start from; ``locked`` (nq,) a first guess of the joints at their lower limit
+    (default: ``start``'s, else none; the active-set passes correct it). Raises :class:`Infeasible` (``"hold"``) without convergence.
     """
     ev = _Evaluator(model, st0, center, moment_balance, ring)
     f_ext = np.asarray(gravity, dtype=float) + (0.0 if load is None else np.asarray(load, dtype=float))
@@ -222,9 +224,12 @@ def nonlinear_hold(
         q, u, lam = start.q.copy(), start.u.copy(), start.lam.copy()
     norm = math.inf
     slack = np.zeros(2, dtype=bool)  # the wire cannot push: a finger whose tension would be < 0 goes slack
-    locked = np.zeros(st0.nq, dtype=bool)  # joints held at their lower limit (q = 0)
-    if start is not None and start.statics.locked is not None:
+    if locked is not None:  # joints held at their lower limit (q = 0)
+        locked = np.asarray(locked, dtype=bool).copy()
+    elif start is not None and start.statics.locked is not None:
         locked = start.statics.locked.copy()
+    else:
+        locked = np.zeros(st0.nq, dtype=bool)
     it = 0
     kw = dict(moment_balance=moment_balance, ring=ring, max_step=max_step)
     # a pass whose active set is a guess (just changed, or the wrap's empty set) is solved to PASS_TOL only:
@@ -440,8 +445,14 @@ def successive_linearisation(
     _, stroke = choose(maps)
     hold = None
     prev: tuple[float, float] | None = None  # (stroke, its fixed-point residual) of the last iterate
+    # the first hold from the wrap: its joints at their lower limit first guessed where the wrap's linear
+    # statics push them below it (the active-set passes correct the guess)
+    locked = st0.q + maps.state(stroke, 0.0, None)["dq"] < -1e-9
     for it in range(1, RELINEARISE_MAX + 1):
-        hold = nonlinear_hold(model, st0, center, stroke, gravity, start=hold, tol=RELINEARISE_HOLD_TOL, **kw)
+        hold = nonlinear_hold(
+            model, st0, center, stroke, gravity, start=hold, tol=RELINEARISE_HOLD_TOL, locked=locked, **kw
+        )
+        locked = None  # then the previous hold's
         maps = statics_maps(hold.statics, directions, gravity, **kw)
         v_new, s_new = choose(maps)
         g = s_new - stroke
@@ -475,6 +486,7 @@ def formation_vacuum(
     moment_balance: bool = True,
     ring: bool = False,
     mode: str = "",
+    locked: np.ndarray | None = None,
 ) -> tuple[float, float]:
     """The least vacuum [Pa] with which the grasp can be formed, and the stroke [m] where it is needed.
 
@@ -483,11 +495,13 @@ def formation_vacuum(
     ``‖f_t‖ <= μ (f_n + P S)``, which bounds P from below (the statics do not depend on P: suction is
     internal to a cup). Raises :class:`Infeasible` (``"hold"``) when the wire is slack at the wrap's own
     length: the tendon does not hold that wrap (only the cups would), e.g. the paper's SOHE arc (eq. 4: root
-    bend, straight tips) on a board whose distal part bends too (``wrap_sohe(shape="arc")``).
+    bend, straight tips) on a board whose distal part bends too (``wrap_sohe(shape="arc")``). ``locked``: a
+    guess of the joints at their lower limit at the wrap's wire length (:func:`nonlinear_hold`; e.g. those of
+    the grasp's hold state).
     """
     kw = dict(moment_balance=moment_balance, ring=ring)
     s_wrap = float(np.max(st0.D.T @ st0.q))
-    first = nonlinear_hold(model, st0, center, s_wrap, gravity, **kw)
+    first = nonlinear_hold(model, st0, center, s_wrap, gravity, locked=locked, **kw)
     if first.slack.any():
         slack_mm = float(np.max(first.wire_length - first.stroke)) * 1e3
         name = f"{mode.upper()} wrap" if mode else "wrap"

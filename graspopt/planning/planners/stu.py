@@ -261,7 +261,9 @@ def plan_stu(problem: Problem) -> Plan:
     maps, nl, vacuum, stroke, relin = fixed.maps, fixed.hold, fixed.vacuum, fixed.stroke, fixed.iterations
     # forming the grasp: vacuum on at the wrap, the spool winds to the stroke; every state on the way must hold
     try:
-        p_path, s_path = formation_vacuum(model, st, wrap.center, stroke, gravity, mu, cup_area, mode=choice.mode, **kw)
+        p_path, s_path = formation_vacuum(
+            model, st, wrap.center, stroke, gravity, mu, cup_area, mode=choice.mode, locked=nl.statics.locked, **kw
+        )
     except Infeasible as e:
         raise Infeasible(f"{problem.name}: {e}", group="hold") from None
     path_binds = p_path > vacuum
