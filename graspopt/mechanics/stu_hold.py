@@ -155,15 +155,16 @@ class _Evaluator:
         self.kc = _contact_stiffness(st0, self.nw)
         self.names = [model.frame_id(n) for n in st0.names]  # frame ids: looked up once
         self.a0, self.R_L0, _ = model.frame_kinematics(st0.q, self.names)
+        self.r0 = self.a0 - self.c0  # the material points' lever arms at the wrap
         # the contact frame turns with the cup's link: frames(q) = R_L(q) @ (R_L(q_w)ᵀ R_c0)
         self.B = np.einsum("mji,mjk->mik", self.R_L0, np.asarray(st0.frames))
 
-    def __call__(self, q: np.ndarray, u: np.ndarray, lam: np.ndarray, s: float, load: np.ndarray):
+    def __call__(self, q: np.ndarray, u: np.ndarray, lam: np.ndarray, s: float, load: np.ndarray, locked=None):
         st0, nw, m = self.st0, self.nw, self.st0.m
         p, RL, J = self.model.frame_kinematics(q, self.names)
         Rot = _rot(u[3:])
         c = self.c0 + u[:3]
-        a = c + (self.a0 - self.c0) @ Rot.T
+        a = c + self.r0 @ Rot.T
         frames = RL @ self.B
         w = np.empty((m, nw))
         RT = frames.transpose(0, 2, 1)
@@ -179,7 +180,9 @@ class _Evaluator:
         obj[:3] = load + G[:, :3].sum(axis=0)
         obj[3:] = _moment_sum(a - c, G[:, :3]) + G[:, 3:].sum(axis=0)
         ten = st0.D.T @ q - s
-        st = replace(st0, q=np.asarray(q, dtype=float).copy(), J=J, frames=frames, r=a - c, w_ref=w.copy())
+        st = replace(
+            st0, q=np.asarray(q, dtype=float).copy(), J=J, frames=frames, r=a - c, w_ref=w.copy(), locked=locked
+        )
         nu = 6 if self.mb else 3
         res = np.concatenate([fin, obj[:nu], ten])
         return res, st, w
@@ -289,8 +292,7 @@ def _iterate(ev, q, u, lam, stroke, f_ext, slack, locked, *, quasi, max_iter, mo
     # the rows of B that are e_i (locked joints, slack wires; Broyden's updates keep them so): dx_i = -res_i
     fixed = np.concatenate([np.flatnonzero(lk), nq + nu + np.flatnonzero(slack)])
     for k in range(1, max_iter + 1):
-        res, st, w = ev(q, u, lam, stroke, f_ext)
-        st = replace(st, locked=lk)
+        res, st, w = ev(q, u, lam, stroke, f_ext, lk)
         reaction = np.where(lk, res[:nq], 0.0)  # the limit's torque on a locked joint (>= 0 to hold it)
         res[:nq][lk] = q[lk]  # locked: q_j = 0 (tangent_system's row e_j)
         res[nq + nu :][slack] = lam[slack]

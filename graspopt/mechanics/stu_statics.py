@@ -317,20 +317,23 @@ class StaticsMaps:
         nw = self.nw
         fin = st.k * (st.q + dq) - st.D @ lam
         obj = np.zeros(6)
-        con = 0.0
         kc = _contact_stiffness(st, nw)
         wref = np.zeros_like(w) if st.w_ref is None else st.w_ref[:, :nw]
-        for c in range(st.m):
-            R = st.frames[c]
-            f = R @ w[c, :3]
-            tau = R @ w[c, 3:] if nw == 6 else np.zeros(3)
-            fin += st.J[c, :3].T @ f + st.J[c, 3:].T @ tau
-            obj[:3] += f
-            obj[3:] += np.cross(st.r[c], f) + tau
-            rel = R.T @ (st.J[c, :3] @ dq - (u[:3] + np.cross(u[3:], st.r[c])))
-            if nw == 6:
-                rel = np.concatenate([rel, R.T @ (st.J[c, 3:] @ dq - u[3:])])
-            con = max(con, float(np.max(np.abs(w[c] - wref[c] - kc * rel))))
+        # all cups at once: R_c, their forces and moments in base axes, the lips' deflections in cup axes
+        R = np.asarray(st.frames)
+        RT = R.transpose(0, 2, 1)
+        G = np.zeros((st.m, 6))
+        G[:, :3] = (R @ w[:, :3, None])[:, :, 0]
+        if nw == 6:
+            G[:, 3:] = (R @ w[:, 3:, None])[:, :, 0]
+        fin += st.J.reshape(st.m * 6, -1).T @ G.reshape(st.m * 6)
+        obj[:3] += G[:, :3].sum(axis=0)
+        obj[3:] += np.cross(st.r, G[:, :3]).sum(axis=0) + G[:, 3:].sum(axis=0)
+        Jdq = st.J @ dq
+        rel = (RT @ (Jdq[:, :3] - (u[:3] + np.cross(u[3:], st.r)))[:, :, None])[:, :, 0]
+        if nw == 6:
+            rel = np.concatenate([rel, (RT @ (Jdq[:, 3:] - u[3:])[:, :, None])[:, :, 0]], axis=1)
+        con = float(np.max(np.abs(w - wref - kc * rel)))
         if k is not None:
             obj[:3] += t * self.directions[k]
         obj[:3] += self.gravity
