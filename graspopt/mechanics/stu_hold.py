@@ -188,6 +188,26 @@ class _Evaluator:
         return res, st, w
 
 
+_LAST: list[_Evaluator] = []  # the last evaluator built: the winding path solves one wrap a dozen times
+
+
+def _evaluator(model: Any, st0: FingerStatics, center: Any, moment_balance: bool, ring: bool) -> _Evaluator:
+    """An :class:`_Evaluator` for these arguments: the last one built where it was for the same objects (its
+    set-up, one kinematics pass at the wrap, is a tenth of a hold solve on the winding path)."""
+    c = np.asarray(center, dtype=float)
+    if _LAST:
+        ev = _LAST[0]
+        if (
+            ev.model is model
+            and ev.st0 is st0
+            and (ev.mb, ev.ring) == (moment_balance, ring)
+            and np.array_equal(ev.c0, c)
+        ):
+            return ev
+    _LAST[:] = [_Evaluator(model, st0, c, moment_balance, ring)]
+    return _LAST[0]
+
+
 def _scaled_norm(res: np.ndarray, nq: int, nu: int) -> float:
     r = res.copy()
     r[:nq] /= _LEVER
@@ -217,9 +237,10 @@ def nonlinear_hold(
 
     ``gravity`` (3,) the weight [N]; ``load`` (3,) an extra force at the centre [N]; ``start`` a
     previous solution to start from; ``locked`` (nq,) a first guess of the joints at their lower limit
-    (default: ``start``'s, else none; the active-set passes correct it). Raises :class:`Infeasible` (``"hold"``) without convergence.
+    (default: ``start``'s, else none; the active-set passes correct it). Raises :class:`Infeasible`
+    (``"hold"``) without convergence.
     """
-    ev = _Evaluator(model, st0, center, moment_balance, ring)
+    ev = _evaluator(model, st0, center, moment_balance, ring)
     f_ext = np.asarray(gravity, dtype=float) + (0.0 if load is None else np.asarray(load, dtype=float))
     if start is None:
         q, u, lam = st0.q.copy(), np.zeros(6), np.zeros(2)
