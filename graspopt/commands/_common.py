@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import math
 import re
 import sys
@@ -13,6 +12,8 @@ from graspopt._json import json_safe
 
 
 def dumps(data: Any) -> str:
+    import json  # only for --json output (the plain listing does without: ~2 ms of start-up)
+
     return json.dumps(json_safe(data), indent=2, sort_keys=False)
 
 
