@@ -154,6 +154,8 @@ def force_at_slip(
             bases[key] = (Minv, Minv @ b)
         return bases[key]
 
+    slides: dict[str, Any] = {}  # the sliding modes' blocks of the last stage (rebuilt when one is added)
+
     def stage_solution() -> tuple[np.ndarray, np.ndarray]:
         """(n, 2): the state at load t is X[:, 0] + t X[:, 1] (the stage's system is affine in the load; its
         matrix depends only on which cups slide and which wires are slack, so one solve serves the stage);
@@ -165,30 +167,34 @@ def force_at_slip(
         e_τ / r) and its cone row ``C[j] · w = a P S`` (``C[j]``: ``e`` on the scaled friction components,
         ``-a`` on f_n)."""
         nS = len(sliding)
-        E = np.zeros((m * nw, nS))
-        Cm = np.zeros((nS, m * nw))
-        for j, key in enumerate(sliding):
-            c, kind = key
-            comps, scale, coef_n = modes[kind]
-            sel = [c * nw + comp for comp in comps]
-            E[sel, j] = Cm[j, sel] = dirs[key] * scale
-            Cm[j, c * nw + 2] = -coef_n
-        kE = kc[:, None] * E
-        Minv, Z = base_solution()
-        if nS == 0:
-            X = Z
-        else:  # block elimination: [M0 B; C D] [x; σ] = [b; b_S], with M0's inverse shared by every stage
-            Bm = np.zeros((n0, nS))
-            Bm[:nq] = -(Aq.T @ kE)
-            Bm[np.flatnonzero(locked)] = 0.0  # a locked joint's row is q_j + δq_j = 0, free of the slides
-            Bm[nq : nq + nu] = -(Au.T @ kE)
+        if slides.get("n") != nS:  # the slides' blocks change only where a cup starts sliding (they only grow)
+            E = np.zeros((m * nw, nS))
+            Cm = np.zeros((nS, m * nw))
+            for j, key in enumerate(sliding):
+                c, kind = key
+                comps, scale, coef_n = modes[kind]
+                sel = [c * nw + comp for comp in comps]
+                E[sel, j] = Cm[j, sel] = dirs[key] * scale
+                Cm[j, c * nw + 2] = -coef_n
+            kE = kc[:, None] * E
             Cf = np.zeros((nS, n0))
             Cf[:, :nq] = Cm @ kAq
             Cf[:, nq : nq + nu] = -(Cm @ kAu)
             bS = np.zeros((nS, 2))
             bS[:, 0] = np.array([modes[kind][2] for _, kind in sliding]) * PS - Cm @ wref
+            slides.update(n=nS, kE=kE, Bq=-(Aq.T @ kE), Bu=-(Au.T @ kE), Cf=Cf, D=-(Cm @ kE), bS=bS)
+        kE = slides["kE"]
+        Minv, Z = base_solution()
+        if nS == 0:
+            X = Z
+        else:  # block elimination: [M0 B; C D] [x; σ] = [b; b_S], with M0's inverse shared by every stage
+            Bm = np.zeros((n0, nS))
+            Bm[:nq] = slides["Bq"]
+            Bm[:nq][locked] = 0.0  # a locked joint's row is q_j + δq_j = 0, free of the slides
+            Bm[nq : nq + nu] = slides["Bu"]
+            Cf = slides["Cf"]
             Y = Minv @ Bm
-            sig = np.linalg.solve(-(Cm @ kE) - Cf @ Y, bS - Cf @ Z)  # the Schur complement's system
+            sig = np.linalg.solve(slides["D"] - Cf @ Y, slides["bS"] - Cf @ Z)  # the Schur complement's system
             X = np.vstack([Z - Y @ sig, sig])
         W = (kAq @ X[:nq] - kAu @ X[nq : nq + nu] - kE @ X[n0:]).T
         W[0] += wref
