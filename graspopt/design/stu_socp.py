@@ -1,8 +1,9 @@
-"""SOCP-based holding force of STU designs through the planner's fast re-solve path.
+"""SOCP-based holding force of STU designs, many designs per call of the compiled solver.
 
-Adapter from a batch of designs to :class:`graspopt.planning.socp_fast.FastSOCP` (the STU engineer's
-Clarabel fast path): one solver per contact count ``m = 2n`` is built once per process and re-solved
-with each design's numbers (``update`` + ``solve``); nothing is rebuilt between designs.
+One solver per contact count is built once per process and re-solved with each batch's numbers; nothing
+is rebuilt between designs. By default the SOCPs are the full ones halved by the grasp's mirror symmetry
+(:mod:`graspopt.design.stu_mirror`: the same optimum, half the size); ``method="full"`` solves the full
+SOCPs in :class:`graspopt.planning.socp_fast.FastSOCP`'s form (see :class:`SOCPHolding`).
 
 Per design and case (BOHE at R_max, BOHE at R_min, SOHE at R^SOHE, the sizes of
 :mod:`graspopt.design.stu`) the contacts are the paper's planar model (as
