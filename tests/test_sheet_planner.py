@@ -22,7 +22,8 @@ from graspopt.mechanics.sheet_grasp import (
     loaded_state,
     resistible_force,
 )
-from graspopt.planning.sheet_nlp import build_sheet_nlp, edge_force, edge_pressure, grid_search
+from graspopt.planning.sheet_collocation import edge_force, edge_pressure
+from graspopt.planning.sheet_nlp import build_sheet_nlp, grid_search
 
 ROOT = Path(__file__).resolve().parents[1]
 PET_FILE = ROOT / "problems" / "pet_sheet.toml"

@@ -42,8 +42,7 @@ import numpy as np
 
 from graspopt.errors import InvalidInput, SolverFailed
 from graspopt.io.problem import Problem
-from graspopt.mechanics.contact import edge_cone_margin
-from graspopt.mechanics.fluid_fingertip import DEFAULT_EDGE_WRAP, FluidFingertip
+from graspopt.mechanics.fluid_fingertip import FluidFingertip
 from graspopt.mechanics.sheet import SheetProperties
 from graspopt.mechanics.sheet_grasp import (
     END_ANGLE_MAX,
@@ -52,60 +51,13 @@ from graspopt.mechanics.sheet_grasp import (
     resistible_force,
 )
 from graspopt.mechanics.sheet_grasp import stroke_bounds as regime_strokes
+from graspopt.planning.sheet_collocation import Q_IMPERFECTION, BufferedFunction, collocate
 
-__all__ = ["SheetGraspNLP", "NLPSolution", "build_sheet_nlp", "edge_force", "edge_pressure", "grid_search"]
+__all__ = ["SheetGraspNLP", "NLPSolution", "build_sheet_nlp", "grid_search"]
 
 log = logging.getLogger(__name__)
 
-Q_IMPERFECTION = 1e-4  # q_imp = Q_imp / f_cr of the unloaded state U
 _TOL = 1e-6  # activity tolerance (scaled constraint units) for naming binding constraints
-
-
-class BufferedFunction:
-    """A CasADi Function called through its buffer interface (no argument conversion): ``f(*arrays)`` returns its
-    outputs as numpy arrays, reused between calls (copy what you keep)."""
-
-    def __init__(self, fn: ca.Function) -> None:
-        self.fn = fn
-        self._buf, self._eval = fn.buffer()
-        self._args = [np.zeros(fn.nnz_in(i)) for i in range(fn.n_in())]
-        self._res = [np.zeros(fn.nnz_out(i)) for i in range(fn.n_out())]
-        for i, a in enumerate(self._args):
-            self._buf.set_arg(i, memoryview(a))
-        for i, r in enumerate(self._res):
-            self._buf.set_res(i, memoryview(r))
-
-    def __call__(self, *args: Any) -> list[np.ndarray]:
-        for a, v in zip(self._args, args, strict=True):
-            a[:] = v
-        self._eval()
-        return self._res
-
-
-def edge_pressure(d: Any, p0: Any, tip: FluidFingertip, thickness: float, wrap: float = DEFAULT_EDGE_WRAP) -> Any:
-    """Bag pressure p = p0 + K V(d) / V0 [Pa] with a sheet edge sunk in by ``d`` [m] (floats or CasADi symbols)."""
-    r = tip.radius
-    t = thickness
-    h = ca.sqrt(2 * r * d - d**2)
-    seg = r**2 * ca.acos((r - d) / r) - (r - d) * h
-    vol = t * seg + 2 * wrap * (r * seg - 2.0 / 3.0 * h**3)
-    return p0 + tip.volume_stiffness * vol
-
-
-def edge_force(d: Any, p0: Any, tip: FluidFingertip, thickness: float, wrap: float = DEFAULT_EDGE_WRAP) -> Any:
-    """F [N] of a fluid fingertip with a sheet edge pressed in by ``d`` [m] at initial pressure ``p0`` [Pa].
-
-    The same law as ``tip.force(d, SheetEdgeContact(thickness, wrap))`` (mechanics.fluid_fingertip, the
-    membrane-wrap contact), written with ``casadi`` operations so it works on floats and on CasADi symbols
-    (0 < d < r): F = (p0 + K V(d) / V0) A(d), A = 2h (t + 2 b d), V = t S + 2 b (r S − 2h³/3),
-    S = r² acos((r − d)/r) − (r − d) h, h = √(2 r d − d²), b = ``wrap``.
-    """
-    r = tip.radius
-    t = thickness
-    h = ca.sqrt(2 * r * d - d**2)
-    seg = r**2 * ca.acos((r - d) / r) - (r - d) * h
-    vol = t * seg + 2 * wrap * (r * seg - 2.0 / 3.0 * h**3)
-    return (p0 + tip.volume_stiffness * vol) * 2 * h * (t + 2 * wrap * d)
 
 
 @dataclass(frozen=True)
@@ -170,9 +122,7 @@ class SheetGraspNLP:
         self.p0_min, self.p0_max = p0_min, p0_max
         self.valid_strokes = stroke_bounds if stroke_bounds is not None else regime_strokes(sheet)
         self.end_angle_max = float(end_angle_max)
-        l0, fcr, kax = sheet.length, sheet.f_cr, sheet.axial_stiffness
-        t = sheet.thickness
-        r = tip.radius
+        l0 = sheet.length
 
         from graspopt.kinematics import fk_function
 
@@ -195,91 +145,14 @@ class SheetGraspNLP:
         self.gap0 = gap0
         self.contact_stroke = gap0 - l0  # total joint stroke at first contact
 
-        M, h = self.M, 0.5 / self.M
-        pi2 = math.pi**2
-        # The elastica and fingertip part is built in SX (fast to evaluate and differentiate) as a
-        # Function of (z, δ_dsp, par); the kinematics (a Pinocchio callback) stays at the MX level.
-        w = ca.SX.sym
-        stroke = w("stroke")  # δ_dsp [m], fed by the kinematics below
-        par = w("par", 3)  # mu, strain_allow, grasp_force_max
-        mu_p, eps_p, fmax_p = par[0], par[1], par[2]
-        p0k = w("p0k")  # p0 in kPa
-        qv = w("q")  # load Q / f_cr (the objective)
-        xs: list[ca.SX] = [qv, p0k]  # x = [u (2); z], z = [q, p0, state L, state U]
-        lbx: list[float] = [0.0, p0_min / 1e3]
-        ubx: list[float] = [50.0, p0_max / 1e3]
-        g: list[ca.SX] = []
-        lbg: list[float] = []
-        ubg: list[float] = []
-        names: list[str] = []
-
-        def add(expr: ca.SX, lo: float, hi: float, name: str) -> None:
-            n = expr.numel()
-            g.append(ca.reshape(expr, n, 1))
-            lbg.extend([lo] * n)
-            ubg.extend([hi] * n)
-            names.extend([name] * n)
-
-        self._slices: dict[str, dict[str, slice]] = {}
-        offset = 4
-
-        def state(tag: str, q_load: ca.SX | float) -> dict[str, ca.SX]:
-            nonlocal offset
-            X = w(f"X{tag}", 3, M + 1)
-            Xm = w(f"Xm{tag}", 3, M)
-            n = w(f"n{tag}")
-            dk = w(f"d{tag}")  # indentation / r
-            sl = {}
-            for var, lo, hi, key in (
-                (X, [-1.0, -0.1, 0.0], [2.0, 0.6, 0.6], "X"),
-                (Xm, [-1.0, -0.1, 0.0], [2.0, 0.6, 0.6], "Xm"),
-            ):
-                k = var.numel()
-                sl[key] = slice(offset, offset + k)
-                offset += k
-                xs.append(ca.vec(var))
-                cols = var.shape[1]
-                lbx.extend(lo * cols)
-                ubx.extend(hi * cols)
-            sl["n"] = slice(offset, offset + 1)
-            sl["d"] = slice(offset + 1, offset + 2)
-            offset += 2
-            xs.extend([n, dk])
-            lbx.extend([1e-6, 1e-6])
-            ubx.extend([50.0, 0.999])
-            self._slices[tag] = sl
-
-            def f(Z: ca.SX) -> ca.SX:
-                return ca.vertcat(-pi2 * (n * Z[2, :] + 0.5 * q_load * Z[1, :]), ca.cos(Z[0, :]), ca.sin(Z[0, :]))
-
-            F0, F1, Fm = f(X[:, :-1]), f(X[:, 1:]), f(Xm)
-            add(Xm - 0.5 * (X[:, :-1] + X[:, 1:]) - h / 8 * (F0 - F1), 0.0, 0.0, f"collocation_{tag}")
-            add(X[:, 1:] - X[:, :-1] - h / 6 * (F0 + 4 * Fm + F1), 0.0, 0.0, f"collocation_{tag}")
-            d = dk * r
-            add(X[1, 0], 0.0, 0.0, f"end_{tag}")
-            add(X[2, 0], 0.0, 0.0, f"end_{tag}")
-            add(X[0, M], 0.0, 0.0, f"symmetry_{tag}")
-            add(2 * X[1, M] - (1 - (stroke - 2 * d - n * fcr / kax) / l0), 0.0, 0.0, f"closure_{tag}")
-            add(edge_force(d, p0k * 1e3, tip, t) / fcr - n, 0.0, 0.0, f"fingertip_{tag}")
-            return {"X": X, "n": n, "d": d}
-
-        L = state("L", qv)
-        U = state("U", Q_IMPERFECTION)
-        kappa = pi2 * (L["n"] * L["X"][2, M] + 0.5 * qv * L["X"][1, M]) / l0  # [1/m]
-        # the tilted friction cone of the migrating edge contact (mechanics.sheet_tips): β = V / (π r² p)
-        p_bag = edge_pressure(L["d"], p0k * 1e3, tip, t)
-        tilt = 0.5 * qv * fcr / (math.pi * r**2 * p_bag)
-        add(-edge_cone_margin(L["n"], 0.5 * qv, tilt, mu_p), -ca.inf, 0.0, "friction_cone")
-        add(L["X"][0, 0] / self.end_angle_max, -1.0, 1.0, "end_angle")
-        add((t * kappa / 2) / eps_p - 1.0, -ca.inf, 0.0, "bending_strain")
-        add(U["n"] * fcr / fmax_p - 1.0, -ca.inf, 0.0, "grasp_force_max")
-        z = ca.vertcat(*xs)
-        g_core = ca.vertcat(*g)
-        core = ca.Function("sheet_core", [z, stroke, par], [g_core])
-        self._core = core
-        self._core_outs = ca.Function(
-            "sheet_outs", [z, stroke], [kappa, L["n"], L["d"], U["n"], L["X"][2, M], L["X"][0, 0], tilt]
-        )
+        # the mechanics in SX (fast to evaluate and differentiate) as a Function of (z, δ_dsp, par); the
+        # kinematics (a Pinocchio callback) stays at the MX level
+        col = collocate(sheet, tip, p0_min=p0_min, p0_max=p0_max, intervals=self.M, end_angle_max=self.end_angle_max)
+        self._slices = col.slices
+        z, g_core, stroke, par, qv = col.z, col.g, col.stroke, col.par, col.q
+        lbx, ubx, lbg, ubg, names = col.lbx, col.ubx, col.lbg, col.ubg, col.names
+        self._core = col.core
+        self._core_outs = col.outs
         # kinematics: δ_dsp = l0 − gap(q), gap between the two contact frames from Pinocchio FK
         u = ca.MX.sym("u", 2)  # joint strokes / stroke limit (right, left)
         zm = ca.MX.sym("z", z.numel())
@@ -291,7 +164,7 @@ class SheetGraspNLP:
         gap = pos[1] - pos[4]  # y of right contact − y of left contact
         stroke_m = l0 - gap
         s_lo, s_hi = self.valid_strokes
-        g_all = [core(zm, stroke_m, parm), stroke_m / l0, stroke_m / l0, u[0] - u[1]]
+        g_all = [col.core(zm, stroke_m, parm), stroke_m / l0, stroke_m / l0, u[0] - u[1]]
         lbg += [s_lo / l0, -ca.inf, 0.0]
         ubg += [ca.inf, s_hi / l0, 0.0]
         names += ["stroke_min", "stroke_max_valid", "centred"]

@@ -32,7 +32,8 @@ import casadi as ca
 import numpy as np
 
 from graspopt.errors import InvalidInput
-from graspopt.planning.sheet_nlp import BufferedFunction, NLPSolution, SheetGraspNLP
+from graspopt.planning.sheet_collocation import BufferedFunction
+from graspopt.planning.sheet_nlp import NLPSolution, SheetGraspNLP
 
 __all__ = ["SheetWarmSolver", "WarmResult"]
 
