@@ -2,7 +2,7 @@
 on the sheet edges and the grasp's limits, as one SX function of the mechanics' variables (no kinematics).
 
 :class:`~graspopt.planning.sheet_nlp.SheetGraspNLP` (the stroke from the gripper's kinematics, IPOPT) and
-:class:`~graspopt.planning.sheet_warm.WarmSheetSolver` solve it; the formulation is written out in
+:class:`~graspopt.planning.sheet_warm.SheetWarmSolver` solve it; the formulation is written out in
 :mod:`graspopt.planning.sheet_nlp`'s docstring. Also the CasADi building blocks both use: the fingertip's
 edge-contact law written in ``casadi`` operations (:func:`edge_force`, :func:`edge_pressure`) and
 :class:`BufferedFunction`.
