@@ -51,7 +51,7 @@ def available() -> bool:
     return _ipm is not None
 
 
-@dataclass
+@dataclass(eq=False)  # identity equality: array fields have no truth value, no hash
 class IPMResult:
     """One solve: ``status`` (see :data:`STATUS`), primal ``x`` (n,), multipliers ``z`` and slacks ``s``
     (rows,), in the caller's row order; ``iterations``."""

@@ -43,7 +43,7 @@ def models_dir() -> Path:
     return Path(__file__).resolve().parents[2] / "models"
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)  # identity equality: array fields have no truth value, no hash
 class ContactFrame:
     """A contact site at a configuration, in the base frame.
 
@@ -298,7 +298,7 @@ class RobotModel:
         }
 
 
-@dataclass
+@dataclass(eq=False)  # identity equality: array fields have no truth value, no hash
 class _Chain:
     """One independent subtree of a model (a finger), as its own reduced Pinocchio model: ``qi``/``vi`` its
     configuration and velocity indices in the whole model's, ``frame_ids`` whole-model frame id -> its own,

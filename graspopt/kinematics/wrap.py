@@ -43,7 +43,7 @@ __all__ = ["Wrap", "wrap_bohe", "wrap_sohe", "sohe_shape", "wrap_object", "turn_
 SIDES = ("right", "left")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)  # identity equality: array fields have no truth value, no hash
 class Wrap:
     """A finger configuration around a round object of ``radius`` [m] and its contacts.
 

@@ -194,7 +194,7 @@ def contact_frame(normal: Sequence[float], tangent: Sequence[float] | None = Non
     return np.column_stack([t1, t2, n])
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)  # identity equality: array fields have no truth value, no hash
 class Contact:
     """One contact: ``position`` [m] (3,) in the object frame, ``normal`` (3,) into the object,
     the contact ``model``, and the finger's push bounds ``fn_min <= F_N <= fn_max`` [N]."""
@@ -222,7 +222,7 @@ class Contact:
         return contact_frame(self.normal, self.tangent)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)  # identity equality: array fields have no truth value, no hash
 class ContactSet:
     """m contacts as arrays (what the solvers read). Shapes: ``positions`` (m, 3) [m],
     ``frames`` (m, 3, 3) (columns t1, t2, n), ``mu`` (m,), ``suction_area`` (m,) [m²],

@@ -86,7 +86,7 @@ PASS_TOL = 1e-4
 QUASI_MAX_ITER = 40
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)  # identity equality: array fields have no truth value, no hash
 class HoldState:
     """A solved nonlinear statics state (SI): ``q`` (nq,), ``u`` (6,) object displacement from the wrap
     (``δc`` [m], rotation vector [rad]), ``lam`` (2,) wire tensions [N], ``w`` (m, nw) cup wrenches on the

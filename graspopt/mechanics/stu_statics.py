@@ -150,7 +150,7 @@ class FingerParameters:
         return k
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)  # identity equality: array fields have no truth value, no hash
 class FingerStatics:
     """The finger-statics data at one wrapped configuration (what :func:`statics_maps` reads). SI.
 
@@ -257,7 +257,7 @@ def statics_at_wrap(
     return wrap, st
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)  # identity equality: array fields have no truth value, no hash
 class StaticsMaps:
     """Affine maps of one geometry: every state quantity is ``a0 + s a_s + t a_t[k]`` (SI).
 

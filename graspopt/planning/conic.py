@@ -42,7 +42,7 @@ SOLVERS = ("ipm", "clarabel", "qoco")
 Cones = Sequence[tuple[str, int]]
 
 
-@dataclass
+@dataclass(eq=False)  # identity equality: array fields have no truth value, no hash
 class ConicResult:
     """``status``: ``"Solved"``, ``"AlmostSolved"``, ``"PrimalInfeasible"``, ``"DualInfeasible"``, ...;
     ``x`` (n,), ``z`` (rows,) with ``A'z + q = 0``; ``solver`` names who answered."""

@@ -78,7 +78,7 @@ OBJECTIVES = ("max_load", "min_vacuum")
 _DUAL_TOL = 1e-6
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)  # identity equality: array fields have no truth value, no hash
 class ForceProblem:
     """One resistible-force problem (what both solvers read). SI.
 
@@ -155,7 +155,7 @@ class ForceProblem:
         return replace(self, **kw)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)  # identity equality: array fields have no truth value, no hash
 class ForceSolution:
     """A solved resistible-force problem that can prove itself.
 
