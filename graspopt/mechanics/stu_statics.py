@@ -216,9 +216,10 @@ def finger_statics(
             k[iq[jn]] = k_side[side][int(idx)]
     if np.any(k <= 0):
         raise InvalidInput("finger statics: the model has joints outside the two fingers' chains", key="model")
-    J, R, r = [], [], []
+    # the cups' Jacobians from one kinematics pass per finger (the same numbers as frame_jacobian cup by cup)
+    J = model.frame_kinematics(wrap.q, [f.name for f in wrap.frames], "local_world_aligned")[2]
+    R, r = [], []
     for f in wrap.frames:
-        J.append(model.frame_jacobian(wrap.q, f.name, "local_world_aligned"))
         n = np.array([0.0, f.normal[1], f.normal[2]])
         n /= np.linalg.norm(n)
         R.append(contact_frame(n, [1.0, 0.0, 0.0]))
@@ -227,7 +228,7 @@ def finger_statics(
         q=np.asarray(wrap.q, dtype=float).copy(),
         k=k,
         D=D,
-        J=np.array(J),
+        J=J,
         frames=np.array(R),
         r=np.array(r),
         names=tuple(f.name for f in wrap.frames),
