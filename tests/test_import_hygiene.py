@@ -79,12 +79,13 @@ def test_stu_plan_does_not_import_other_tasks_models():
     """Loading a problem file imports the spec modules that declare its own kinds (the registry is still
     discovered: every module is imported for a kind none of those declares), so the STU plan must not import
     the fragile or sheet specs (nor the fragile class ranges they read), the fragile-object model, the fluid
-    fingertip or numpy.typing, nor the sheet, execution, design, validation or viewer code."""
+    fingertip or its gripper's URDF generator or numpy.typing, nor the sheet, execution, design, validation or viewer code."""
     mods = _modules_after_stu_plan(("graspopt.", "numpy.typing", "xml"))
     unwanted = {
         "graspopt.mechanics.fragile_class",
         "graspopt.mechanics.objects",
         "graspopt.mechanics.fluid_fingertip",
+        "graspopt.kinematics.urdf_fluid",  # the fluid gripper's URDF generator
         "graspopt.mechanics.fragile_ranges",
         "graspopt.io.specs.fragile",
         "graspopt.io.specs.sheet",

@@ -128,7 +128,8 @@ def run_generate(args) -> int:
     for key, value in _GENERATE_DEFAULTS.items():
         if getattr(args, key) is None:
             setattr(args, key, value)
-    from graspopt.kinematics.urdf import FluidGripperGeometry, STUGeometry, fluid_gripper_urdf, stu_hand_urdf
+    from graspopt.kinematics.urdf import STUGeometry, stu_hand_urdf
+    from graspopt.kinematics.urdf_fluid import FluidGripperGeometry, fluid_gripper_urdf
 
     if args.name == "stu-hand":
         as_problem_keys(  # the ranges of [gripper] kind = "stu-hand" in problem files

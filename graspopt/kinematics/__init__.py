@@ -12,7 +12,7 @@ from graspopt.kinematics.model import (
     models_dir,
     stu_model,
 )
-from graspopt.kinematics.urdf import FluidGripperGeometry, STUGeometry, fluid_gripper_urdf, stu_hand_urdf
+from graspopt.kinematics.urdf import STUGeometry, stu_hand_urdf
 
 __all__ = [
     "MODELS",
@@ -32,9 +32,14 @@ __all__ = [
 
 
 def __getattr__(name: str) -> Any:
-    """The CasADi bridge on first use only: planning with Pinocchio alone need not import CasADi."""
+    """The CasADi bridge on first use only: planning with Pinocchio alone need not import CasADi; likewise the
+    fluid gripper's URDF generator (:mod:`graspopt.kinematics.urdf_fluid`), which an STU plan does not need."""
     if name in ("fk_function", "FramePositions"):
         from graspopt.kinematics import casadi_bridge
 
         return getattr(casadi_bridge, name)
+    if name in ("FluidGripperGeometry", "fluid_gripper_urdf"):
+        from graspopt.kinematics import urdf_fluid
+
+        return getattr(urdf_fluid, name)
     raise AttributeError(f"module 'graspopt.kinematics' has no attribute {name!r}")

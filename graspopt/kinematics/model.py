@@ -5,13 +5,16 @@ from __future__ import annotations
 import logging
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pinocchio as pin
 
 from graspopt.errors import InvalidInput, ModelNotFound
-from graspopt.kinematics.urdf import FluidGripperGeometry, STUGeometry, fluid_gripper_urdf, stu_hand_urdf
+from graspopt.kinematics.urdf import STUGeometry, stu_hand_urdf
+
+if TYPE_CHECKING:
+    from graspopt.kinematics.urdf_fluid import FluidGripperGeometry
 
 __all__ = [
     "RobotModel",
@@ -29,7 +32,14 @@ log = logging.getLogger(__name__)
 #: Built-in model names and their URDF files in ``models/``.
 MODELS: dict[str, str] = {"fluid-gripper": "fluid_gripper.urdf", "stu-hand": "stu_hand.urdf"}
 
-_GENERATORS = {"fluid-gripper": lambda: fluid_gripper_urdf(), "stu-hand": lambda: stu_hand_urdf()}
+
+def _fluid_gripper_urdf(geom: FluidGripperGeometry | None = None) -> str:
+    from graspopt.kinematics.urdf_fluid import fluid_gripper_urdf  # its own module: an STU plan does not need it
+
+    return fluid_gripper_urdf(geom)
+
+
+_GENERATORS = {"fluid-gripper": lambda: _fluid_gripper_urdf(), "stu-hand": lambda: stu_hand_urdf()}
 
 _REFERENCE = {
     "world": pin.ReferenceFrame.WORLD,
@@ -422,4 +432,4 @@ def stu_model(geom: STUGeometry | Any | None = None) -> RobotModel:
 
 def fluid_gripper_model(geom: FluidGripperGeometry | None = None) -> RobotModel:
     """The fluid-fingertip gripper generated for ``geom``."""
-    return RobotModel.from_urdf_string(fluid_gripper_urdf(geom), "fluid-gripper", "<generated fluid-gripper>")
+    return RobotModel.from_urdf_string(_fluid_gripper_urdf(geom), "fluid-gripper", "<generated fluid-gripper>")
