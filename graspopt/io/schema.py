@@ -331,6 +331,28 @@ def spec_class(section: str, kind: str) -> type[Spec]:
 _loaded = False
 #: a built-in spec module's declarations ``@spec("section", "kind")``, read from its source
 _DECLARED = re.compile(r"""@spec\(\s*["']([^"']+)["']\s*,\s*["']([^"']+)["']\s*\)""")
+#: the built-in spec modules, each with the (section, kind) pairs its source declares (read once per process;
+#: ``None`` as the declarations where a module has no source next to it, e.g. a zipped install)
+_INDEX: list[tuple[str, set[tuple[str, str]] | None]] | None = None
+
+
+def _builtin_index() -> list[tuple[str, set[tuple[str, str]] | None]]:
+    global _INDEX
+    if _INDEX is None:
+        import pkgutil
+
+        import graspopt.io.specs as pkg
+
+        index = []
+        for mod in pkgutil.iter_modules(pkg.__path__):
+            try:
+                src = (Path(pkg.__path__[0]) / f"{mod.name}.py").read_text(encoding="utf-8")
+            except OSError:
+                index.append((mod.name, None))
+            else:
+                index.append((mod.name, set(_DECLARED.findall(src))))
+        _INDEX = index
+    return _INDEX
 
 
 def _load_builtin_specs(key: tuple[str, str] | None = None) -> None:
@@ -341,24 +363,19 @@ def _load_builtin_specs(key: tuple[str, str] | None = None) -> None:
     if _loaded:
         return
     import importlib
-    import pkgutil
 
-    import graspopt.io.specs as pkg
-
-    names = [mod.name for mod in pkgutil.iter_modules(pkg.__path__)]
+    index = _builtin_index()
     if key is not None:
-        for name in names:
-            try:
-                src = (Path(pkg.__path__[0]) / f"{name}.py").read_text(encoding="utf-8")
-            except OSError:  # no source next to the package (a zipped install): the whole discovery below
+        for name, declared in index:
+            if declared is None:  # no source next to the package (a zipped install): the whole discovery below
                 break
-            if key in _DECLARED.findall(src):
-                importlib.import_module(f"{pkg.__name__}.{name}")
+            if key in declared:
+                importlib.import_module(f"graspopt.io.specs.{name}")
         if key[1] in _REGISTRY.get(key[0], {}):
             return
     _loaded = True
-    for name in names:
-        importlib.import_module(f"{pkg.__name__}.{name}")
+    for name, _ in index:
+        importlib.import_module(f"graspopt.io.specs.{name}")
 
 
 def parse_spec(
