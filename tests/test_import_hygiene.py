@@ -78,7 +78,7 @@ def _modules_after_stu_plan(prefixes: tuple[str, ...]) -> set[str]:
 def test_stu_plan_does_not_import_other_tasks_models():
     """Loading a problem file imports the spec modules that declare its own kinds (the registry is still
     discovered: every module is imported for a kind none of those declares), so the STU plan must not import
-    the fragile or sheet specs (nor the fragile class ranges they read), the fragile-object model, the fluid
+    the fragile, fluid-gripper or sheet specs (nor the fragile class ranges they read), the fragile-object model, the fluid
     fingertip or its gripper's URDF generator or numpy.typing, nor the sheet, execution, design, validation or viewer code."""
     mods = _modules_after_stu_plan(("graspopt.", "numpy.typing", "xml"))
     unwanted = {
@@ -88,6 +88,7 @@ def test_stu_plan_does_not_import_other_tasks_models():
         "graspopt.kinematics.urdf_fluid",  # the fluid gripper's URDF generator
         "graspopt.mechanics.fragile_ranges",
         "graspopt.io.specs.fragile",
+        "graspopt.io.specs.fluid_gripper",
         "graspopt.io.specs.sheet",
         "numpy.typing",
         "xml.etree.ElementTree",  # the model-key check parses only a URDF path, not the built-in name

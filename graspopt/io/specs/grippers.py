@@ -1,8 +1,10 @@
-"""Gripper sections of problem files: ``fluid-gripper`` and ``stu-hand``."""
+"""Gripper sections of problem files: ``stu-hand``; ``fluid-gripper`` is in :mod:`graspopt.io.specs.fluid_gripper`
+(importable from here too: loaded on first use, so an STU problem does not create its class)."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 from graspopt.errors import InvalidInput
 from graspopt.io.schema import Spec, integer, quantity, spec, text
@@ -14,34 +16,6 @@ ROOT_BEND_LENGTH_MM = 7.0
 #: "so that the finger-root moves prior to the fingertip" but gives no value; see
 #: graspopt.mechanics.stu_statics for what this choice was checked against)
 ROOT_BOARD_THICKNESS_MM = 0.7
-
-
-@spec("gripper", "fluid-gripper")
-@dataclass(frozen=True)
-class FluidGripperSpec(Spec):
-    """Two opposing linear actuators, one fluid fingertip each (fluid-fingertip paper, Fig. 8).
-
-    Defaults: fingertip radius 11 mm (paper); the actuator (Oriental Motor DRLM42G-04A2PN-K) has a
-    40 mm stroke; the pump sets the initial fluid pressure p0 in a 0–20 kPa range.
-    """
-
-    model: str = text("model", default="fluid-gripper", doc="model name or URDF path")
-    fingertip_radius: float = quantity("fingertip_radius_mm", "mm", lo=1, hi=100, default=11.0)
-    stroke_max: float = quantity(
-        "stroke_max_mm", "mm", lo=0, lo_open=True, hi=200, default=40.0, doc="per-finger stroke limit"
-    )
-    speed_max: float = quantity("speed_max_mm_per_s", "mm_per_s", lo=0, lo_open=True, hi=500, default=20.0)
-    p0_min: float = quantity("p0_min_kpa", "kpa", lo=0, hi=200, default=1.0, doc="lowest initial fluid pressure")
-    p0_max: float = quantity("p0_max_kpa", "kpa", lo=0, hi=200, default=20.0, doc="highest initial fluid pressure")
-    grasp_force_max: float = quantity("grasp_force_max_n", "n", lo=0, lo_open=True, hi=1000, default=20.0)
-
-    def validate(self) -> None:
-        if self.p0_min > self.p0_max:
-            raise InvalidInput(
-                f"p0_min_kpa = {self.p0_min / 1e3:g} > p0_max_kpa = {self.p0_max / 1e3:g}: expected p0_min <= p0_max",
-                key="p0_min_kpa",
-                value=self.p0_min / 1e3,
-            )
 
 
 @spec("gripper", "stu-hand")
@@ -156,3 +130,11 @@ class STUHandSpec(Spec):
                 key="cup_sets",
                 value=self.cup_sets,
             )
+
+
+def __getattr__(name: str) -> Any:
+    if name == "FluidGripperSpec":
+        from graspopt.io.specs.fluid_gripper import FluidGripperSpec
+
+        return FluidGripperSpec
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
