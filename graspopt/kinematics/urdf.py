@@ -46,7 +46,8 @@ def _f(x: float) -> str:
 
 
 def _origin(xyz=(0.0, 0.0, 0.0), rpy=(0.0, 0.0, 0.0)) -> str:
-    return f'<origin xyz="{" ".join(_f(v) for v in xyz)}" rpy="{" ".join(_f(v) for v in rpy)}"/>'
+    (x, y, z), (r, p, w) = map(float, xyz), map(float, rpy)  # (one format: 300 origins per STU hand)
+    return f'<origin xyz="{x!r} {y!r} {z!r}" rpy="{r!r} {p!r} {w!r}"/>'
 
 
 # Material densities [kg/m³], handbook values (ranges from supplier datasheets / MatWeb material classes):
@@ -82,10 +83,10 @@ def _link(name: str, inertial: Inertia | None = None, geometry: str | None = Non
     """A link; ``inertial = None`` is a massless frame (fixed to its parent, it carries no body)."""
     parts = [f'  <link name="{escape(name)}">']
     if inertial is not None:
-        m, ixx, iyy, izz, com = inertial
+        m, ixx, iyy, izz = map(float, inertial[:4])
         parts.append(
-            f'    <inertial>{_origin(com)}<mass value="{_f(m)}"/>'
-            f'<inertia ixx="{_f(ixx)}" ixy="0" ixz="0" iyy="{_f(iyy)}" iyz="0" izz="{_f(izz)}"/></inertial>'
+            f'    <inertial>{_origin(inertial[4])}<mass value="{m!r}"/>'
+            f'<inertia ixx="{ixx!r}" ixy="0" ixz="0" iyy="{iyy!r}" iyz="0" izz="{izz!r}"/></inertial>'
         )
     if geometry:
         parts.append(f"    <visual>{geom_origin}<geometry>{geometry}</geometry></visual>")
