@@ -182,11 +182,15 @@ def paper_references(wrap, hand, mode: str, mu: float, fn: float, vacuum: float,
     f2 = stu.f2_max(mu, fn, vacuum, cup_area, set_phi)
     cs = stu.planar_contacts(set_phi, mu=mu, fn=fn, vacuum_area=2 * cup_area, radius=wrap.radius)
     dirs, _ = load_directions("paper", "bohe")  # the planar model's frame: its push ejects along +z
-    socp = []
+    socp, fast = [], None  # one solver structure for both directions (each solve starts cold from its data)
     for k in range(2):
         try:
             p = ForceProblem(cs, dirs[k : k + 1], vacuum=vacuum, vacuum_max=vacuum_max, torque=False)
-            socp.append(FastSOCP.for_problem(p).solve(diagnose=False).t)
+            if fast is None:
+                fast = FastSOCP.for_problem(p)
+            else:
+                fast.update(p)
+            socp.append(fast.solve(diagnose=False).t)
         except Infeasible:
             socp.append(float("nan"))
     return f1, f2, socp[0], socp[1], shape
