@@ -145,3 +145,10 @@ def test_unknown_command_still_lists_every_command(capsys):
     assert e.value.code == 2
     err = capsys.readouterr().err
     assert "plan" in err and "study" in err and "bench" in err
+
+
+def test_stu_plan_does_not_import_shutil():
+    """argparse's stock help formatter imports shutil (and with it zlib, bz2, lzma) for the terminal width, even
+    when no help is printed; the CLI's formatter reads the width without it (``graspopt.cli._columns``)."""
+    mods = _modules_after_stu_plan(("shutil", "bz2", "lzma")) - {""}
+    assert not mods, sorted(mods)
