@@ -39,7 +39,7 @@ def _fluid_gripper_urdf(geom: FluidGripperGeometry | None = None) -> str:
     return fluid_gripper_urdf(geom)
 
 
-_GENERATORS = {"fluid-gripper": lambda: _fluid_gripper_urdf(), "stu-hand": lambda: stu_hand_urdf()}
+_GENERATORS = {"fluid-gripper": _fluid_gripper_urdf, "stu-hand": lambda: stu_hand_urdf()}
 
 _REFERENCE = {
     "world": pin.ReferenceFrame.WORLD,
