@@ -78,15 +78,17 @@ def _modules_after_stu_plan(prefixes: tuple[str, ...]) -> set[str]:
 def test_stu_plan_does_not_import_other_tasks_models():
     """Loading a problem file imports the spec modules that declare its own kinds (the registry is still
     discovered: every module is imported for a kind none of those declares), so the STU plan must not import
-    the fragile or sheet specs (nor the fragile class ranges they read), the fragile-object model, the fluid
-    fingertip or numpy.typing, nor the sheet, execution, design, validation or viewer code."""
+    the fragile, fluid-gripper or sheet specs (nor the fragile class ranges they read), the fragile-object model, the fluid
+    fingertip or its gripper's URDF generator or numpy.typing, nor the sheet, execution, design, validation or viewer code."""
     mods = _modules_after_stu_plan(("graspopt.", "numpy.typing", "xml"))
     unwanted = {
         "graspopt.mechanics.fragile_class",
         "graspopt.mechanics.objects",
         "graspopt.mechanics.fluid_fingertip",
+        "graspopt.kinematics.urdf_fluid",  # the fluid gripper's URDF generator
         "graspopt.mechanics.fragile_ranges",
         "graspopt.io.specs.fragile",
+        "graspopt.io.specs.fluid_gripper",
         "graspopt.io.specs.sheet",
         "numpy.typing",
         "xml.etree.ElementTree",  # the model-key check parses only a URDF path, not the built-in name
@@ -143,3 +145,10 @@ def test_unknown_command_still_lists_every_command(capsys):
     assert e.value.code == 2
     err = capsys.readouterr().err
     assert "plan" in err and "study" in err and "bench" in err
+
+
+def test_stu_plan_does_not_import_shutil():
+    """argparse's stock help formatter imports shutil (and with it zlib, bz2, lzma) for the terminal width, even
+    when no help is printed; the CLI's formatter reads the width without it (``graspopt.cli._columns``)."""
+    mods = _modules_after_stu_plan(("shutil", "bz2", "lzma")) - {""}
+    assert not mods, sorted(mods)

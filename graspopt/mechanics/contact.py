@@ -190,11 +190,12 @@ def contact_frame(normal: Sequence[float], tangent: Sequence[float] | None = Non
     if np.linalg.norm(t1) < 1e-9:
         raise InvalidInput(f"contact tangent {list(ref)} is parallel to the normal {list(n)}", key="tangent")
     t1 /= np.linalg.norm(t1)
-    t2 = np.cross(n, t1)
+    # t2 = n x t1, written out (np.cross's own formula; its general-shape handling is 50 µs per 3-vector)
+    t2 = [n[1] * t1[2] - n[2] * t1[1], n[2] * t1[0] - n[0] * t1[2], n[0] * t1[1] - n[1] * t1[0]]
     return np.column_stack([t1, t2, n])
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)  # identity equality: array fields have no truth value, no hash
 class Contact:
     """One contact: ``position`` [m] (3,) in the object frame, ``normal`` (3,) into the object,
     the contact ``model``, and the finger's push bounds ``fn_min <= F_N <= fn_max`` [N]."""
@@ -222,7 +223,7 @@ class Contact:
         return contact_frame(self.normal, self.tangent)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)  # identity equality: array fields have no truth value, no hash
 class ContactSet:
     """m contacts as arrays (what the solvers read). Shapes: ``positions`` (m, 3) [m],
     ``frames`` (m, 3, 3) (columns t1, t2, n), ``mu`` (m,), ``suction_area`` (m,) [m²],
