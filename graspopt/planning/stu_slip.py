@@ -30,6 +30,8 @@ spool holds any tension), small displacements about the hold state.
 
 from __future__ import annotations
 
+import itertools
+import logging
 import math
 from dataclasses import dataclass, replace
 from typing import Any
@@ -40,6 +42,23 @@ from graspopt._units import G0
 from graspopt.mechanics.stu_statics import StaticsMaps, tangent_system
 
 __all__ = ["SlipResult", "force_at_slip", "plan_slip_forces"]
+
+log = logging.getLogger(__name__)
+
+#: cone events of sticking cups within this fraction of the load of each other are simultaneous (resolved
+#: together by their rates, :func:`force_at_slip`): mirror twins of a symmetric grasp reach their cones at
+#: loads equal to round-off (~1e-12 relative, measured on the pen's F1), distinct cups of the shipped problems
+#: >= 1e-4 apart; 1e-9 separates the two by three decades either side
+TIE_REL = 1e-9
+#: a rate (slide per unit load, or a cone function's derivative) counts as of the sign required if it is
+#: within this fraction of the rates' own scale of it (mirror-symmetric rates cancel to round-off)
+RATE_REL = 1e-9
+#: a sliding set whose stage's slide system is this ill-conditioned is a mechanism (its slide rates are set by
+#: round-off: the pen's F1 with all four cups sliding, its roll about its axis, has ~1e16; the determinate
+#: sets of the shipped problems <= ~1e4)
+COND_MAX = 1e10
+#: at most this many runs follow the branches of ambiguous ties (beyond: the first, largest, set only)
+MAX_BRANCHES = 8
 
 
 @dataclass(frozen=True)
@@ -53,6 +72,7 @@ class SlipResult:
     first_slip: float
     sliding: tuple[int, ...]
     stages: int
+    notes: tuple[str, ...] = ()
 
 
 def _friction_components(nw: int) -> list[int]:
@@ -71,6 +91,8 @@ def force_at_slip(
     lost: float = 10e-3,
     cap: float = 100.0,
     limits: bool = True,
+    _choices: tuple[int, ...] = (),
+    _bases: dict | None = None,
 ) -> SlipResult:
     """The load along direction ``k`` of ``maps`` at which some cup has slid ``slip`` [m] (module docstring).
 
@@ -113,7 +135,8 @@ def force_at_slip(
     # released where the limit would have to pull it, a free one locked where it reaches q = 0
     locked = np.zeros(nq, dtype=bool) if st.locked is None else np.asarray(st.locked, dtype=bool).copy()
 
-    bases: dict[tuple, tuple[np.ndarray, np.ndarray]] = {}
+    # the sticking systems' inverses by slack wires and locked joints (shared with the runs of a tie's branches)
+    bases: dict[tuple, tuple[np.ndarray, np.ndarray]] = {} if _bases is None else _bases
     last: list = []  # (unit rows, inverse) of the last base built: a neighbour for a rank-one update
 
     def base_solution() -> tuple[np.ndarray, np.ndarray]:
@@ -167,6 +190,31 @@ def force_at_slip(
         e_τ / r) and its cone row ``C[j] · w = a P S`` (``C[j]``: ``e`` on the scaled friction components,
         ``-a`` on f_n)."""
         nS = len(sliding)
+        slide_blocks()
+        kE = slides["kE"]
+        Minv, Z = base_solution()
+        if nS == 0:
+            X = Z
+        else:  # block elimination: [M0 B; C D] [x; σ] = [b; b_S], with M0's inverse shared by every stage
+            Y = Minv @ slide_columns()
+            Cf = slides["Cf"]
+            sig = np.linalg.solve(slides["D"] - Cf @ Y, slides["bS"] - Cf @ Z)  # the Schur complement's system
+            X = np.vstack([Z - Y @ sig, sig])
+        W = (kAq @ X[:nq] - kAu @ X[nq : nq + nu] - kE @ X[n0:]).T
+        W[0] += wref
+        return X, W
+
+    def slide_columns() -> np.ndarray:
+        """The slides' columns B (n0, nS) of the stage's system (locked joints' rows free of them)."""
+        Bm = np.zeros((n0, slides["n"]))
+        Bm[:nq] = slides["Bq"]
+        Bm[:nq][locked] = 0.0  # a locked joint's row is q_j + δq_j = 0, free of the slides
+        Bm[nq : nq + nu] = slides["Bu"]
+        return Bm
+
+    def slide_blocks() -> None:
+        """The sliding modes' blocks of the stage (:func:`stage_solution`), in ``slides``."""
+        nS = len(sliding)
         if slides.get("n") != nS:  # the slides' blocks change only where a cup starts sliding (they only grow)
             E = np.zeros((m * nw, nS))
             Cm = np.zeros((nS, m * nw))
@@ -183,27 +231,12 @@ def force_at_slip(
             bS = np.zeros((nS, 2))
             bS[:, 0] = np.array([modes[kind][2] for _, kind in sliding]) * PS - Cm @ wref
             slides.update(n=nS, kE=kE, Bq=-(Aq.T @ kE), Bu=-(Au.T @ kE), Cf=Cf, D=-(Cm @ kE), bS=bS)
-        kE = slides["kE"]
-        Minv, Z = base_solution()
-        if nS == 0:
-            X = Z
-        else:  # block elimination: [M0 B; C D] [x; σ] = [b; b_S], with M0's inverse shared by every stage
-            Bm = np.zeros((n0, nS))
-            Bm[:nq] = slides["Bq"]
-            Bm[:nq][locked] = 0.0  # a locked joint's row is q_j + δq_j = 0, free of the slides
-            Bm[nq : nq + nu] = slides["Bu"]
-            Cf = slides["Cf"]
-            Y = Minv @ Bm
-            sig = np.linalg.solve(slides["D"] - Cf @ Y, slides["bS"] - Cf @ Z)  # the Schur complement's system
-            X = np.vstack([Z - Y @ sig, sig])
-        W = (kAq @ X[:nq] - kAu @ X[nq : nq + nu] - kE @ X[n0:]).T
-        W[0] += wref
-        return X, W
 
-    def next_event(t0: float, X: np.ndarray, W: np.ndarray) -> tuple[float, str, Any]:
+    def next_event(t0: float, X: np.ndarray, W: np.ndarray) -> tuple[float, str, Any, list]:
         """The first event at a load >= ``t0`` of the stage ``(X, W)`` (module docstring), in closed form:
         every quantity is affine in the load, each cone's condition convex in it. Returns ``(load, event,
-        key)``; ties go in the order lost, slack, let_go, slip, cone."""
+        key, found)``; ties go in the order lost, slack, let_go, slip, cone (``found``: every candidate,
+        ``(load, priority, event, key)``, priority 4 the sticking cups' cones: read for simultaneous ones)."""
         found: list[tuple[float, int, str, Any]] = []
         # the object is lost: its centre has moved `lost` from the hold
         du0, du1 = (X[nq : nq + 3, 0] - u_hold[:3]).tolist(), X[nq : nq + 3, 1].tolist()
@@ -246,8 +279,70 @@ def force_at_slip(
                     tc = _cone_exit_row(a0[c], a1[c], coef_n * b0[c] + 1e-12, coef_n * b1[c], t0)
                     found.append((tc, 4, "cone", (c, kind)))
         t, _, ev, key = min(found, key=lambda f: (f[0], f[1]))
-        return t, ev, key
+        return t, ev, key, found
 
+    def resolve_tie(t: float, tied: list, wt: np.ndarray) -> tuple[list[tuple], str]:
+        """The ways the cones ``tied``, reached at the same load ``t`` (``wt`` (m, nw) the wrenches there), can
+        start sliding: the subsets S whose stage has every slide of S non-decreasing and every other tied cone's
+        function non-increasing in the load (the rate complementarity problem at ``t``, a small LCP, solved by
+        enumerating the subsets, largest first). A subset whose stage is singular to round-off (a mechanism:
+        the statics leave its slide rates undetermined) is not a solution; a member whose slide rate is zero
+        (to round-off) is dropped (it stays on its cone without sliding: the same state). Returns the distinct
+        solutions and a note describing the ones discarded (empty if none)."""
+        base, nb = list(sliding), len(sliding)
+        sliding[:] = base + list(tied)  # the blocks of every tied mode sliding: each subset's are a part of them
+        slides.clear()
+        slide_blocks()
+        Minv, Z = base_solution()
+        Y = Minv @ slide_columns()
+        Cf, kE = slides["Cf"], slides["kE"]
+        DS, CZ = slides["D"] - Cf @ Y, slides["bS"][:, 1] - Cf @ Z[:, 1]  # the rates' system (load column)
+        rows = {kk: [kk[0] * nw + comp for comp in modes[kk[1]][0]] for kk in tied}
+        good: list[tuple] = []
+        mech: list[tuple] = []
+        for size in range(len(tied), 0, -1):
+            for pick in itertools.combinations(range(len(tied)), size):
+                S = tuple(tied[i] for i in pick)
+                idx = list(range(nb)) + [nb + i for i in pick]
+                Sm = DS[np.ix_(idx, idx)]
+                try:
+                    sig1 = np.linalg.solve(Sm, CZ[idx])
+                except np.linalg.LinAlgError:
+                    mech.append(S)
+                    continue
+                rate = sig1[nb:]
+                tol = RATE_REL * float(np.max(np.abs(rate)))
+                ok = bool(np.all(rate >= -tol))
+                if ok:
+                    x1 = Z[:, 1] - Y[:, idx] @ sig1
+                for kk in tied:
+                    if not ok or kk in S:
+                        continue
+                    comps, scale, coef_n = modes[kk[1]]
+                    r_, rn = rows[kk], kk[0] * nw + 2
+                    w1 = kAq[r_ + [rn]] @ x1[:nq] - kAu[r_ + [rn]] @ x1[nq : nq + nu] - kE[r_ + [rn]][:, idx] @ sig1
+                    a, a1 = wt[kk[0], comps] * scale, w1[:-1] * scale
+                    na = max(float(np.linalg.norm(a)), 1e-300)
+                    dg = float(a @ a1) / na - coef_n * w1[-1]  # d/dt (||a|| - coef (f_n + P S)) with S sliding
+                    ok = dg <= RATE_REL * (float(np.linalg.norm(a1)) + abs(coef_n * w1[-1]))
+                if not ok:
+                    continue
+                if np.linalg.cond(Sm) > COND_MAX:  # a mechanism: round-off sets its rates
+                    mech.append(S)
+                    continue
+                red = tuple(kk for kk, v in zip(S, rate, strict=True) if v > tol)
+                if red and red not in good:
+                    good.append(red)
+        sliding[:] = base
+        slides.clear()
+        note = ""
+        if mech:
+            note = f"at {t:.6g} N, {len(mech)} sliding sets of the tied cones {_names(tied)} are mechanisms (largest "
+            note += f"{_names(mech[0])}: their slide rates are undetermined) and are not followed"
+        return good, note
+
+    notes: list[str] = []
+    branch = 0  # the ambiguous ties met (their choices: _choices)
     first, stages, t = math.nan, 0, 0.0
     try:
         X, W = stage_solution()
@@ -255,31 +350,77 @@ def force_at_slip(
         return SlipResult(0.0, "gross_slip", 0.0, (), 0)
     u_hold = X[nq : nq + 3, 0].copy()
     while True:
-        t_ev, ev, key = next_event(t, X, W)
+        t_ev, ev, key, found = next_event(t, X, W)
         if stages == 0 and t_ev <= 0.0:  # the hold state itself is outside a cone: no load is resisted
             return SlipResult(0.0, ev, 0.0, (), 0)
         if t_ev >= cap:
-            return SlipResult(cap, "cap", first if math.isfinite(first) else cap, _cups(sliding), stages)
+            return SlipResult(cap, "cap", first if math.isfinite(first) else cap, _cups(sliding), stages, tuple(notes))
         if ev != "cone":
-            return SlipResult(t_ev, ev, first if math.isfinite(first) else t_ev, _cups(sliding), stages)
+            return SlipResult(t_ev, ev, first if math.isfinite(first) else t_ev, _cups(sliding), stages, tuple(notes))
         if not math.isfinite(first) and key[1] in modes:
             first = t_ev
         t = t_ev
         stages += 1
+        log.debug("slip analysis: stage %d at %.12g N: %s", stages, t, key)
         if key[1] == "slack":
             slack.add(key[0])
         elif key[1] in ("release", "lock"):
             locked[key[0]] = key[1] == "lock"
         else:
-            comps, scale, _ = modes[key[1]]
-            f = (W[0] + t * W[1]).reshape(m, nw)[key[0], comps] * scale
-            dirs[key] = f / max(float(np.linalg.norm(f)), 1e-15)
-            slide_len[key] = float(np.linalg.norm(dirs[key][:2]))  # translation per unit slide
-            sliding.append(key)
+            wt = (W[0] + t * W[1]).reshape(m, nw)
+            tied = [f[3] for f in found if f[1] == 4 and f[0] <= t + TIE_REL * max(t, 1e-6)]
+            for kk in tied if len(tied) > 1 else [key]:  # the tied cones' slide directions at this load
+                comps, scale, _ = modes[kk[1]]
+                f = wt[kk[0], comps] * scale
+                dirs[kk] = f / max(float(np.linalg.norm(f)), 1e-15)
+                slide_len[kk] = float(np.linalg.norm(dirs[kk][:2]))  # translation per unit slide
+            if len(tied) == 1:
+                sliding.append(key)
+            else:  # simultaneous cones: which of them slide is decided by the rates at this load
+                alts, note = resolve_tie(t, tied, wt)
+                if note:
+                    notes.append(note)
+                if not alts:  # no consistent set: all of them slide (symmetric; reported)
+                    notes.append(
+                        f"at {t:.6g} N the tied cones {_names(tied)} have no consistent sliding set: all slide"
+                    )
+                    log.warning("slip analysis: %s", notes[-1])
+                    alts = [tuple(tied)]
+                if len(alts) > 1:  # several consistent sets: each is followed, the least force is the result
+                    if branch < len(_choices):
+                        alts = [alts[_choices[branch]]]
+                    else:
+                        return _least(
+                            [
+                                force_at_slip(
+                                    maps,
+                                    stroke,
+                                    vacuum,
+                                    mu,
+                                    cup_area,
+                                    k,
+                                    slip=slip,
+                                    lost=lost,
+                                    cap=cap,
+                                    limits=limits,
+                                    _choices=_choices[:branch] + (j,),
+                                    _bases=bases,
+                                )
+                                for j in range(len(alts) if len(_choices) < MAX_BRANCHES else 1)
+                            ],
+                            f"at {t:.6g} N the tied cones {_names(tied)} have {len(alts)} consistent sliding sets "
+                            f"({', '.join(_names(S) for S in alts)})",
+                        )
+                    branch += 1
+                for kk in tied:
+                    if kk not in alts[0]:
+                        del dirs[kk], slide_len[kk]
+                sliding.extend(alts[0])
+                slides.clear()  # the trials' blocks
         try:
             X, W = stage_solution()
         except np.linalg.LinAlgError:  # the stage's matrix is singular (every cup slides): gross slip
-            return SlipResult(t, "gross_slip", first, _cups(sliding), stages)
+            return SlipResult(t, "gross_slip", first, _cups(sliding), stages, tuple(notes))
 
 
 def _rises(h0: np.ndarray, h1: np.ndarray, thr: float, t0: float) -> np.ndarray:
@@ -337,6 +478,23 @@ def _upper_end(A: float, B: float, C: float, c0: float, c1: float) -> float:
         return r2 if c0 + mid * c1 >= 0 else -math.inf
     # A < 0: the quadratic is <= 0 outside (r1, r2); c0 + t c1 >= 0 keeps the side the bound grows on
     return math.inf if c1 > 0 else r1
+
+
+def _names(keys: Any) -> str:
+    return "{" + ", ".join(f"{c}:{kind}" for c, kind in keys) + "}"
+
+
+def _least(results: list[SlipResult], note: str) -> SlipResult:
+    """The branch with the least force (module docstring); ``sliding``: every cup sliding at the end of a branch
+    within ``TIE_REL`` of that force (mirror-image branches: their union, a symmetric set)."""
+    best = min(results, key=lambda r: r.force)
+    near = [r for r in results if r.force <= best.force * (1 + TIE_REL) + 1e-12]
+    forces = ", ".join(f"{r.force:.6g}" for r in results)
+    note = f"{note}: followed each, slip forces {forces} N; the least is the result"
+    log.info("slip analysis: %s", note)
+    sliding = tuple(sorted({c for r in near for c in r.sliding}))
+    notes = tuple(dict.fromkeys([n for r in results for n in r.notes] + [note]))
+    return replace(best, sliding=sliding, notes=notes, stages=max(r.stages for r in results))
 
 
 def _cups(sliding: list[tuple[int, str]]) -> tuple[int, ...]:
