@@ -1,0 +1,279 @@
+"""Simultaneous cone events in the slip analysis (graspopt.planning.stu_slip): mirror twins of a symmetric
+grasp reach their friction cones at the same load; which of them slide is decided by the rates there, not by
+the cups' order.
+
+Independent numbers: a second integrator written here (:func:`_stepped`) that knows no events: it steps the
+load in small increments and at each step finds the consistent stick/slide set by a return mapping (the worst
+violation corrected first, a newly sliding cup that would slide backwards returned to sticking), on the full
+linear system assembled here from ``tangent_system`` (no block elimination, no closed-form crossings). And
+perturbations: one cup's contact stiffness scaled by 1 +/- 1e-6 breaks the symmetry (no ties); both must
+approach the tied result.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import graspopt
+from graspopt.kinematics.model import stu_model
+from graspopt.mechanics.stu_hold import RELINEARISE_HOLD_TOL, nonlinear_hold
+from graspopt.mechanics.stu_statics import statics_at_wrap, statics_maps, tangent_system
+from graspopt.planning import stu_slip
+from graspopt.planning.stu_slip import force_at_slip
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _inputs(name: str):
+    """The arguments of force_at_slip per direction of the shipped problem ``name``'s plan (rebuilt here as
+    the planner does: the nonlinear hold at the plan's stroke, the maps linearised there)."""
+    prob = graspopt.load_problem(ROOT / "problems" / f"stu_{name}.toml")
+    plan = graspopt.plan(prob)
+    g, obj, task = prob.gripper, prob.object, prob.task
+    model = stu_model(g)
+    wrap, st = statics_at_wrap(g, obj.radius, plan.values["mode"], model)
+    gravity = np.array([0.0, 0.0, obj.mass * 9.80665 if task.gravity else 0.0])
+    ring, mb = task.cup_model == "ring", task.moment_balance
+    dirs = np.array([d["direction"] for d in plan.details["directions"]], dtype=float)
+    stroke = plan.si["tendon_stroke"]
+    hold = nonlinear_hold(
+        model, st, wrap.center, stroke, gravity, moment_balance=mb, ring=ring, tol=RELINEARISE_HOLD_TOL
+    )
+    maps = statics_maps(hold.statics, dirs, gravity, moment_balance=mb, ring=ring)
+    args = (maps, stroke, plan.si["vacuum_pa"], obj.friction, plan.details["cup_area_m2"])
+    return {d["name"]: (args, k, d) for k, d in enumerate(plan.details["directions"])}
+
+
+@pytest.fixture(scope="module")
+def pen():
+    return _inputs("fountain_pen")
+
+
+@pytest.fixture(scope="module")
+def soccer():
+    return _inputs("soccer_ball")
+
+
+@pytest.fixture(scope="module")
+def melon():
+    return _inputs("melon")
+
+
+def _perturbed(cup: int, eps: float):
+    """``tangent_system`` with cup ``cup``'s contact stiffness scaled by ``1 + eps``."""
+
+    def ts(st, *, moment_balance=True, ring=False):
+        M, Aq, Au, kc = tangent_system(st, moment_balance=moment_balance, ring=ring)
+        nw = 6 if ring else 3
+        kc = kc.copy()
+        kc[cup * nw : (cup + 1) * nw] *= 1.0 + eps
+        return M, Aq, Au, kc
+
+    return ts
+
+
+def _stepped(maps, stroke, vacuum, mu, cup_area, k, *, h, slip=1e-3, lost=10e-3, t_max=100.0, tangent=tangent_system):  # noqa: C901
+    """The load along direction ``k`` at which a cup has slid ``slip`` [m] (or the object moved ``lost``), by load
+    steps of ``h`` [N] and a return mapping on the sliding set at each step (module docstring). The same model as
+    force_at_slip: a cup starts sliding along its friction wrench's direction at the step it first leaves its
+    cone (by more than 1e-9 of its bound), and sticks no more; slack wires stay slack; joints on their lower limit are released where the limit
+    would pull and free ones locked where they reach it. Returns ``(force, reason, sliding cups)``."""
+    st = maps.statics
+    nq, m, nw = st.nq, st.m, maps.nw
+    nu = 6 if maps.moment_balance else 3
+    M0, Aq, Au, kc = tangent(replace(st, locked=None), moment_balance=maps.moment_balance, ring=nw == 6)
+    r, PS = st.cup_radius, vacuum * cup_area
+    fric = [0, 1, 5] if nw == 6 else [0, 1]
+    modes = {"friction": (fric, np.array([1.0, 1.0, 1.0 / r])[: len(fric)], mu)}
+    if nw == 6:
+        modes["rim"] = ([3, 4], np.ones(2), 0.5 * r)
+    wref = np.zeros(m * nw) if st.w_ref is None else np.asarray(st.w_ref)[:, :nw].reshape(m * nw)
+    n0 = nq + nu + 2
+    G0 = np.zeros((m * nw, n0))  # w = wref + G x, x = (δq, u, λ, σ)
+    G0[:, :nq] = kc[:, None] * Aq
+    G0[:, nq : nq + nu] = -kc[:, None] * Au
+    d = maps.directions[k]
+    locked = np.zeros(nq, bool) if st.locked is None else np.asarray(st.locked, bool).copy()
+    slack: set[int] = set()
+    sliding: dict[tuple[int, str], np.ndarray] = {}  # mode -> its slide's unit direction (scaled components)
+
+    def solve(t):
+        keys = list(sliding)
+        n = n0 + len(keys)
+        G = np.zeros((m * nw, n))
+        G[:, :n0] = G0
+        for j, (c, kind) in enumerate(keys):
+            comps, scale, _ = modes[kind]
+            G[[c * nw + i for i in comps], n0 + j] = -kc[[c * nw + i for i in comps]] * sliding[(c, kind)] * scale
+        A, b = np.zeros((n, n)), np.zeros(n)
+        # finger rows: k (q + δq) + A_qᵀ w - D λ = 0
+        A[:nq] = Aq.T @ G
+        A[np.arange(nq), np.arange(nq)] += st.k
+        A[:nq, nq + nu : n0] -= st.D
+        b[:nq] = -st.k * st.q - Aq.T @ wref
+        # object rows: A_uᵀ w + gravity + t d = 0 (forces; moments if moment balance)
+        A[nq : nq + nu] = Au.T @ G
+        b[nq : nq + nu] = -Au.T @ wref
+        b[nq : nq + 3] -= maps.gravity + t * d
+        # tendon rows: Dᵀ (q + δq) = stroke, or λ_f = 0 for a slack wire
+        A[nq + nu : n0, :nq] = st.D.T
+        b[nq + nu : n0] = stroke - st.D.T @ st.q
+        for f in slack:
+            A[nq + nu + f], b[nq + nu + f] = 0.0, 0.0
+            A[nq + nu + f, nq + nu + f] = 1.0
+        for j in np.flatnonzero(locked):  # a joint on its lower limit: q + δq = 0
+            A[j], b[j] = 0.0, -st.q[j]
+            A[j, j] = 1.0
+        # cone rows of the sliding modes: e · (scaled components of w) - coef (f_n + P S) = 0
+        for j, (c, kind) in enumerate(keys):
+            comps, scale, coef = modes[kind]
+            row = np.zeros(m * nw)
+            row[[c * nw + i for i in comps]] = sliding[(c, kind)] * scale
+            row[c * nw + 2] = -coef
+            A[n0 + j], b[n0 + j] = row @ G, coef * PS - row @ wref
+        x = np.linalg.solve(A, b)
+        return x, (wref + G @ x).reshape(m, nw), keys
+
+    def cone(w, c, kind):
+        comps, scale, coef = modes[kind]
+        a = w[c, comps] * scale
+        return float(np.linalg.norm(a)) - coef * (w[c, 2] + PS), a, coef * (w[c, 2] + PS)
+
+    def measures(x, keys):
+        slid = max(
+            (x[n0 + j] * np.linalg.norm(sliding[key][:2]) for j, key in enumerate(keys) if key[1] == "friction"),
+            default=0.0,
+        )
+        return slid, float(np.linalg.norm(x[nq : nq + 3] - u_hold))
+
+    x, w, keys = solve(0.0)
+    u_hold = x[nq : nq + 3].copy()
+    prev = (0.0, *measures(x, keys))
+    t = 0.0
+    while t < t_max:
+        t += h
+        new: set = set()
+        for _ in range(200):  # the return mapping at this load
+            try:
+                x, w, keys = solve(t)
+            except np.linalg.LinAlgError:
+                return t, "gross_slip", sorted({c for c, kind in sliding if kind == "friction"})
+            back = [(x[n0 + j], key) for j, key in enumerate(keys) if key in new and x[n0 + j] < 0]
+            if back:  # a cup started this step slides backwards: it sticks
+                del sliding[min(back)[1]]
+                new.discard(min(back)[1])
+                continue
+            worst = None
+            for c in range(m):
+                for kind in modes:
+                    if (c, kind) not in sliding:
+                        g, a, bound = cone(w, c, kind)
+                        rel = g / max(abs(bound), 1e-12)
+                        if rel > 1e-9 and (worst is None or rel > worst[0]):
+                            worst = (rel, (c, kind), a)
+            if worst is not None:  # the worst cone violation returns onto its cone, sliding
+                sliding[worst[1]] = worst[2] / np.linalg.norm(worst[2])
+                new.add(worst[1])
+                continue
+            lam = x[nq + nu : n0]
+            f = next((f for f in range(2) if f not in slack and lam[f] < -1e-9), None)
+            if f is not None:
+                slack.add(f)
+                continue
+            qt = st.q + x[:nq]
+            reac = st.k * qt - st.D @ lam + Aq.T @ w.reshape(-1)
+            rel = [j for j in np.flatnonzero(locked) if reac[j] < -1e-9]
+            lk = [j for j in np.flatnonzero(~locked) if qt[j] < -1e-12]
+            if rel or lk:
+                for j in rel:
+                    locked[j] = False
+                for j in lk:
+                    locked[j] = True
+                continue
+            break
+        else:
+            raise AssertionError(f"no consistent set at {t} N")
+        if np.any(w[:, 2] + PS < 0):
+            return t, "let_go", sorted({c for c, kind in sliding if kind == "friction"})
+        now = (t, *measures(x, keys))
+        for i, (limit, reason) in enumerate(((slip, "slip"), (lost, "lost")), start=1):
+            if now[i] >= limit:  # the end inside this step: linear between the steps
+                frac = (limit - prev[i]) / (now[i] - prev[i]) if now[i] > prev[i] else 1.0
+                return prev[0] + frac * h, reason, sorted({c for c, kind in sliding if kind == "friction"})
+        prev = now
+    return t_max, "cap", sorted({c for c, kind in sliding if kind == "friction"})
+
+
+def _mirror(st, axis: int) -> dict[int, int]:
+    """Cup c -> the cup at c's position mirrored across the plane ``x_axis = 0`` through the object's centre
+    (the finger mirror: y; the width mirror of each a/b pair: x), from the cups' positions (to 1 µm)."""
+    r = np.asarray(st.r)
+    flip = r.copy()
+    flip[:, axis] *= -1.0
+    out = {}
+    for c in range(r.shape[0]):
+        dist = np.linalg.norm(r - flip[c], axis=1)
+        j = int(np.argmin(dist))
+        assert dist[j] < 1e-6, f"cup {c} has no mirror image"
+        out[c] = j
+    return out
+
+
+def test_pen_f1_is_symmetric_and_decided_by_rates(pen):
+    """The pen's F1 (along the fingers' symmetry plane): its four cups reach their cones at one load. The result
+    takes no tie-break: the sliding set is its own mirror image in both of the grasp's mirror planes (found from
+    the cups' positions), and the notes report the ambiguity (two mirror-image consistent sets; the four-cup set a
+    mechanism)."""
+    args, k, _ = pen["F1"]
+    res = force_at_slip(*args, k, slip=1e-3, cap=20.0)
+    assert res.reason == "slip"
+    st = args[0].statics
+    for axis in (0, 1):
+        pair = _mirror(st, axis)
+        assert {pair[c] for c in res.sliding} == set(res.sliding), axis
+    assert any("consistent sliding sets" in n for n in res.notes)
+    assert any("mechanism" in n for n in res.notes)
+    assert res.first_slip < res.force
+
+
+@pytest.mark.parametrize("eps", [1e-6, -1e-6])
+@pytest.mark.parametrize("cup", [0, 3])
+def test_pen_f1_perturbed_approaches_the_tied_result(pen, monkeypatch, cup, eps):
+    """One cup's contact stiffness scaled by 1 + eps (|eps| = 1e-6) breaks the symmetry: no event is tied any more
+    (one at a time, the ordinary path). Either sign must approach the tied result: within 1e-4 relative (the
+    perturbation moves the slip force linearly, ~1e-5 relative per 1e-6 measured)."""
+    args, k, _ = pen["F1"]
+    tied = force_at_slip(*args, k, slip=1e-3, cap=20.0)
+    monkeypatch.setattr(stu_slip, "tangent_system", _perturbed(cup, eps))
+    res = force_at_slip(*args, k, slip=1e-3, cap=20.0)
+    assert res.reason == tied.reason == "slip"
+    assert res.force == pytest.approx(tied.force, rel=1e-4)
+    assert res.first_slip == pytest.approx(tied.first_slip, rel=1e-5)
+
+
+CASES = [
+    ("pen", "F1", 1e-2),
+    ("pen", "F2", 1e-2),
+    ("soccer", "F1", 2e-2),
+    ("soccer", "F2", 2e-2),
+    ("melon", "+x", 2e-2),
+]
+
+
+@pytest.mark.parametrize(("prob", "name", "h"), CASES)
+def test_event_driven_matches_the_stepped_return_mapping(request, prob, name, h):
+    """force_at_slip against the stepped integrator (no events: load steps of h, return mapping per step). The
+    model is the same; the stepper takes each new slide's direction at the step after its onset, and its end
+    inside the step by linear interpolation, so the two agree to a fraction of the step: |difference| <= h
+    (measured on all nine shipped directions: <= 0.23 h at h = 20 mN, <= 0.06 h at 5 mN). The pen's F1 is the
+    tied case: the stepper's worst-violation-first return mapping picks a branch by round-off and must land on
+    the tied result's force (the branches' forces are equal there)."""
+    args, k, _ = request.getfixturevalue(prob)[name]
+    res = force_at_slip(*args, k, slip=1e-3, cap=100.0)
+    t, reason, cups = _stepped(*args, k, h=h)
+    assert reason == res.reason
+    assert abs(t - res.force) <= h, (t, res.force)
