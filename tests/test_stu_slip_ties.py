@@ -277,3 +277,19 @@ def test_event_driven_matches_the_stepped_return_mapping(request, prob, name, h)
     t, reason, cups = _stepped(*args, k, h=h)
     assert reason == res.reason
     assert abs(t - res.force) <= h, (t, res.force)
+
+
+@pytest.mark.parametrize("prob", ["pen", "soccer", "melon"])
+def test_sliding_sets_are_their_own_mirror_images(request, prob):
+    """Every shipped direction lying in a mirror plane of the grasp (y = 0: the fingers' mirror; x = 0: each
+    a/b pair's) ends with a sliding set that is its own image in that plane (pairs found from the positions)."""
+    inputs = request.getfixturevalue(prob)
+    checked = 0
+    for _name, (args, k, d) in inputs.items():
+        res = force_at_slip(*args, k, slip=1e-3, cap=100.0)
+        for axis in (0, 1):
+            if abs(d["direction"][axis]) < 1e-12:
+                pair = _mirror(args[0].statics, axis)
+                assert {pair[c] for c in res.sliding} == set(res.sliding), (_name, axis, res.sliding)
+                checked += 1
+    assert checked >= len(inputs)

@@ -26,6 +26,27 @@ a cup's net compression ``f_n + P S`` or, with the ring model, its rim bound
 (every cup slides: gross slip, the end). Assumptions: fixed slide directions within a stage sequence,
 sliding cups do not stick again, the wire's tension limit is the motor's and not a limit here (a locked
 spool holds any tension), small displacements about the hold state.
+
+Simultaneous cones: the cups of a mirror-symmetric grasp (loads in its symmetry planes) reach their cones
+in mirror pairs or fours at one load (equal to round-off, <= 3.5e-12 relative on the shipped problems;
+distinct ones >= 1.4e-2 apart: cones within ``TIE_REL`` = 1e-9 of the load are tied). Taken one at a time
+the first would slide alone and the rest follow a tie-break by cup index. Instead, which of the tied
+friction and rim modes start sliding is decided by the rate (complementarity) conditions at that load: a
+subset S slides iff, with S sliding (each along its friction wrench's direction there) and the others
+sticking, every slide of S is non-decreasing and every other tied cone function non-increasing in the
+load. That small LCP is solved by enumerating the subsets (``|T| <= 4`` on the shipped problems: 15
+subsets, one system of the slides each; a pivoting method would return one solution and hide the
+others). A member whose slide rate is zero (to round-off) is dropped (it rests on its cone: the same
+state). A subset whose slide system is singular to round-off (condition > ``COND_MAX``: a mechanism, its
+slide rates set by round-off, e.g. the pen's roll about its axis with all four cups sliding) is not a
+solution. One solution: it is followed. Several (the pen's F1: one finger's pair or the other's, the other
+pair staying exactly on its cones): every one is followed to the end and the least force is the result
+(whichever the grasp's imperfections pick, it carries that much; its ``sliding`` is the union over the
+branches of that force, a symmetric set), reported in ``notes``. None: all tied modes slide, reported in
+``notes`` and logged. Other simultaneous events (a wire going slack, a joint released or locked) stay one
+at a time: none of them ties on the shipped problems (checked at every stage of the nine directions, with and
+without limit releases); only the end events of mirror twins do (1 mm of slide reached together), which ends
+the analysis either way.
 """
 
 from __future__ import annotations
@@ -46,9 +67,9 @@ __all__ = ["SlipResult", "force_at_slip", "plan_slip_forces"]
 log = logging.getLogger(__name__)
 
 #: cone events of sticking cups within this fraction of the load of each other are simultaneous (resolved
-#: together by their rates, :func:`force_at_slip`): mirror twins of a symmetric grasp reach their cones at
-#: loads equal to round-off (~1e-12 relative, measured on the pen's F1), distinct cups of the shipped problems
-#: >= 1e-4 apart; 1e-9 separates the two by three decades either side
+#: together by their rates, module docstring): mirror twins of a symmetric grasp reach their cones at loads
+#: equal to round-off (<= 3.5e-12 relative, measured at every stage of the shipped problems' nine directions),
+#: distinct cones >= 1.4e-2 apart; 1e-9 sits more than two decades from either
 TIE_REL = 1e-9
 #: a rate (slide per unit load, or a cone function's derivative) counts as of the sign required if it is
 #: within this fraction of the rates' own scale of it (mirror-symmetric rates cancel to round-off)
@@ -57,7 +78,7 @@ RATE_REL = 1e-9
 #: round-off: the pen's F1 with all four cups sliding, its roll about its axis, has ~1e16; the determinate
 #: sets of the shipped problems <= ~1e4)
 COND_MAX = 1e10
-#: at most this many runs follow the branches of ambiguous ties (beyond: the first, largest, set only)
+#: ambiguous ties nested deeper than this follow only their first (a largest) set, said in the notes
 MAX_BRANCHES = 8
 
 
@@ -65,7 +86,8 @@ MAX_BRANCHES = 8
 class SlipResult:
     """``force`` [N] where the analysis ended, ``reason`` (``"slip"``, ``"lost"``, ``"gross_slip"``,
     ``"let_go"``, ``"cap"``), ``first_slip`` [N] (the first cone saturation: the sticking certificate's own limit),
-    ``sliding`` (cups sliding at the end, by index), ``stages``."""
+    ``sliding`` (cups sliding at the end, by index), ``stages``, ``notes`` (tied cone events whose rate problem
+    had several, no or mechanism solutions: module docstring)."""
 
     force: float
     reason: str
@@ -101,7 +123,8 @@ def force_at_slip(
     affine conditions' crossings, the cones' from a quadratic), so events are located exactly and none
     inside a stage is missed. ``limits=False`` keeps the joints that rest on their lower limits in the hold
     (``statics.locked``) there and the others free, as the statics SOCP's certificate does (no release or lock
-    events).
+    events). Cones reached together are resolved by their rates (module docstring); ``_choices`` (which
+    solution each ambiguous tie follows) and ``_bases`` (the sticking systems' inverses) are the branches' own.
     """
     st = maps.statics
     nq, m, nw = st.nq, st.m, maps.nw
@@ -409,7 +432,8 @@ def force_at_slip(
                                 for j in range(len(alts) if len(_choices) < MAX_BRANCHES else 1)
                             ],
                             f"at {t:.6g} N the tied cones {_names(tied)} have {len(alts)} consistent sliding sets "
-                            f"({', '.join(_names(S) for S in alts)})",
+                            f"({', '.join(_names(S) for S in alts)})"
+                            + ("" if len(_choices) < MAX_BRANCHES else " (branch depth cap: the first only)"),
                         )
                     branch += 1
                 for kk in tied:
