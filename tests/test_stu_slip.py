@@ -93,10 +93,10 @@ def _first_exit_by_scan(a0, a1, c0, c1, t0, t_max=50.0):
 
 
 def test_cone_crossings_in_closed_form_match_a_scan():
-    """The stage's cone events come from a quadratic (stu_slip._cone_exit_row); a dense scan of the cone
+    """The stage's cone events come from a quadratic (stu_crossings._cone_exit_row); a dense scan of the cone
     function with bisection (written here) must find the same first crossing (1e-9 relative), including
     cones that are left, never left, left at once, and the degenerate ||a1|| = |c1| case."""
-    from graspopt.planning.stu_slip import _cone_exit_row
+    from graspopt.planning.stu_crossings import _cone_exit_row
 
     rng = np.random.default_rng(3)
     cases = []

@@ -61,6 +61,7 @@ import numpy as np
 
 from graspopt._units import G0
 from graspopt.mechanics.stu_statics import StaticsMaps, tangent_system
+from graspopt.planning.stu_crossings import _cone_exit_row, _rise, _rises
 
 __all__ = ["SlipResult", "force_at_slip", "plan_slip_forces"]
 
@@ -445,63 +446,6 @@ def force_at_slip(
             X, W = stage_solution()
         except np.linalg.LinAlgError:  # the stage's matrix is singular (every cup slides): gross slip
             return SlipResult(t, "gross_slip", first, _cups(sliding), stages, tuple(notes))
-
-
-def _rises(h0: np.ndarray, h1: np.ndarray, thr: float, t0: float) -> np.ndarray:
-    """:func:`_rise` per element of ``h0 + t h1`` (arrays)."""
-    now = h0 + t0 * h1 > thr
-    with np.errstate(divide="ignore", invalid="ignore"):
-        later = np.where(h1 > 0, np.maximum((thr - h0) / np.where(h1 > 0, h1, 1.0), t0), np.inf)
-    return np.where(now, t0, later)
-
-
-def _rise(h0: float, h1: float, thr: float, t0: float) -> float:
-    """The first load t >= t0 at which ``h0 + t h1 > thr``: t0 if it already holds there, inf if never."""
-    h0, h1 = float(h0), float(h1)
-    if h0 + t0 * h1 > thr:
-        return t0
-    return max((thr - h0) / h1, t0) if h1 > 0 else math.inf
-
-
-def _cone_exit_row(a0: list[float], a1: list[float], c0: float, c1: float, t0: float) -> float:
-    """The first load t >= t0 at which ``||a0 + t a1|| > c0 + t c1`` (inf: never), in scalars (a cup's cone has
-    two or three components, the object's centre three: Python floats beat NumPy's per-call cost here).
-
-    ``g(t) = ||a0 + t a1|| - (c0 + t c1)`` is convex, so the loads where the bound holds are one interval
-    ``[r1, r2]``; the answer is t0 where the bound already fails at t0, else ``r2``. The interval's ends
-    are roots of ``||a0 + t a1||² = (c0 + t c1)²`` at which ``c0 + t c1 >= 0``."""
-    A = B = C = G = 0.0
-    for x, y in zip(a0, a1, strict=True):
-        A += y * y
-        B += x * y
-        C += x * x
-        z = x + t0 * y
-        G += z * z
-    if math.sqrt(G) - (c0 + t0 * c1) > 0:
-        return t0
-    return max(t0, _upper_end(A - c1 * c1, 2.0 * (B - c0 * c1), C - c0 * c0, c0, c1))
-
-
-def _upper_end(A: float, B: float, C: float, c0: float, c1: float) -> float:
-    """The upper end of ``{t : A t² + B t + C <= 0, c0 + t c1 >= 0}`` (one interval: see :func:`_cone_exit_row`);
-    -inf when it is empty, inf when unbounded above."""
-    if A == 0.0:  # ||a1|| = |c1|: the quadratic is linear
-        if B > 0:
-            r = -C / B
-            return r if c0 + r * c1 >= 0 else -math.inf
-        if B < 0:
-            return math.inf if c1 >= 0 else -math.inf
-        return math.inf if C <= 0 else -math.inf
-    disc = B * B - 4.0 * A * C
-    if disc < 0:
-        return -math.inf if A > 0 else math.inf  # A < 0 and no roots cannot happen (c0 + t c1 changes sign)
-    q = -0.5 * (B + math.copysign(math.sqrt(disc), B))
-    r1, r2 = sorted((q / A, C / q if q != 0.0 else q / A))
-    if A > 0:  # inside between the roots, on the branch c0 + t c1 >= 0
-        mid = 0.5 * (r1 + r2)
-        return r2 if c0 + mid * c1 >= 0 else -math.inf
-    # A < 0: the quadratic is <= 0 outside (r1, r2); c0 + t c1 >= 0 keeps the side the bound grows on
-    return math.inf if c1 > 0 else r1
 
 
 def _names(keys: Any) -> str:
