@@ -116,6 +116,7 @@ def force_at_slip(
     limits: bool = True,
     _choices: tuple[int, ...] = (),
     _bases: dict | None = None,
+    _memo: dict | None = None,
 ) -> SlipResult:
     """The load along direction ``k`` of ``maps`` at which some cup has slid ``slip`` [m] (module docstring).
 
@@ -125,7 +126,8 @@ def force_at_slip(
     inside a stage is missed. ``limits=False`` keeps the joints that rest on their lower limits in the hold
     (``statics.locked``) there and the others free, as the statics SOCP's certificate does (no release or lock
     events). Cones reached together are resolved by their rates (module docstring); ``_choices`` (which
-    solution each ambiguous tie follows) and ``_bases`` (the sticking systems' inverses) are the branches' own.
+    solution each ambiguous tie follows), ``_bases`` (the sticking systems' inverses) and ``_memo`` (the ties'
+    solutions) are the branches' own.
     """
     st = maps.statics
     nq, m, nw = st.nq, st.m, maps.nw
@@ -321,7 +323,15 @@ def force_at_slip(
         Y = Minv @ slide_columns()
         Cf, kE = slides["Cf"], slides["kE"]
         DS, CZ = slides["D"] - Cf @ Y, slides["bS"][:, 1] - Cf @ Z[:, 1]  # the rates' system (load column)
-        rows = {kk: [kk[0] * nw + comp for comp in modes[kk[1]][0]] for kk in tied}
+        # each tied cone's wrench rows (its scaled components, then f_n): their rate is h0 - H[:, idx] σ̇
+        per = []
+        for c, kind in tied:
+            comps, scale, coef_n = modes[kind]
+            rr = [c * nw + comp for comp in comps] + [c * nw + 2]
+            per.append((rr, np.append(scale, 1.0), wt[c, comps] * scale, coef_n))
+        R = [i for rr, *_ in per for i in rr]
+        h0 = kAq[R] @ Z[:nq, 1] - kAu[R] @ Z[nq : nq + nu, 1]
+        H = kAq[R] @ Y[:nq] - kAu[R] @ Y[nq : nq + nu] + kE[R]
         good: list[tuple] = []
         mech: list[tuple] = []
         for size in range(len(tied), 0, -1):
@@ -338,17 +348,16 @@ def force_at_slip(
                 tol = RATE_REL * float(np.max(np.abs(rate)))
                 ok = bool(np.all(rate >= -tol))
                 if ok:
-                    x1 = Z[:, 1] - Y[:, idx] @ sig1
-                for kk in tied:
-                    if not ok or kk in S:
+                    w1R = h0 - H[:, idx] @ sig1
+                at = 0
+                for i, (rr, sc, a, coef_n) in enumerate(per):
+                    n_r, at = len(rr), at + len(rr)
+                    if not ok or i in pick:
                         continue
-                    comps, scale, coef_n = modes[kk[1]]
-                    r_, rn = rows[kk], kk[0] * nw + 2
-                    w1 = kAq[r_ + [rn]] @ x1[:nq] - kAu[r_ + [rn]] @ x1[nq : nq + nu] - kE[r_ + [rn]][:, idx] @ sig1
-                    a, a1 = wt[kk[0], comps] * scale, w1[:-1] * scale
-                    na = max(float(np.linalg.norm(a)), 1e-300)
-                    dg = float(a @ a1) / na - coef_n * w1[-1]  # d/dt (||a|| - coef (f_n + P S)) with S sliding
-                    ok = dg <= RATE_REL * (float(np.linalg.norm(a1)) + abs(coef_n * w1[-1]))
+                    w1 = w1R[at - n_r : at] * sc  # the scaled components' rates, then f_n's
+                    na = max(math.sqrt(float(a @ a)), 1e-300)
+                    dg = float(a @ w1[:-1]) / na - coef_n * w1[-1]  # d/dt (||a|| - coef (f_n + P S)), S sliding
+                    ok = dg <= RATE_REL * (math.sqrt(float(w1[:-1] @ w1[:-1])) + abs(coef_n * w1[-1]))
                 if not ok:
                     continue
                 if np.linalg.cond(Sm) > COND_MAX:  # a mechanism: round-off sets its rates
@@ -401,7 +410,11 @@ def force_at_slip(
             if len(tied) == 1:
                 sliding.append(key)
             else:  # simultaneous cones: which of them slide is decided by the rates at this load
-                alts, note = resolve_tie(t, tied, wt)
+                memo = {} if _memo is None else _memo  # the branches meet this tie again: resolved once
+                mkey = (_choices[:branch], stages)
+                if mkey not in memo:
+                    memo[mkey] = resolve_tie(t, tied, wt)
+                alts, note = memo[mkey]
                 if note:
                     notes.append(note)
                 if not alts:  # no consistent set: all of them slide (symmetric; reported)
@@ -429,6 +442,7 @@ def force_at_slip(
                                     limits=limits,
                                     _choices=_choices[:branch] + (j,),
                                     _bases=bases,
+                                    _memo=memo,
                                 )
                                 for j in range(len(alts) if len(_choices) < MAX_BRANCHES else 1)
                             ],
