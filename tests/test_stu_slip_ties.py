@@ -293,3 +293,19 @@ def test_sliding_sets_are_their_own_mirror_images(request, prob):
                 assert {pair[c] for c in res.sliding} == set(res.sliding), (_name, axis, res.sliding)
                 checked += 1
     assert checked >= len(inputs)
+
+
+def test_stepped_matches_on_an_asymmetric_grasp(soccer, monkeypatch):
+    """An asymmetric grasp: the soccer ball with one cup's contact stiffness 2 % low (no mirror twins, no ties),
+    F2 by both integrators (the stepper with the same perturbation), |difference| <= h (measured 0.66 h: the
+    cones come one by one here, each new slide's direction a step late)."""
+    args, k, _ = soccer["F2"]
+    ts = _perturbed(3, -2e-2)
+    monkeypatch.setattr(stu_slip, "tangent_system", ts)
+    res = force_at_slip(*args, k, slip=1e-3, cap=100.0)
+    assert not res.notes
+    h = 2e-2
+    t, reason, cups = _stepped(*args, k, h=h, tangent=ts)
+    assert reason == res.reason == "slip"
+    assert abs(t - res.force) <= h, (t, res.force)
+    assert set(cups) == set(res.sliding)
