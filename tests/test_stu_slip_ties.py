@@ -64,14 +64,21 @@ def melon():
 
 
 def _perturbed(cup: int, eps: float):
-    """``tangent_system`` with cup ``cup``'s contact stiffness scaled by ``1 + eps``."""
+    """``tangent_system`` with cup ``cup``'s contact stiffness scaled by ``1 + eps`` (its maps and the stiffness
+    matrix's contact terms alike; both callers ask for the system without locked rows)."""
 
     def ts(st, *, moment_balance=True, ring=False):
         M, Aq, Au, kc = tangent_system(st, moment_balance=moment_balance, ring=ring)
-        nw = 6 if ring else 3
-        kc = kc.copy()
-        kc[cup * nw : (cup + 1) * nw] *= 1.0 + eps
-        return M, Aq, Au, kc
+        assert st.locked is None
+        nq, nu, nw = st.nq, Au.shape[1], 6 if ring else 3
+        dk = np.zeros_like(kc)
+        dk[cup * nw : (cup + 1) * nw] = eps * kc[cup * nw : (cup + 1) * nw]
+        M = M.copy()
+        M[:nq, :nq] += Aq.T @ (dk[:, None] * Aq)
+        M[:nq, nq : nq + nu] -= Aq.T @ (dk[:, None] * Au)
+        M[nq : nq + nu, :nq] += Au.T @ (dk[:, None] * Aq)
+        M[nq : nq + nu, nq : nq + nu] -= Au.T @ (dk[:, None] * Au)
+        return M, Aq, Au, kc + dk
 
     return ts
 
@@ -243,16 +250,29 @@ def test_pen_f1_is_symmetric_and_decided_by_rates(pen):
 @pytest.mark.parametrize("eps", [1e-6, -1e-6])
 @pytest.mark.parametrize("cup", [0, 3])
 def test_pen_f1_perturbed_approaches_the_tied_result(pen, monkeypatch, cup, eps):
-    """One cup's contact stiffness scaled by 1 + eps (|eps| = 1e-6) breaks the symmetry: no event is tied any more
-    (one at a time, the ordinary path). Either sign must approach the tied result: within 1e-4 relative (the
-    perturbation moves the slip force linearly, ~1e-5 relative per 1e-6 measured)."""
+    """One cup's contact stiffness scaled by 1 + eps (|eps| = 1e-6) breaks the symmetry: the cones no longer tie
+    by mirror image. Either sign must approach the tied result: the slip force within 1e-7 relative (measured
+    <= 1.9e-9), the first slip within 1e-5 (it moves linearly, 3.3e-7 per 1e-6)."""
     args, k, _ = pen["F1"]
     tied = force_at_slip(*args, k, slip=1e-3, cap=20.0)
     monkeypatch.setattr(stu_slip, "tangent_system", _perturbed(cup, eps))
     res = force_at_slip(*args, k, slip=1e-3, cap=20.0)
     assert res.reason == tied.reason == "slip"
-    assert res.force == pytest.approx(tied.force, rel=1e-4)
+    assert res.force == pytest.approx(tied.force, rel=1e-7)
     assert res.first_slip == pytest.approx(tied.first_slip, rel=1e-5)
+
+
+@pytest.mark.parametrize("eps", [1e-4, -1e-4, 1e-3])
+def test_pen_f1_tied_result_is_the_least_under_larger_imperfections(pen, monkeypatch, eps):
+    """The pen's F1 sits at a bifurcation: with one finger's pair sliding, the other pair rests exactly on its
+    cones. Larger imperfections (|eps| >= 1e-4) take the branch where all four slide, a near-mechanism (the
+    pen's roll), which carries more (measured +0.68 % at 1e-4, +1.3 % at 1e-3). The tied result, the least of
+    the consistent branches, must not exceed any of them."""
+    args, k, _ = pen["F1"]
+    tied = force_at_slip(*args, k, slip=1e-3, cap=20.0)
+    monkeypatch.setattr(stu_slip, "tangent_system", _perturbed(0, eps))
+    res = force_at_slip(*args, k, slip=1e-3, cap=20.0)
+    assert res.force >= tied.force * (1 - 1e-9)
 
 
 CASES = [
@@ -297,8 +317,8 @@ def test_sliding_sets_are_their_own_mirror_images(request, prob):
 
 def test_stepped_matches_on_an_asymmetric_grasp(soccer, monkeypatch):
     """An asymmetric grasp: the soccer ball with one cup's contact stiffness 2 % low (no mirror twins, no ties),
-    F2 by both integrators (the stepper with the same perturbation), |difference| <= h (measured 0.66 h: the
-    cones come one by one here, each new slide's direction a step late)."""
+    F2 by both integrators (the stepper with the same perturbation), |difference| <= h (measured 0.02-0.03 h at
+    h = 20, 10, 5 mN: 4.7e-4, 2.2e-4, 1.7e-4 N, closing as h shrinks)."""
     args, k, _ = soccer["F2"]
     ts = _perturbed(3, -2e-2)
     monkeypatch.setattr(stu_slip, "tangent_system", ts)

@@ -42,7 +42,9 @@ slide rates set by round-off, e.g. the pen's roll about its axis with all four c
 solution. One solution: it is followed. Several (the pen's F1: one finger's pair or the other's, the other
 pair staying exactly on its cones): every one is followed to the end and the least force is the result
 (whichever the grasp's imperfections pick, it carries that much; its ``sliding`` is the union over the
-branches of that force, a symmetric set), reported in ``notes``. None: all tied modes slide, reported in
+branches of that force, a symmetric set), reported in ``notes``; the pen's F1 is such a bifurcation: one
+cup's stiffness off by 1e-6 lands within 2e-9 of that force, by 1e-4 on the all-four branch near the
+mechanism, 0.7 % higher. None: all tied modes slide, reported in
 ``notes`` and logged. Other simultaneous events (a wire going slack, a joint released or locked) stay one
 at a time: none of them ties on the shipped problems (checked at every stage of the nine directions, with and
 without limit releases); only the end events of mirror twins do (1 mm of slide reached together), which ends
