@@ -26,10 +26,35 @@ a cup's net compression ``f_n + P S`` or, with the ring model, its rim bound
 (every cup slides: gross slip, the end). Assumptions: fixed slide directions within a stage sequence,
 sliding cups do not stick again, the wire's tension limit is the motor's and not a limit here (a locked
 spool holds any tension), small displacements about the hold state.
+
+Simultaneous cones: the cups of a mirror-symmetric grasp (loads in its symmetry planes) reach their cones
+in mirror pairs or fours at one load (equal to round-off, <= 3.5e-12 relative on the shipped problems;
+distinct ones >= 1.4e-2 apart: cones within ``TIE_REL`` = 1e-9 of the load are tied). Taken one at a time
+the first would slide alone and the rest follow a tie-break by cup index. Instead, which of the tied
+friction and rim modes start sliding is decided by the rate (complementarity) conditions at that load: a
+subset S slides iff, with S sliding (each along its friction wrench's direction there) and the others
+sticking, every slide of S is non-decreasing and every other tied cone function non-increasing in the
+load. That small LCP is solved by enumerating the subsets (``|T| <= 4`` on the shipped problems: 15
+subsets, one system of the slides each; a pivoting method would return one solution and hide the
+others). A member whose slide rate is zero (to round-off) is dropped (it rests on its cone: the same
+state). A subset whose slide system is singular to round-off (condition > ``COND_MAX``: a mechanism, its
+slide rates set by round-off, e.g. the pen's roll about its axis with all four cups sliding) is not a
+solution. One solution: it is followed. Several (the pen's F1: one finger's pair or the other's, the other
+pair staying exactly on its cones): every one is followed to the end and the least force is the result
+(whichever the grasp's imperfections pick, it carries that much; its ``sliding`` is the union over the
+branches of that force, a symmetric set), reported in ``notes``; the pen's F1 is such a bifurcation: one
+cup's stiffness off by 1e-6 lands within 2e-9 of that force, by 1e-4 on the all-four branch near the
+mechanism, 0.7 % higher. None: all tied modes slide, reported in
+``notes`` and logged. Other simultaneous events (a wire going slack, a joint released or locked) stay one
+at a time: none of them ties on the shipped problems (checked at every stage of the nine directions, with and
+without limit releases); only the end events of mirror twins do (1 mm of slide reached together), which ends
+the analysis either way.
 """
 
 from __future__ import annotations
 
+import itertools
+import logging
 import math
 from dataclasses import dataclass, replace
 from typing import Any
@@ -38,21 +63,41 @@ import numpy as np
 
 from graspopt._units import G0
 from graspopt.mechanics.stu_statics import StaticsMaps, tangent_system
+from graspopt.planning.stu_crossings import _cone_exit_row, _rise, _rises
 
 __all__ = ["SlipResult", "force_at_slip", "plan_slip_forces"]
+
+log = logging.getLogger(__name__)
+
+#: cone events of sticking cups within this fraction of the load of each other are simultaneous (resolved
+#: together by their rates, module docstring): mirror twins of a symmetric grasp reach their cones at loads
+#: equal to round-off (<= 3.5e-12 relative, measured at every stage of the shipped problems' nine directions),
+#: distinct cones >= 1.4e-2 apart; 1e-9 sits more than two decades from either
+TIE_REL = 1e-9
+#: a rate (slide per unit load, or a cone function's derivative) counts as of the sign required if it is
+#: within this fraction of the rates' own scale of it (mirror-symmetric rates cancel to round-off)
+RATE_REL = 1e-9
+#: a sliding set whose stage's slide system is this ill-conditioned is a mechanism (its slide rates are set by
+#: round-off: the pen's F1 with all four cups sliding, its roll about its axis, has ~1e16; the determinate
+#: sets of the shipped problems <= ~1e4)
+COND_MAX = 1e10
+#: ambiguous ties nested deeper than this follow only their first (a largest) set, said in the notes
+MAX_BRANCHES = 8
 
 
 @dataclass(frozen=True)
 class SlipResult:
     """``force`` [N] where the analysis ended, ``reason`` (``"slip"``, ``"lost"``, ``"gross_slip"``,
     ``"let_go"``, ``"cap"``), ``first_slip`` [N] (the first cone saturation: the sticking certificate's own limit),
-    ``sliding`` (cups sliding at the end, by index), ``stages``."""
+    ``sliding`` (cups sliding at the end, by index), ``stages``, ``notes`` (tied cone events whose rate problem
+    had several, no or mechanism solutions: module docstring)."""
 
     force: float
     reason: str
     first_slip: float
     sliding: tuple[int, ...]
     stages: int
+    notes: tuple[str, ...] = ()
 
 
 def _friction_components(nw: int) -> list[int]:
@@ -71,6 +116,9 @@ def force_at_slip(
     lost: float = 10e-3,
     cap: float = 100.0,
     limits: bool = True,
+    _choices: tuple[int, ...] = (),
+    _bases: dict | None = None,
+    _memo: dict | None = None,
 ) -> SlipResult:
     """The load along direction ``k`` of ``maps`` at which some cup has slid ``slip`` [m] (module docstring).
 
@@ -79,7 +127,9 @@ def force_at_slip(
     affine conditions' crossings, the cones' from a quadratic), so events are located exactly and none
     inside a stage is missed. ``limits=False`` keeps the joints that rest on their lower limits in the hold
     (``statics.locked``) there and the others free, as the statics SOCP's certificate does (no release or lock
-    events).
+    events). Cones reached together are resolved by their rates (module docstring); ``_choices`` (which
+    solution each ambiguous tie follows), ``_bases`` (the sticking systems' inverses) and ``_memo`` (the ties'
+    solutions) are the branches' own.
     """
     st = maps.statics
     nq, m, nw = st.nq, st.m, maps.nw
@@ -113,7 +163,8 @@ def force_at_slip(
     # released where the limit would have to pull it, a free one locked where it reaches q = 0
     locked = np.zeros(nq, dtype=bool) if st.locked is None else np.asarray(st.locked, dtype=bool).copy()
 
-    bases: dict[tuple, tuple[np.ndarray, np.ndarray]] = {}
+    # the sticking systems' inverses by slack wires and locked joints (shared with the runs of a tie's branches)
+    bases: dict[tuple, tuple[np.ndarray, np.ndarray]] = {} if _bases is None else _bases
     last: list = []  # (unit rows, inverse) of the last base built: a neighbour for a rank-one update
 
     def base_solution() -> tuple[np.ndarray, np.ndarray]:
@@ -167,6 +218,31 @@ def force_at_slip(
         e_τ / r) and its cone row ``C[j] · w = a P S`` (``C[j]``: ``e`` on the scaled friction components,
         ``-a`` on f_n)."""
         nS = len(sliding)
+        slide_blocks()
+        kE = slides["kE"]
+        Minv, Z = base_solution()
+        if nS == 0:
+            X = Z
+        else:  # block elimination: [M0 B; C D] [x; σ] = [b; b_S], with M0's inverse shared by every stage
+            Y = Minv @ slide_columns()
+            Cf = slides["Cf"]
+            sig = np.linalg.solve(slides["D"] - Cf @ Y, slides["bS"] - Cf @ Z)  # the Schur complement's system
+            X = np.vstack([Z - Y @ sig, sig])
+        W = (kAq @ X[:nq] - kAu @ X[nq : nq + nu] - kE @ X[n0:]).T
+        W[0] += wref
+        return X, W
+
+    def slide_columns() -> np.ndarray:
+        """The slides' columns B (n0, nS) of the stage's system (locked joints' rows free of them)."""
+        Bm = np.zeros((n0, slides["n"]))
+        Bm[:nq] = slides["Bq"]
+        Bm[:nq][locked] = 0.0  # a locked joint's row is q_j + δq_j = 0, free of the slides
+        Bm[nq : nq + nu] = slides["Bu"]
+        return Bm
+
+    def slide_blocks() -> None:
+        """The sliding modes' blocks of the stage (:func:`stage_solution`), in ``slides``."""
+        nS = len(sliding)
         if slides.get("n") != nS:  # the slides' blocks change only where a cup starts sliding (they only grow)
             E = np.zeros((m * nw, nS))
             Cm = np.zeros((nS, m * nw))
@@ -183,27 +259,12 @@ def force_at_slip(
             bS = np.zeros((nS, 2))
             bS[:, 0] = np.array([modes[kind][2] for _, kind in sliding]) * PS - Cm @ wref
             slides.update(n=nS, kE=kE, Bq=-(Aq.T @ kE), Bu=-(Au.T @ kE), Cf=Cf, D=-(Cm @ kE), bS=bS)
-        kE = slides["kE"]
-        Minv, Z = base_solution()
-        if nS == 0:
-            X = Z
-        else:  # block elimination: [M0 B; C D] [x; σ] = [b; b_S], with M0's inverse shared by every stage
-            Bm = np.zeros((n0, nS))
-            Bm[:nq] = slides["Bq"]
-            Bm[:nq][locked] = 0.0  # a locked joint's row is q_j + δq_j = 0, free of the slides
-            Bm[nq : nq + nu] = slides["Bu"]
-            Cf = slides["Cf"]
-            Y = Minv @ Bm
-            sig = np.linalg.solve(slides["D"] - Cf @ Y, slides["bS"] - Cf @ Z)  # the Schur complement's system
-            X = np.vstack([Z - Y @ sig, sig])
-        W = (kAq @ X[:nq] - kAu @ X[nq : nq + nu] - kE @ X[n0:]).T
-        W[0] += wref
-        return X, W
 
-    def next_event(t0: float, X: np.ndarray, W: np.ndarray) -> tuple[float, str, Any]:
+    def next_event(t0: float, X: np.ndarray, W: np.ndarray) -> tuple[float, str, Any, list]:
         """The first event at a load >= ``t0`` of the stage ``(X, W)`` (module docstring), in closed form:
         every quantity is affine in the load, each cone's condition convex in it. Returns ``(load, event,
-        key)``; ties go in the order lost, slack, let_go, slip, cone."""
+        key, found)``; ties go in the order lost, slack, let_go, slip, cone (``found``: every candidate,
+        ``(load, priority, event, key)``, priority 4 the sticking cups' cones: read for simultaneous ones)."""
         found: list[tuple[float, int, str, Any]] = []
         # the object is lost: its centre has moved `lost` from the hold
         du0, du1 = (X[nq : nq + 3, 0] - u_hold[:3]).tolist(), X[nq : nq + 3, 1].tolist()
@@ -246,8 +307,77 @@ def force_at_slip(
                     tc = _cone_exit_row(a0[c], a1[c], coef_n * b0[c] + 1e-12, coef_n * b1[c], t0)
                     found.append((tc, 4, "cone", (c, kind)))
         t, _, ev, key = min(found, key=lambda f: (f[0], f[1]))
-        return t, ev, key
+        return t, ev, key, found
 
+    def resolve_tie(t: float, tied: list, wt: np.ndarray) -> tuple[list[tuple], str]:
+        """The ways the cones ``tied``, reached at the same load ``t`` (``wt`` (m, nw) the wrenches there), can
+        start sliding: the subsets S whose stage has every slide of S non-decreasing and every other tied cone's
+        function non-increasing in the load (the rate complementarity problem at ``t``, a small LCP, solved by
+        enumerating the subsets, largest first). A subset whose stage is singular to round-off (a mechanism:
+        the statics leave its slide rates undetermined) is not a solution; a member whose slide rate is zero
+        (to round-off) is dropped (it stays on its cone without sliding: the same state). Returns the distinct
+        solutions and a note describing the ones discarded (empty if none)."""
+        base, nb = list(sliding), len(sliding)
+        sliding[:] = base + list(tied)  # the blocks of every tied mode sliding: each subset's are a part of them
+        slides.clear()
+        slide_blocks()
+        Minv, Z = base_solution()
+        Y = Minv @ slide_columns()
+        Cf, kE = slides["Cf"], slides["kE"]
+        DS, CZ = slides["D"] - Cf @ Y, slides["bS"][:, 1] - Cf @ Z[:, 1]  # the rates' system (load column)
+        # each tied cone's wrench rows (its scaled components, then f_n): their rate is h0 - H[:, idx] σ̇
+        per = []
+        for c, kind in tied:
+            comps, scale, coef_n = modes[kind]
+            rr = [c * nw + comp for comp in comps] + [c * nw + 2]
+            per.append((rr, np.append(scale, 1.0), wt[c, comps] * scale, coef_n))
+        R = [i for rr, *_ in per for i in rr]
+        h0 = kAq[R] @ Z[:nq, 1] - kAu[R] @ Z[nq : nq + nu, 1]
+        H = kAq[R] @ Y[:nq] - kAu[R] @ Y[nq : nq + nu] + kE[R]
+        good: list[tuple] = []
+        mech: list[tuple] = []
+        for size in range(len(tied), 0, -1):
+            for pick in itertools.combinations(range(len(tied)), size):
+                S = tuple(tied[i] for i in pick)
+                idx = list(range(nb)) + [nb + i for i in pick]
+                Sm = DS[np.ix_(idx, idx)]
+                try:
+                    sig1 = np.linalg.solve(Sm, CZ[idx])
+                except np.linalg.LinAlgError:
+                    mech.append(S)
+                    continue
+                rate = sig1[nb:]
+                tol = RATE_REL * float(np.max(np.abs(rate)))
+                ok = bool(np.all(rate >= -tol))
+                if ok:
+                    w1R = h0 - H[:, idx] @ sig1
+                at = 0
+                for i, (rr, sc, a, coef_n) in enumerate(per):
+                    n_r, at = len(rr), at + len(rr)
+                    if not ok or i in pick:
+                        continue
+                    w1 = w1R[at - n_r : at] * sc  # the scaled components' rates, then f_n's
+                    na = max(math.sqrt(float(a @ a)), 1e-300)
+                    dg = float(a @ w1[:-1]) / na - coef_n * w1[-1]  # d/dt (||a|| - coef (f_n + P S)), S sliding
+                    ok = dg <= RATE_REL * (math.sqrt(float(w1[:-1] @ w1[:-1])) + abs(coef_n * w1[-1]))
+                if not ok:
+                    continue
+                if np.linalg.cond(Sm) > COND_MAX:  # a mechanism: round-off sets its rates
+                    mech.append(S)
+                    continue
+                red = tuple(kk for kk, v in zip(S, rate, strict=True) if v > tol)
+                if red and red not in good:
+                    good.append(red)
+        sliding[:] = base
+        slides.clear()
+        note = ""
+        if mech:
+            note = f"at {t:.6g} N, {len(mech)} sliding sets of the tied cones {_names(tied)} are mechanisms (largest "
+            note += f"{_names(mech[0])}: their slide rates are undetermined) and are not followed"
+        return good, note
+
+    notes: list[str] = []
+    branch = 0  # the ambiguous ties met (their choices: _choices)
     first, stages, t = math.nan, 0, 0.0
     try:
         X, W = stage_solution()
@@ -255,88 +385,100 @@ def force_at_slip(
         return SlipResult(0.0, "gross_slip", 0.0, (), 0)
     u_hold = X[nq : nq + 3, 0].copy()
     while True:
-        t_ev, ev, key = next_event(t, X, W)
+        t_ev, ev, key, found = next_event(t, X, W)
         if stages == 0 and t_ev <= 0.0:  # the hold state itself is outside a cone: no load is resisted
             return SlipResult(0.0, ev, 0.0, (), 0)
         if t_ev >= cap:
-            return SlipResult(cap, "cap", first if math.isfinite(first) else cap, _cups(sliding), stages)
+            return SlipResult(cap, "cap", first if math.isfinite(first) else cap, _cups(sliding), stages, tuple(notes))
         if ev != "cone":
-            return SlipResult(t_ev, ev, first if math.isfinite(first) else t_ev, _cups(sliding), stages)
+            return SlipResult(t_ev, ev, first if math.isfinite(first) else t_ev, _cups(sliding), stages, tuple(notes))
         if not math.isfinite(first) and key[1] in modes:
             first = t_ev
         t = t_ev
         stages += 1
+        log.debug("slip analysis: stage %d at %.12g N: %s", stages, t, key)
         if key[1] == "slack":
             slack.add(key[0])
         elif key[1] in ("release", "lock"):
             locked[key[0]] = key[1] == "lock"
         else:
-            comps, scale, _ = modes[key[1]]
-            f = (W[0] + t * W[1]).reshape(m, nw)[key[0], comps] * scale
-            dirs[key] = f / max(float(np.linalg.norm(f)), 1e-15)
-            slide_len[key] = float(np.linalg.norm(dirs[key][:2]))  # translation per unit slide
-            sliding.append(key)
+            wt = (W[0] + t * W[1]).reshape(m, nw)
+            tied = [f[3] for f in found if f[1] == 4 and f[0] <= t + TIE_REL * max(t, 1e-6)]
+            for kk in tied if len(tied) > 1 else [key]:  # the tied cones' slide directions at this load
+                comps, scale, _ = modes[kk[1]]
+                f = wt[kk[0], comps] * scale
+                dirs[kk] = f / max(float(np.linalg.norm(f)), 1e-15)
+                slide_len[kk] = float(np.linalg.norm(dirs[kk][:2]))  # translation per unit slide
+            if len(tied) == 1:
+                sliding.append(key)
+            else:  # simultaneous cones: which of them slide is decided by the rates at this load
+                memo = {} if _memo is None else _memo  # the branches meet this tie again: resolved once
+                mkey = (_choices[:branch], stages)
+                if mkey not in memo:
+                    memo[mkey] = resolve_tie(t, tied, wt)
+                alts, note = memo[mkey]
+                if note:
+                    notes.append(note)
+                if not alts:  # no consistent set: all of them slide (symmetric; reported)
+                    notes.append(
+                        f"at {t:.6g} N the tied cones {_names(tied)} have no consistent sliding set: all slide"
+                    )
+                    log.warning("slip analysis: %s", notes[-1])
+                    alts = [tuple(tied)]
+                if len(alts) > 1:  # several consistent sets: each is followed, the least force is the result
+                    if branch < len(_choices):
+                        alts = [alts[_choices[branch]]]
+                    else:
+                        return _least(
+                            [
+                                force_at_slip(
+                                    maps,
+                                    stroke,
+                                    vacuum,
+                                    mu,
+                                    cup_area,
+                                    k,
+                                    slip=slip,
+                                    lost=lost,
+                                    cap=cap,
+                                    limits=limits,
+                                    _choices=_choices[:branch] + (j,),
+                                    _bases=bases,
+                                    _memo=memo,
+                                )
+                                for j in range(len(alts) if len(_choices) < MAX_BRANCHES else 1)
+                            ],
+                            f"at {t:.6g} N the tied cones {_names(tied)} have {len(alts)} consistent sliding sets "
+                            f"({', '.join(_names(S) for S in alts)})"
+                            + ("" if len(_choices) < MAX_BRANCHES else " (branch depth cap: the first only)"),
+                        )
+                    branch += 1
+                for kk in tied:
+                    if kk not in alts[0]:
+                        del dirs[kk], slide_len[kk]
+                sliding.extend(alts[0])
+                slides.clear()  # the trials' blocks
         try:
             X, W = stage_solution()
         except np.linalg.LinAlgError:  # the stage's matrix is singular (every cup slides): gross slip
-            return SlipResult(t, "gross_slip", first, _cups(sliding), stages)
+            return SlipResult(t, "gross_slip", first, _cups(sliding), stages, tuple(notes))
 
 
-def _rises(h0: np.ndarray, h1: np.ndarray, thr: float, t0: float) -> np.ndarray:
-    """:func:`_rise` per element of ``h0 + t h1`` (arrays)."""
-    now = h0 + t0 * h1 > thr
-    with np.errstate(divide="ignore", invalid="ignore"):
-        later = np.where(h1 > 0, np.maximum((thr - h0) / np.where(h1 > 0, h1, 1.0), t0), np.inf)
-    return np.where(now, t0, later)
+def _names(keys: Any) -> str:
+    return "{" + ", ".join(f"{c}:{kind}" for c, kind in keys) + "}"
 
 
-def _rise(h0: float, h1: float, thr: float, t0: float) -> float:
-    """The first load t >= t0 at which ``h0 + t h1 > thr``: t0 if it already holds there, inf if never."""
-    h0, h1 = float(h0), float(h1)
-    if h0 + t0 * h1 > thr:
-        return t0
-    return max((thr - h0) / h1, t0) if h1 > 0 else math.inf
-
-
-def _cone_exit_row(a0: list[float], a1: list[float], c0: float, c1: float, t0: float) -> float:
-    """The first load t >= t0 at which ``||a0 + t a1|| > c0 + t c1`` (inf: never), in scalars (a cup's cone has
-    two or three components, the object's centre three: Python floats beat NumPy's per-call cost here).
-
-    ``g(t) = ||a0 + t a1|| - (c0 + t c1)`` is convex, so the loads where the bound holds are one interval
-    ``[r1, r2]``; the answer is t0 where the bound already fails at t0, else ``r2``. The interval's ends
-    are roots of ``||a0 + t a1||² = (c0 + t c1)²`` at which ``c0 + t c1 >= 0``."""
-    A = B = C = G = 0.0
-    for x, y in zip(a0, a1, strict=True):
-        A += y * y
-        B += x * y
-        C += x * x
-        z = x + t0 * y
-        G += z * z
-    if math.sqrt(G) - (c0 + t0 * c1) > 0:
-        return t0
-    return max(t0, _upper_end(A - c1 * c1, 2.0 * (B - c0 * c1), C - c0 * c0, c0, c1))
-
-
-def _upper_end(A: float, B: float, C: float, c0: float, c1: float) -> float:
-    """The upper end of ``{t : A t² + B t + C <= 0, c0 + t c1 >= 0}`` (one interval: see :func:`_cone_exit_row`);
-    -inf when it is empty, inf when unbounded above."""
-    if A == 0.0:  # ||a1|| = |c1|: the quadratic is linear
-        if B > 0:
-            r = -C / B
-            return r if c0 + r * c1 >= 0 else -math.inf
-        if B < 0:
-            return math.inf if c1 >= 0 else -math.inf
-        return math.inf if C <= 0 else -math.inf
-    disc = B * B - 4.0 * A * C
-    if disc < 0:
-        return -math.inf if A > 0 else math.inf  # A < 0 and no roots cannot happen (c0 + t c1 changes sign)
-    q = -0.5 * (B + math.copysign(math.sqrt(disc), B))
-    r1, r2 = sorted((q / A, C / q if q != 0.0 else q / A))
-    if A > 0:  # inside between the roots, on the branch c0 + t c1 >= 0
-        mid = 0.5 * (r1 + r2)
-        return r2 if c0 + mid * c1 >= 0 else -math.inf
-    # A < 0: the quadratic is <= 0 outside (r1, r2); c0 + t c1 >= 0 keeps the side the bound grows on
-    return math.inf if c1 > 0 else r1
+def _least(results: list[SlipResult], note: str) -> SlipResult:
+    """The branch with the least force (module docstring); ``sliding``: every cup sliding at the end of a branch
+    within ``TIE_REL`` of that force (mirror-image branches: their union, a symmetric set)."""
+    best = min(results, key=lambda r: r.force)
+    near = [r for r in results if r.force <= best.force * (1 + TIE_REL) + 1e-12]
+    forces = ", ".join(f"{r.force:.6g}" for r in results)
+    note = f"{note}: followed each, slip forces {forces} N; the least is the result"
+    log.info("slip analysis: %s", note)
+    sliding = tuple(sorted({c for r in near for c in r.sliding}))
+    notes = tuple(dict.fromkeys([n for r in results for n in r.notes] + [note]))
+    return replace(best, sliding=sliding, notes=notes, stages=max(r.stages for r in results))
 
 
 def _cups(sliding: list[tuple[int, str]]) -> tuple[int, ...]:
