@@ -329,3 +329,13 @@ def test_stepped_matches_on_an_asymmetric_grasp(soccer, monkeypatch):
     assert reason == res.reason == "slip"
     assert abs(t - res.force) <= h, (t, res.force)
     assert set(cups) == set(res.sliding)
+
+
+def test_plan_reports_the_tie_notes_per_direction():
+    """Plumbing (the numbers are checked above): the plan's JSON carries each direction's tie notes, so a user
+    sees that the pen's F1 slip force is the least of two mirror branches; the pen's F2 (no ambiguous tie) has
+    none."""
+    plan = graspopt.plan(graspopt.load_problem(ROOT / "problems" / "stu_fountain_pen.toml"))
+    notes = {d["name"]: d["slip_notes"] for d in plan.to_dict()["details"]["directions"]}
+    assert any("2 consistent sliding sets" in n and "the least is the result" in n for n in notes["F1"])
+    assert notes["F2"] == []

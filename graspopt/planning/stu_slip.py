@@ -372,8 +372,9 @@ def force_at_slip(
         slides.clear()
         note = ""
         if mech:
-            note = f"at {t:.6g} N, {len(mech)} sliding sets of the tied cones {_names(tied)} are mechanisms (largest "
-            note += f"{_names(mech[0])}: their slide rates are undetermined) and are not followed"
+            sets = "1 sliding set" if len(mech) == 1 else f"{len(mech)} sliding sets"
+            note = f"at {t:.6g} N, {sets} of the tied cones {_names(tied)} {'is a mechanism' if len(mech) == 1 else 'are mechanisms'} "
+            note += f"(largest {_names(mech[0])}: its slide rates are undetermined), not followed"
         return good, note
 
     notes: list[str] = []

@@ -359,6 +359,8 @@ def plan_stu(problem: Problem) -> Plan:
                 "first_slip_force_n": per_dir[k],
                 "first_slip_with_limit_release_n": first[k],
                 "slip_end": slip[k].reason,
+                # simultaneous cone events whose rate problem had several, no or mechanism solutions (stu_slip)
+                "slip_notes": list(slip[k].notes),
                 "elastic_displacement_mm": float(np.linalg.norm(x["u"][:3] - hold["u"][:3]) * 1e3),
                 "tendon_tension_n": float(np.max(x["lam"])),
             }
