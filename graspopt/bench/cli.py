@@ -102,7 +102,7 @@ def run(quick: bool = False) -> list[BenchRow]:
     path = _problem()
     if path is None:
         return [BenchRow(NAME, f"plan {PROBLEM} (problem file not found)", float("nan"), "s", key="cli.plan_stu")]
-    runs = 2 if quick else 7
+    runs = 5 if quick else 9  # the host's speed drifts within minutes: a median of 2 is one outlier away
     code = _RUN.format(path=str(path))
     # byte-compile graspopt as an install does (an environment with PYTHONDONTWRITEBYTECODE=1 would
     # otherwise compile every graspopt module from source in each run: +0.1-0.3 s here)
