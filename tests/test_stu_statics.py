@@ -51,8 +51,9 @@ def test_eliminated_socp_matches_full_cvxpy_statics(soccer, ring, moment_balance
     sp = StaticsProblem(maps, 0.6, S, 80e3, objective="min_vacuum", force=3.0)
     fast = StaticsSOCP.for_problem(sp).solve()
     _, vac, stroke = CvxpyStatics(sp).solve()
-    assert fast.vacuum == pytest.approx(vac, rel=2e-5)
-    assert fast.stroke == pytest.approx(stroke, rel=2e-4)
+    # the reference at SCS 1e-9 (Clarabel stops near its tolerances here): measured <= 3e-10 and <= 6e-9
+    assert fast.vacuum == pytest.approx(vac, rel=1e-8)
+    assert fast.stroke == pytest.approx(stroke, rel=1e-7)
     # form (a) at that state: the worst direction just holds the required 3 N
     cert = StaticsSOCP.for_problem(StaticsProblem(maps, 0.6, S, 80e3, vacuum=fast.vacuum, stroke=fast.stroke)).solve()
     assert cert.t == pytest.approx(3.0, rel=1e-5)

@@ -7,7 +7,8 @@ numbers (μ and the vacuum cycle through 8 variants) at the stroke of the first 
 - ``socp.stu_statics.m<m>``: :class:`StaticsSOCP` ``update + solve`` (default back-end, fixed pattern;
   ``.vs_clarabel`` against the Clarabel back-end in the same run)
   against a cvxpy rebuild of the full linear statics (:class:`CvxpyStatics`, every equation written
-  out, as a user would model it);
+  out, as a user would model it; Clarabel, re-solved by SCS at 1e-9 where Clarabel stops only near its
+  tolerances, as the tests' reference does: ``max_rel_diff_vs_cvxpy`` in ``extra`` is against that answer);
 - ``socp.stu_statics.m<m>.dpp``: the same against a cvxpy DPP re-solve of the same reduced conic
   form (parameters ``A``, ``b``);
 - ``socp.stu_statics.m<m>.maps``: a new geometry: Pinocchio Jacobians + the statics LU solve

@@ -26,7 +26,7 @@ def run(args) -> int:
 
     rows = []
     failed = []
-    check_names(args.only, [suite.NAME for suite in suites()], "--only", "benchmark suite")
+    check_names(args.only, list(dict.fromkeys(suite.NAME for suite in suites())), "--only", "benchmark suite")
     for suite in suites():
         if args.only and suite.NAME not in args.only:
             continue

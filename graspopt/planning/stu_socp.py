@@ -400,13 +400,22 @@ class CvxpyStatics:
         """``(t, vacuum [Pa], stroke [m])``; raises :class:`Infeasible` if cvxpy finds none.
 
         Clarabel first; where it stops on a numerical error (seen with the point-cup model, whose
-        hold state has many exactly-zero force components) SCS at tolerances 1e-9.
+        hold state has many exactly-zero force components) or only near its tolerances (``optimal_inaccurate``:
+        on the soccer ball's ring-cup statics its vacuum was 8e-7 and its stroke 8e-6 off, against 6e-11 and
+        6e-9 by SCS), SCS at tolerances 1e-9: this is the reference the fast form is tested against.
         """
+        import warnings
+
         import cvxpy as cp
 
         try:
-            self.prob_cp.solve(solver="CLARABEL")
+            with warnings.catch_warnings():  # an inaccurate answer is re-solved below, not warned about
+                warnings.simplefilter("ignore", UserWarning)
+                self.prob_cp.solve(solver="CLARABEL")
+            inaccurate = self.prob_cp.status == "optimal_inaccurate"
         except cp.error.SolverError:
+            inaccurate = True
+        if inaccurate:
             self.prob_cp.solve(solver="SCS", eps_abs=1e-9, eps_rel=1e-9, max_iters=200000)
         if self.prob_cp.status not in ("optimal", "optimal_inaccurate"):
             raise Infeasible(f"cvxpy statics: {self.prob_cp.status}", group="unknown")
