@@ -5,6 +5,7 @@ and the bench uses it as the rebuild and DPP re-solve baselines. Importing this 
 
 from __future__ import annotations
 
+import logging
 import time
 
 import numpy as np
@@ -13,6 +14,8 @@ from graspopt.errors import Infeasible, InvalidInput, SolverFailed
 from graspopt.planning.socp import OBJECTIVES, ForceProblem, ForceSolution, _diagnose, _wrench_columns, layout_of
 
 __all__ = ["CvxpySOCP"]
+
+log = logging.getLogger(__name__)
 
 
 class CvxpySOCP:
@@ -148,6 +151,8 @@ class CvxpySOCP:
             raise Infeasible(f"resistible-force SOCP infeasible ({group}): {why}", group=group, problem=prob)
         if st not in ("optimal", "optimal_inaccurate"):
             raise SolverFailed(f"cvxpy/Clarabel status {st}", status=st, problem=prob)
+        if st == "optimal_inaccurate":  # accepted, as Clarabel's reduced tolerances are, but not silently
+            log.warning("resistible-force SOCP: cvxpy/Clarabel stopped at reduced accuracy (optimal_inaccurate)")
         K, m = self.K, self.m
         ft = np.array([v.value for v in self.ft])
         tau_s = np.array([v.value for v in self.tau]) if self.torsion else np.zeros((K, m))

@@ -7,6 +7,7 @@ model, its variables and how to use it.
 
 from __future__ import annotations
 
+import logging
 import time
 from dataclasses import replace
 from functools import partial
@@ -18,6 +19,8 @@ from graspopt.errors import Infeasible, InvalidInput, SolverFailed
 from graspopt.planning.socp import OBJECTIVES, ForceProblem, ForceSolution, _diagnose, layout_of
 
 __all__ = ["FastSOCP"]
+
+log = logging.getLogger(__name__)
 
 
 def _values_one(fast: FastSOCP, prob: ForceProblem, pref: float) -> tuple:
@@ -326,6 +329,10 @@ class FastSOCP:
             raise Infeasible(f"resistible-force SOCP infeasible ({group}): {why}", group=group, problem=prob)
         if status not in ("Solved", "AlmostSolved"):
             raise SolverFailed(f"{sol.solver} stopped with status {status}", status=status, problem=self.problem)
+        if status == "AlmostSolved":  # accepted, as Clarabel's reduced tolerances are, but not silently
+            log.warning(
+                "resistible-force SOCP: %s stopped at reduced accuracy (AlmostSolved): t = %.6g", sol.solver, sol.x[0]
+            )
         return self._extract(prob, sol, dt)
 
     def feasible(self) -> bool:
