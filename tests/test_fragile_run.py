@@ -178,7 +178,7 @@ def test_run_cli_rejects_other_tasks(tmp_path, capsys):
     f = tmp_path / "p.toml"
     f.write_text(
         '[gripper]\nkind = "fluid-gripper"\n[object]\nkind = "fragile"\nlength_mm = 40\nwidth_mm = 40\n'
-        "height_mm = 40\n[object.physics]\nyoungs_modulus_kpa = 20\nfracture_stress_kpa = 50\n"
+        "height_mm = 40\nfriction = 0.8\nmass_g = 10\n[object.physics]\nyoungs_modulus_kpa = 20\nfracture_stress_kpa = 50\n"
         'fracture_strain = 1.5\nshear_strength_kpa = 3\n[task]\nkind = "fragile-grasp"\n'
     )
     assert main(["run", str(f)]) == 2

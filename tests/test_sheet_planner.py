@@ -205,7 +205,7 @@ def test_sheet_longer_than_the_gripper_opening():
     data = {
         "gripper": {"kind": "fluid-gripper"},
         "object": {"kind": "sheet", "length_mm": 150.0, "width_mm": 70.0, "thickness_mm": 0.41, "youngs_gpa": 3.0},
-        "task": {"kind": "sheet-grasp"},
+        "task": {"kind": "sheet-grasp", "friction": 0.5},
     }
     with pytest.raises(InvalidInput, match="length_mm"):
         graspopt.plan(parse_problem(data))

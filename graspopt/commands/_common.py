@@ -172,14 +172,17 @@ def flag_keys(args: Any, keys: tuple[str, ...] | list[str]) -> dict[str, tuple[s
     return {k: ("--" + k.replace("_", "-"), getattr(args, k)) for k in keys}
 
 
-def as_problem_keys(section: str, kind: str, flags: dict[str, tuple[str, Any]]) -> Any:
+def as_problem_keys(
+    section: str, kind: str, flags: dict[str, tuple[str, Any]], fixed: dict[str, Any] | None = None
+) -> Any:
     """Check flag values with the ranges and cross-checks of a problem-file section: ``flags`` maps a file key
-    of ``[section] kind = kind`` to ``(flag, value)``. Returns the parsed spec (SI); InvalidInput names the
-    flag, the value and the problem file's range."""
+    of ``[section] kind = kind`` to ``(flag, value)``; ``fixed`` gives required keys the command itself sets
+    (file units). Returns the parsed spec (SI); InvalidInput names the flag, the value and the problem file's
+    range."""
     from graspopt.errors import InvalidInput
     from graspopt.io.schema import parse_spec
 
-    data = {"kind": kind, **{k: v for k, (_, v) in flags.items()}}
+    data = {"kind": kind, **(fixed or {}), **{k: v for k, (_, v) in flags.items()}}
     try:
         return parse_spec(section, data)
     except InvalidInput as e:

@@ -164,7 +164,9 @@ def run_forces(args) -> int:
         if not math.isfinite(v):
             raise InvalidInput(f"{flag} = {v:g}: expected a finite number", key=flag, value=v)
     # the same ranges as problem files: friction of a cylinder/sphere, the task's F_N and vacuum
-    as_problem_keys("object", "cylinder", {"radius_mm": ("--radius", 10.0), "friction": ("--mu", args.mu)})
+    as_problem_keys(
+        "object", "cylinder", {"radius_mm": ("--radius", 10.0), "friction": ("--mu", args.mu)}, {"mass_g": 0.0}
+    )  # the closed forms have no gravity
     as_problem_keys(
         "task",
         "half-enveloping",

@@ -105,14 +105,14 @@ class FragileObjectSpec(Spec):
     length: float = quantity("length_mm", "mm", lo=0, lo_open=True, hi=500, doc="size along the squeeze")
     width: float = quantity("width_mm", "mm", lo=0, lo_open=True, hi=500, doc="face width")
     height: float = quantity("height_mm", "mm", lo=0, lo_open=True, hi=500, doc="face height")
+    friction: float = quantity(
+        "friction", None, lo=0, hi=5, doc="fingertip-object friction coefficient (e.g. a tilt test)"
+    )
+    mass: float = quantity("mass_g", "g", lo=0, hi=100000, doc="mass (the hold check's weight)")
     material: str = text("material", default="fragile", doc="a name for reports")
     object_class: str = text(
         "class", choices=("fragile",), default="fragile", doc="object class the plan is robust over"
     )
-    friction: float = quantity(
-        "friction", None, lo=0, hi=5, default=0.8, doc="fingertip-object friction coefficient (e.g. a tilt test)"
-    )
-    mass: float = quantity("mass_g", "g", lo=0, hi=100000, default=10.0)
     physics: FragilePhysicsSpec | None = subtable(
         "physics", "object.physics", "fragile", default=None, doc="simulator physics (the planner never reads it)"
     )

@@ -57,7 +57,7 @@ class SheetGraspTaskSpec(Spec):
     alone cannot get stiff enough (paper Sec. IV).
     """
 
-    friction: float = quantity("friction", None, lo=0, lo_open=True, hi=5, default=0.5)
+    friction: float = quantity("friction", None, lo=0, lo_open=True, hi=5, doc="fingertip skin on the sheet")
     strain_allow: float = quantity("strain_allow", None, lo=0, lo_open=True, hi=0.5, default=0.01)
     p0_soft: float = quantity("p0_soft_kpa", "kpa", lo=0, hi=200, default=3.0)
     bulk_modulus: float = quantity("fingertip_bulk_modulus_kpa", "kpa", lo=0, lo_open=True, hi=1e7, default=13.0)

@@ -32,10 +32,8 @@ class CylinderSpec(_RoundObject):
     """A cylinder grasped across its axis (axis along the hand's x, out of the finger plane)."""
 
     radius: float = quantity("radius_mm", "mm", lo=0, lo_open=True, hi=1000, doc="cylinder radius R")
-    mass: float = quantity("mass_g", "g", lo=0, hi=100000, default=0.0, doc="mass (gravity load)")
-    friction: float = quantity(
-        "friction", None, lo=0, hi=5, default=0.5, doc="friction coefficient mu with the finger skin"
-    )
+    mass: float = quantity("mass_g", "g", lo=0, hi=100000, doc="mass (gravity load; 0 for a weightless test load)")
+    friction: float = quantity("friction", None, lo=0, hi=5, doc="friction coefficient mu with the finger skin")
     length: float = quantity("length_mm", "mm", lo=0, lo_open=True, hi=5000, default=100.0, doc="cylinder length")
 
 
@@ -45,10 +43,8 @@ class SphereSpec(_RoundObject):
     """A sphere (e.g. a ball); contacts are placed on its great circle in the finger plane."""
 
     radius: float = quantity("radius_mm", "mm", lo=0, lo_open=True, hi=1000, doc="sphere radius R")
-    mass: float = quantity("mass_g", "g", lo=0, hi=100000, default=0.0, doc="mass (gravity load)")
-    friction: float = quantity(
-        "friction", None, lo=0, hi=5, default=0.5, doc="friction coefficient mu with the finger skin"
-    )
+    mass: float = quantity("mass_g", "g", lo=0, hi=100000, doc="mass (gravity load; 0 for a weightless test load)")
+    friction: float = quantity("friction", None, lo=0, hi=5, doc="friction coefficient mu with the finger skin")
 
 
 @spec("task", "half-enveloping")
