@@ -31,7 +31,7 @@ def _problem():
             "name": "pet sheet",
             "gripper": {"kind": "fluid-gripper"},
             "object": {"kind": "sheet", "length_mm": 100.0, "width_mm": 70.0, "thickness_mm": 0.41, "youngs_gpa": 3.0},
-            "task": {"kind": "sheet-grasp"},
+            "task": {"kind": "sheet-grasp", "friction": 0.5},
         }
     )
 

@@ -164,7 +164,7 @@ def run(out_dir: Path) -> DemoResult:
             "name": "pet sheet",
             "gripper": {"kind": "fluid-gripper"},
             "object": {"kind": "sheet", "length_mm": 100.0, "width_mm": 70.0, "thickness_mm": 0.41, "youngs_gpa": 3.0},
-            "task": {"kind": "sheet-grasp", "transfer_tip": "rigid-core"},
+            "task": {"kind": "sheet-grasp", "friction": 0.5, "transfer_tip": "rigid-core"},
         }
     )
     plan = graspopt.plan(problem)
