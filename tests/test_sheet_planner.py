@@ -238,3 +238,18 @@ def test_binding_constraint_is_named(problem, gripper_change, expected):
     assert "bending_strain" not in plan.binding
     assert plan.values["grasp_force_n"] <= g.grasp_force_max * (1 + 1e-3)
     assert plan.values["stroke_mm"] <= 2 * g.stroke_max * 1e3 * (1 + 1e-6)
+
+
+def test_embedded_demo_problem_is_the_shipped_file():
+    """The demo's (and the sheet bench's fallback) embedded PET-sheet problem parses with today's required keys
+    and is the same problem as problems/pet_sheet.toml (its values read from that file, not from the demo)."""
+    import tomllib
+
+    from graspopt.demo.sheet import PET_SHEET
+
+    embedded = parse_problem(PET_SHEET)
+    with open(ROOT / "problems" / "pet_sheet.toml", "rb") as fh:
+        shipped = tomllib.load(fh)
+    ref = parse_problem(shipped)
+    assert embedded.object == ref.object
+    assert embedded.task == ref.task

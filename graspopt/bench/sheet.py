@@ -26,14 +26,9 @@ def _problem():
 
     if _PROBLEM.is_file():
         return load_problem(_PROBLEM)
-    return parse_problem(
-        {
-            "name": "pet sheet",
-            "gripper": {"kind": "fluid-gripper"},
-            "object": {"kind": "sheet", "length_mm": 100.0, "width_mm": 70.0, "thickness_mm": 0.41, "youngs_gpa": 3.0},
-            "task": {"kind": "sheet-grasp", "friction": 0.5},
-        }
-    )
+    from graspopt.demo.sheet import PET_SHEET
+
+    return parse_problem(PET_SHEET)
 
 
 def run(quick: bool = False) -> list[BenchRow]:

@@ -18,6 +18,14 @@ NAME = "sheet"
 TITLE = "Bent-sheet grasping: buckling, elastica, resistible force, IPOPT plan (PET 100 x 70 x 0.41 mm)"
 ORDER = 50
 
+#: the embedded problem (problems/pet_sheet.toml's keys: the demo runs without the repository's files too)
+PET_SHEET: dict[str, Any] = {
+    "name": "pet sheet",
+    "gripper": {"kind": "fluid-gripper"},
+    "object": {"kind": "sheet", "length_mm": 100.0, "width_mm": 70.0, "thickness_mm": 0.41, "youngs_gpa": 3.0},
+    "task": {"kind": "sheet-grasp", "friction": 0.5, "transfer_tip": "rigid-core"},
+}
+
 _STROKES_FIG15 = (5e-3, 10e-3, 15e-3, 20e-3, 25e-3)
 
 
@@ -159,14 +167,7 @@ def run(out_dir: Path) -> DemoResult:
     fig.savefig(out_dir / "sheet_fig15.png", dpi=110)
     plt.close(fig)
 
-    problem = parse_problem(
-        {
-            "name": "pet sheet",
-            "gripper": {"kind": "fluid-gripper"},
-            "object": {"kind": "sheet", "length_mm": 100.0, "width_mm": 70.0, "thickness_mm": 0.41, "youngs_gpa": 3.0},
-            "task": {"kind": "sheet-grasp", "friction": 0.5, "transfer_tip": "rigid-core"},
-        }
-    )
+    problem = parse_problem(PET_SHEET)
     plan = graspopt.plan(problem)
     v = plan.values
     lines.append(
