@@ -34,6 +34,22 @@ def test_the_model_splits_into_its_fingers(model):
     assert sorted(np.concatenate([c.qi for c in chains]).tolist()) == list(range(model.nq))
 
 
+def test_fingers_of_one_structure_share_one_data(model):
+    """The STU hand's fingers are one kinematic structure (the left is the right turned half a turn: every joint
+    Pinocchio's RX), so their chains share one ``pinocchio.Data``; the fluid gripper's fingers differ (one
+    prismatic joint along y, the other unaligned) and keep their own. The frame queries of the other tests run
+    on these chains, alternating between the fingers."""
+    chains = model._chains()
+    types = [{j.shortname() for j in c.model.joints[1:]} for c in chains]
+    shared = chains[0].data is chains[1].data
+    if model.name == "stu-hand":
+        assert types == [{"JointModelRX"}, {"JointModelRX"}]
+        assert shared
+    else:
+        assert types[0] != types[1]
+        assert not shared
+
+
 @pytest.mark.parametrize("seed", [0, 1, 2])
 def test_frame_queries_equal_the_whole_models(model, seed):
     q = _random_q(model, seed)

@@ -173,3 +173,38 @@ def test_shipped_urdfs_are_the_generated_ones():
     assert (models_dir() / "stu_hand.urdf").read_text() == U.stu_hand_urdf()
     assert (models_dir() / "fluid_gripper.urdf").read_text() == U.fluid_gripper_urdf()
     pin.buildModelFromXML(U.stu_hand_urdf())  # parses
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_left_finger_is_the_right_ones_mirror_image(seed):
+    """The left finger is generated as the right one turned half a turn about the base's z (one kinematic
+    structure for both); as a body it must be the right finger's mirror image across the symmetry plane y = 0, at
+    equal joint angles: every frame's position mirrored (cup a at +x on both), every cup's inner normal mirrored,
+    and the same mass properties. Pinocchio's whole-model kinematics, no graspopt code but the URDF."""
+    M = pin.buildModelFromXML(U.stu_hand_urdf())
+    d = M.createData()
+    rng = np.random.default_rng(seed)
+    n = M.nq // 2
+    qr = rng.uniform(0.0, 0.06, n)
+    q = np.zeros(M.nq)
+    for side in ("right", "left"):
+        for k in range(n):
+            q[M.joints[M.getJointId(f"{side}_j{k}")].idx_q] = qr[k]
+    pin.forwardKinematics(M, d, q)
+    pin.updateFramePlacements(M, d)
+    mirror = np.diag([1.0, -1.0, 1.0])
+    checked = 0
+    for f in M.frames:
+        if not f.name.startswith("right_"):
+            continue
+        right, left = d.oMf[M.getFrameId(f.name)], d.oMf[M.getFrameId("left_" + f.name[len("right_") :])]
+        np.testing.assert_allclose(left.translation, mirror @ right.translation, rtol=0, atol=1e-15)
+        if "_cup_" in f.name and not f.name.endswith("_mount"):
+            np.testing.assert_allclose(left.rotation[:, 2], mirror @ right.rotation[:, 2], rtol=0, atol=1e-15)
+            checked += 1
+    assert checked == 8  # 4 cup sets x 2 cups per finger
+    for k in range(n):  # each segment's mass and its centre of mass in the base frame
+        jr, jl = M.getJointId(f"right_j{k}"), M.getJointId(f"left_j{k}")
+        assert M.inertias[jr].mass == M.inertias[jl].mass
+        cr, cl = d.oMi[jr].act(M.inertias[jr].lever), d.oMi[jl].act(M.inertias[jl].lever)
+        np.testing.assert_allclose(cl, mirror @ cr, rtol=0, atol=1e-15)

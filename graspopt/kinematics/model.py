@@ -354,7 +354,8 @@ def _split_chains(model: pin.Model) -> list[_Chain]:
         ident = {i: i for i in range(len(frames))}
         return [_Chain(model, model.createData(), np.arange(model.nq), np.arange(model.nv), ident, owner)]
     q0 = pin.neutral(model)
-    chains = []
+    chains: list[_Chain] = []
+    shapes: list[tuple] = []
     for c, r in enumerate(roots):
         lock = [j for j in range(1, model.njoints) if top[j] != r]
         sub = pin.buildReducedModel(model, lock, q0)
@@ -364,8 +365,37 @@ def _split_chains(model: pin.Model) -> list[_Chain]:
             qi.extend(range(full.idx_q, full.idx_q + full.nq))
             vi.extend(range(full.idx_v, full.idx_v + full.nv))
         ids = {i: sub.getFrameId(f.name, f.type) for i, f in enumerate(frames) if owner[i] == c}
-        chains.append(_Chain(sub, sub.createData(), np.array(qi, dtype=int), np.array(vi, dtype=int), ids, owner))
+        shape = _structure(sub)
+        # chains of one structure (the STU hand's two fingers) share one Data: every query fills what it reads
+        # for its own chain (_placements reads it out before the next chain's pass), and a Data is the
+        # plan's largest allocation (Pinocchio sizes some tensors nv³: 2 x 7 MB of fresh pages, 4 ms each)
+        data = next((ch.data for ch, sh in zip(chains, shapes, strict=True) if sh == shape), None)
+        shapes.append(shape)
+        chains.append(
+            _Chain(
+                sub,
+                sub.createData() if data is None else data,
+                np.array(qi, dtype=int),
+                np.array(vi, dtype=int),
+                ids,
+                owner,
+            )
+        )
     return chains
+
+
+def _structure(model: pin.Model) -> tuple:
+    """What a ``pinocchio.Data`` depends on: the joints' types and tree, the sizes and the number of frames (not
+    placements, inertias or limits, which the algorithms read from the model)."""
+    return (
+        model.nq,
+        model.nv,
+        len(model.frames),
+        tuple(j.shortname() for j in model.joints),
+        tuple(model.parents),
+        tuple(model.idx_qs),
+        tuple(model.idx_vs),
+    )
 
 
 def link_inertias(urdf: str) -> list[dict[str, Any]]:

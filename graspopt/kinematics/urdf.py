@@ -223,7 +223,9 @@ def stu_hand_urdf(geom: STUGeometry | None = None) -> str:
     segments are the PVC board plus the silicone skin, cups silicone tubes, the base solid ABS;
     frames (root, tip, cup frames' parents) are massless. ``{side}_tip`` is the fingertip. Cup frames
     ``{side}_cup_{k}a`` / ``{side}_cup_{k}b`` (set ``k`` at ``l_end + k*pitch`` from the tip,
-    ``x = ±cup_offset``) have ``z`` along the finger's inner normal.
+    ``x = ±cup_offset``) have ``z`` along the finger's inner normal. The left finger is the right one turned half
+    a turn about the base's ``z`` (the finger is symmetric about its own mid-plane, so this is the space its mirror
+    image fills): both are one kinematic structure, joint axes ``+x`` in their own frames.
     """
     g = geom or STUGeometry()
     L = g.segment_length
@@ -245,9 +247,18 @@ def stu_hand_urdf(geom: STUGeometry | None = None) -> str:
     for side, sign in (("right", 1.0), ("left", -1.0)):
         root = f"{side}_root"
         out.append(_link(root))
-        # Rx(phi) maps z to (0, -sin phi, cos phi): phi = -sign*theta/2 points the finger outward.
+        # Rx(phi) maps z to (0, -sin phi, cos phi): phi = -theta/2 points the right finger outward (+y). The left
+        # finger is the right one turned half a turn about the base's z (not its mirror image): the same chain in
+        # its own frame (joint axes +x, bending toward the symmetry plane for positive angles), so both fingers are
+        # one kinematic structure (RobotModel shares one pinocchio.Data between them). The finger is symmetric
+        # about its own mid-plane (x = 0), so the turned finger occupies the same space as the mirrored one.
         out.append(
-            _fixed(f"{side}_root_mount", "base_link", root, _origin((0, sign * g.s / 2, 0), (-sign * half, 0, 0)))
+            _fixed(
+                f"{side}_root_mount",
+                "base_link",
+                root,
+                _origin((0, sign * g.s / 2, 0), (-half, 0, 0 if sign > 0 else math.pi)),
+            )
         )
         parent = root
         for k in range(g.segments):
@@ -258,7 +269,7 @@ def stu_hand_urdf(geom: STUGeometry | None = None) -> str:
             out.append(
                 _link(
                     seg,
-                    _segment_inertia(m_b, m_s, b, h, L, -sign * y_s),
+                    _segment_inertia(m_b, m_s, b, h, L, -y_s),
                     f'<box size="{_f(b)} {_f(h)} {_f(L)}"/>',
                     _origin((0, 0, L / 2)),
                 )
@@ -266,15 +277,16 @@ def stu_hand_urdf(geom: STUGeometry | None = None) -> str:
             out.append(
                 f'  <joint name="{side}_j{k}" type="revolute"><parent link="{parent}"/><child link="{seg}"/>'
                 f"{_origin((0, 0, 0 if k == 0 else L))}"
-                f'<axis xyz="{_f(sign)} 0 0"/>'
+                '<axis xyz="1 0 0"/>'
                 f'<limit lower="0" upper="{_f(upper[k])}" velocity="10" effort="10"/></joint>'
             )
             for cup, off in cups_by_segment.get(k, []):
-                for tag, x in (("a", g.cup_offset), ("b", -g.cup_offset)):
+                # cup a at x = +cup_offset of the base, b at -cup_offset (the left finger's local x is the base's -x)
+                for tag, x in (("a", sign * g.cup_offset), ("b", -sign * g.cup_offset)):
                     name = f"{side}_cup_{cup}{tag}"
                     out.append(_link(name, tube_inertia(m_cup, g.cup_radius, ri, CUP_HEIGHT)))
-                    # inner normal is local -y (right) / +y (left): Rx(+90deg) maps z to -y.
-                    out.append(_fixed(f"{name}_mount", seg, name, _origin((x, 0, off), (sign * _HALF_PI, 0, 0))))
+                    # the inner normal is the segment's local -y: Rx(+90deg) maps z to -y
+                    out.append(_fixed(f"{name}_mount", seg, name, _origin((x, 0, off), (_HALF_PI, 0, 0))))
             parent = seg
         out.append(_link(f"{side}_tip"))
         out.append(_fixed(f"{side}_tip_mount", parent, f"{side}_tip", _origin((0, 0, L))))

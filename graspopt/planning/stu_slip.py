@@ -341,11 +341,12 @@ def force_at_slip(
                 S = tuple(tied[i] for i in pick)
                 idx = list(range(nb)) + [nb + i for i in pick]
                 Sm = DS[np.ix_(idx, idx)]
-                try:
-                    sig1 = np.linalg.solve(Sm, CZ[idx])
-                except np.linalg.LinAlgError:
+                # a mechanism first: its rates are set by round-off, so whether they would pass the sign tests
+                # below is round-off too (and with it whether the set is reported)
+                if np.linalg.cond(Sm) > COND_MAX:
                     mech.append(S)
                     continue
+                sig1 = np.linalg.solve(Sm, CZ[idx])
                 rate = sig1[nb:]
                 tol = RATE_REL * float(np.max(np.abs(rate)))
                 ok = bool(np.all(rate >= -tol))
@@ -361,9 +362,6 @@ def force_at_slip(
                     dg = float(a @ w1[:-1]) / na - coef_n * w1[-1]  # d/dt (||a|| - coef (f_n + P S)), S sliding
                     ok = dg <= RATE_REL * (math.sqrt(float(w1[:-1] @ w1[:-1])) + abs(coef_n * w1[-1]))
                 if not ok:
-                    continue
-                if np.linalg.cond(Sm) > COND_MAX:  # a mechanism: round-off sets its rates
-                    mech.append(S)
                     continue
                 red = tuple(kk for kk, v in zip(S, rate, strict=True) if v > tol)
                 if red and red not in good:
