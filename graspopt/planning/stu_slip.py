@@ -343,7 +343,8 @@ def force_at_slip(
                 Sm = DS[np.ix_(idx, idx)]
                 # a mechanism first: its rates are set by round-off, so whether they would pass the sign tests
                 # below is round-off too (and with it whether the set is reported)
-                if np.linalg.cond(Sm) > COND_MAX:
+                sv = np.linalg.svd(Sm, compute_uv=False)  # its 2-norm condition sv[0] / sv[-1] (np.linalg.cond's)
+                if not sv[-1] * COND_MAX >= sv[0]:
                     mech.append(S)
                     continue
                 sig1 = np.linalg.solve(Sm, CZ[idx])
