@@ -18,6 +18,12 @@ setup(
             ],
             depends=["graspopt/_socp_c/ipm.h", "graspopt/_socp_c/values.h"],
             extra_compile_args=["-O3", "-std=c99", "-fno-math-errno"],
-        )
+        ),
+        # the slip analysis' event crossings (graspopt.planning.stu_events): bit-identical to the Python forms
+        Extension(
+            "graspopt._socp_c._slip",
+            sources=["graspopt/_socp_c/slip_events.c"],
+            extra_compile_args=["-O3", "-std=c99", "-fno-math-errno"],
+        ),
     ]
 )

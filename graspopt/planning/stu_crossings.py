@@ -6,6 +6,7 @@ quadratic's interval."""
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 
@@ -65,3 +66,57 @@ def _upper_end(A: float, B: float, C: float, c0: float, c1: float) -> float:
         return r2 if c0 + mid * c1 >= 0 else -math.inf
     # A < 0: the quadratic is <= 0 outside (r1, r2); c0 + t c1 >= 0 keeps the side the bound grows on
     return math.inf if c1 > 0 else r1
+
+
+def _rise_min(h0: np.ndarray, h1: np.ndarray, thr: float, t0: float, neg: bool, idx: Any = None) -> tuple[float, int]:
+    """``(t, i)``: the least :func:`_rise` over the elements of ``h0 + t h1`` (negated if ``neg``; at the indices
+    ``idx`` only) and the first position ``i`` (into ``idx`` when given) where it is reached; ``(inf, -1)`` if
+    there are none. The reference of the compiled ``rise_min``."""
+    if idx is not None:
+        h0, h1 = h0[idx], h1[idx]
+    if neg:
+        h0, h1 = -h0, -h1
+    if h0.size == 0:
+        return math.inf, -1
+    t = _rises(h0, h1, thr, t0)
+    i = int(np.argmin(t))
+    return float(t[i]), i
+
+
+def _cup_events(
+    W: np.ndarray, PS: float, nw: int, t0: float, modes: Any, skip: bytes
+) -> tuple[float, int, float, int, list[float]]:
+    """One stage's cup events (the reference of the compiled ``cup_events``): ``W`` (2, m nw) the cup wrenches
+    ``W[0] + t W[1]``; the first let-go (a cup's ``f_n + P S`` falls below 0) ``(load, cup)``, the first cone
+    exit ``(load, k m + c)`` of the modes ``(components, scales, coef_n)`` not in ``skip`` (non-zero bytes: the
+    mode slides), and every mode's cone exit loads (inf where skipped). First least (list order); index -1 if
+    none."""
+    m = W.shape[1] // nw
+    w0, w1 = W[0].reshape(m, nw), W[1].reshape(m, nw)
+    C0, C1 = (w0[:, 2] + PS).tolist(), w1[:, 2].tolist()
+    let = [_rise(-C0[c], -C1[c], 0.0, t0) for c in range(m)]
+    il = min(range(m), key=let.__getitem__) if m else -1
+    cones: list[float] = []
+    for comps, scale, coef_n in modes:
+        a0, a1 = (w0[:, list(comps)] * np.asarray(scale)).tolist(), (w1[:, list(comps)] * np.asarray(scale)).tolist()
+        for c in range(m):
+            skipped = skip[len(cones)]
+            cones.append(
+                math.inf if skipped else _cone_exit_row(a0[c], a1[c], coef_n * C0[c] + 1e-12, coef_n * C1[c], t0)
+            )
+    live = [i for i in range(len(cones)) if not skip[i]]
+    ic = min(live, key=cones.__getitem__) if live else -1
+    return (let[il] if m else math.inf), il, (cones[ic] if live else math.inf), ic, cones
+
+
+try:  # the compiled twins (graspopt/_socp_c/slip_events.c: the same operations, the same bits); absent only if
+    # the build was skipped, when these Python forms serve
+    from graspopt._socp_c import _slip
+except ImportError:  # pragma: no cover - exercised only on a broken install
+    _slip = None
+
+#: the functions the slip analysis calls: the compiled ones where built, else the Python references above
+rise = _rise if _slip is None else _slip.rise
+rise_min = _rise_min if _slip is None else _slip.rise_min
+cone_exit_row = _cone_exit_row if _slip is None else _slip.cone_exit_row
+cup_events = _cup_events if _slip is None else _slip.cup_events

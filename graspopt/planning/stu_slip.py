@@ -63,7 +63,7 @@ import numpy as np
 
 from graspopt._units import G0
 from graspopt.mechanics.stu_statics import StaticsMaps, tangent_system
-from graspopt.planning.stu_crossings import _cone_exit_row, _rise, _rises
+from graspopt.planning.stu_crossings import cone_exit_row, cup_events, rise, rise_min
 
 __all__ = ["SlipResult", "force_at_slip", "plan_slip_forces"]
 
@@ -144,6 +144,9 @@ def force_at_slip(
     modes = {"friction": (_friction_components(nw), np.array([1.0, 1.0, 1.0 / r][: len(_friction_components(nw))]), mu)}
     if ring:  # the rim: bending beyond (r/2)(f_n + P S) tilts the cup (MuJoCo: rolling friction r/2)
         modes["rim"] = ([3, 4], np.array([1.0, 1.0]), 0.5 * r)
+    # the cone events' order (mode, then cup) and their spec for the compiled crossings
+    cone_keys = [(c, kind) for kind in modes for c in range(m)]
+    mode_spec = tuple((tuple(comps), tuple(scale.tolist()), coef_n) for comps, scale, coef_n in modes.values())
     wref = np.zeros(m * nw) if st.w_ref is None else np.asarray(st.w_ref)[:, :nw].reshape(m * nw)
     d = maps.directions[k]
     rhs0 = np.zeros(n0)
@@ -162,6 +165,7 @@ def force_at_slip(
     # joints resting on their lower limit (the finger cannot bend outward): those of the hold state; one is
     # released where the limit would have to pull it, a free one locked where it reaches q = 0
     locked = np.zeros(nq, dtype=bool) if st.locked is None else np.asarray(st.locked, dtype=bool).copy()
+    joints = [np.flatnonzero(locked), np.flatnonzero(~locked)]  # (locked, free) joint indices
 
     # the sticking systems' inverses by slack wires and locked joints (shared with the runs of a tie's branches)
     bases: dict[tuple, tuple[np.ndarray, np.ndarray]] = {} if _bases is None else _bases
@@ -258,56 +262,53 @@ def force_at_slip(
             Cf[:, nq : nq + nu] = -(Cm @ kAu)
             bS = np.zeros((nS, 2))
             bS[:, 0] = np.array([modes[kind][2] for _, kind in sliding]) * PS - Cm @ wref
-            slides.update(n=nS, kE=kE, Bq=-(Aq.T @ kE), Bu=-(Au.T @ kE), Cf=Cf, D=-(Cm @ kE), bS=bS)
+            skip = bytes(key in sliding for key in cone_keys)  # the sliding modes' cones are no events
+            slides.update(n=nS, kE=kE, Bq=-(Aq.T @ kE), Bu=-(Au.T @ kE), Cf=Cf, D=-(Cm @ kE), bS=bS, skip=skip)
 
     def next_event(t0: float, X: np.ndarray, W: np.ndarray) -> tuple[float, str, Any, list]:
         """The first event at a load >= ``t0`` of the stage ``(X, W)`` (module docstring), in closed form:
         every quantity is affine in the load, each cone's condition convex in it. Returns ``(load, event,
-        key, found)``; ties go in the order lost, slack, let_go, slip, cone (``found``: every candidate,
-        ``(load, priority, event, key)``, priority 4 the sticking cups' cones: read for simultaneous ones)."""
-        found: list[tuple[float, int, str, Any]] = []
+        key, cones)``; ties go in the order lost, slack, let_go, slip, cone (``cones``: every sticking mode's
+        cone load, by ``cone_keys``, inf for the sliding ones: read for simultaneous ones). The per-cup
+        crossings are one compiled call (:mod:`graspopt.planning.stu_crossings`)."""
+        # candidates (load, priority, event, key), each kind's first least; the least (load, priority) wins,
+        # the first of equals: priority 1 slack, release, lock; 2 let_go; 3 slip; 4 the sticking cups' cones
         # the object is lost: its centre has moved `lost` from the hold
-        du0, du1 = (X[nq : nq + 3, 0] - u_hold[:3]).tolist(), X[nq : nq + 3, 1].tolist()
-        t_lost = _cone_exit_row(du0, du1, lost, 0.0, t0)
-        found.append((t_lost, 0, "lost", None))
+        xu = X[nq : nq + 3]
+        t_lost = cone_exit_row((xu[:, 0] - u_hold3).tolist(), xu[:, 1].tolist(), lost, 0.0, t0)
+        found: list[tuple[float, int, str, Any]] = [(t_lost, 0, "lost", None)]
         # a wire goes slack: its tension falls below 0
         for f in range(2):
             if f not in slack:
-                found.append((_rise(-X[nq + nu + f, 0], -X[nq + nu + f, 1], 1e-9, t0), 1, "cone", (f, "slack")))
+                found.append((rise(-X[nq + nu + f, 0], -X[nq + nu + f, 1], 1e-9, t0), 1, "cone", (f, "slack")))
         # a joint leaves its lower limit (the limit would have to pull: its reaction, the finger row's
         # residual K (q + δq) - D λ + A_qᵀ w, falls below 0) or a free joint reaches it (q + δq < 0)
         if limits:
-            lk, fr = np.flatnonzero(locked), np.flatnonzero(~locked)
+            lk, fr = joints[0], joints[1]
             qt = st.q + X[:nq, 0]  # the joints at t = 0 of the stage's affine state
             # every joint's finger-row residual (both columns at once), read at the locked ones
-            R = (st.k[:, None] * np.stack([qt, X[:nq, 1]], axis=1) - st.D @ X[nq + nu : nq + nu + 2] + (W @ Aq).T)[lk]
-            for idx, t_j, kind in (
-                (lk, _rises(-R[:, 0], -R[:, 1], 1e-9, t0), "release"),
-                (fr, _rises(-qt[fr], -X[fr, 1], 1e-12, t0), "lock"),
+            R = st.k[:, None] * np.stack([qt, X[:nq, 1]], axis=1) - st.D @ X[nq + nu : nq + nu + 2] + (W @ Aq).T
+            for idx, (t_j, i), kind in (
+                (lk, rise_min(R[:, 0], R[:, 1], 1e-9, t0, True, lk), "release"),
+                (fr, rise_min(qt, X[:nq, 1], 1e-12, t0, True, fr), "lock"),
             ):
-                if idx.size:
-                    i = int(np.argmin(t_j))
-                    found.append((float(t_j[i]), 1, "cone", (int(idx[i]), kind)))
-        # a cup lets go: its net compression f_n + P S falls below 0
-        w0, w1 = W[0].reshape(m, nw), W[1].reshape(m, nw)
-        C0, C1 = w0[:, 2] + PS, w1[:, 2]
-        for c in range(m):
-            found.append((_rise(-C0[c], -C1[c], 0.0, t0), 2, "let_go", (c, "normal")))
+                if i >= 0:
+                    found.append((t_j, 1, "cone", (int(idx[i]), kind)))
+        # a cup lets go (its net compression f_n + P S falls below 0); a sticking cup reaches its cone:
+        # ||scaled components|| > coef (f_n + P S) + 1e-12
+        t_let, c_let, t_cone, i_cone, cones = cup_events(W, PS, nw, t0, mode_spec, slides["skip"])
+        if c_let >= 0:
+            found.append((t_let, 2, "let_go", (c_let, "normal")))
         # a sliding cup has slid `slip`
+        xs = X[n0:].tolist()
         for j, key in enumerate(sliding):
             if key[1] == "friction":
                 e = slide_len[key]
-                found.append((_rise(X[n0 + j, 0] * e, X[n0 + j, 1] * e, slip, t0), 3, "slip", key))
-        # a sticking cup reaches its cone: ||scaled components|| > coef (f_n + P S) + 1e-12
-        b0, b1 = C0.tolist(), C1.tolist()
-        for kind, (comps, scale, coef_n) in modes.items():
-            a0, a1 = (w0[:, comps] * scale).tolist(), (w1[:, comps] * scale).tolist()
-            for c in range(m):
-                if (c, kind) not in dirs:
-                    tc = _cone_exit_row(a0[c], a1[c], coef_n * b0[c] + 1e-12, coef_n * b1[c], t0)
-                    found.append((tc, 4, "cone", (c, kind)))
+                found.append((rise(xs[j][0] * e, xs[j][1] * e, slip, t0), 3, "slip", key))
+        if i_cone >= 0:
+            found.append((t_cone, 4, "cone", cone_keys[i_cone]))
         t, _, ev, key = min(found, key=lambda f: (f[0], f[1]))
-        return t, ev, key, found
+        return t, ev, key, cones
 
     def resolve_tie(t: float, tied: list, wt: np.ndarray) -> tuple[list[tuple], str]:
         """The ways the cones ``tied``, reached at the same load ``t`` (``wt`` (m, nw) the wrenches there), can
@@ -384,9 +385,9 @@ def force_at_slip(
         X, W = stage_solution()
     except np.linalg.LinAlgError:  # pragma: no cover - a singular sticking system: broken geometry
         return SlipResult(0.0, "gross_slip", 0.0, (), 0)
-    u_hold = X[nq : nq + 3, 0].copy()
+    u_hold3 = X[nq : nq + 3, 0].copy()
     while True:
-        t_ev, ev, key, found = next_event(t, X, W)
+        t_ev, ev, key, cones = next_event(t, X, W)
         if stages == 0 and t_ev <= 0.0:  # the hold state itself is outside a cone: no load is resisted
             return SlipResult(0.0, ev, 0.0, (), 0)
         if t_ev >= cap:
@@ -402,9 +403,10 @@ def force_at_slip(
             slack.add(key[0])
         elif key[1] in ("release", "lock"):
             locked[key[0]] = key[1] == "lock"
+            joints[:] = [np.flatnonzero(locked), np.flatnonzero(~locked)]
         else:
             wt = (W[0] + t * W[1]).reshape(m, nw)
-            tied = [f[3] for f in found if f[1] == 4 and f[0] <= t + TIE_REL * max(t, 1e-6)]
+            tied = [cone_keys[i] for i, tc in enumerate(cones) if tc <= t + TIE_REL * max(t, 1e-6)]
             for kk in tied if len(tied) > 1 else [key]:  # the tied cones' slide directions at this load
                 comps, scale, _ = modes[kk[1]]
                 f = wt[kk[0], comps] * scale
