@@ -56,6 +56,7 @@ from __future__ import annotations
 import itertools
 import logging
 import math
+import weakref
 from dataclasses import dataclass, replace
 from typing import Any
 
@@ -135,8 +136,9 @@ def force_at_slip(
     nq, m, nw = st.nq, st.m, maps.nw
     ring = nw == 6
     nu = 6 if maps.moment_balance else 3
-    # the unlocked rows: which joints rest on their lower limit changes between stages (base_solution)
-    M0, Aq, Au, kc = tangent_system(replace(st, locked=None), moment_balance=maps.moment_balance, ring=ring)
+    # the unlocked rows: which joints rest on their lower limit changes between stages (base_solution); the
+    # system and the sticking systems' inverses are shared by the load directions of the same maps
+    (M0, Aq, Au, kc), inverses = _shared_system(maps)
     n0 = M0.shape[0]
     r = st.cup_radius
     PS = vacuum * cup_area
@@ -176,8 +178,9 @@ def force_at_slip(
         rows) and its solution (n0, 2) for the two right-hand sides; one per set of slack wires and locked joints.
         A set that differs from the last one built by one row (a joint released or locked, a wire gone slack)
         updates that inverse by Sherman-Morrison instead of inverting again (the releases of a straight root
-        come one joint at a time)."""
-        key = (tuple(sorted(slack)), tuple(np.flatnonzero(locked).tolist()))
+        come one joint at a time); the inverses taken directly are shared with the other load directions of
+        ``maps`` (:func:`_shared_system`: the same matrices, so the same numbers)."""
+        key = (tuple(sorted(slack)), tuple(joints[0].tolist()))
         if key not in bases:
             unit = {nq + nu + f for f in key[0]} | set(key[1])  # the rows that are e_r
             b = np.stack([rhs0, rhs1], axis=1)
@@ -199,12 +202,14 @@ def force_at_slip(
                     den = 1.0 + vA[r]
                     if abs(den) > 1e-8:
                         Minv = inv_prev - np.outer(inv_prev[:, r], vA) / den
+            if Minv is None and key in inverses:  # inverted along another load direction: the same matrix
+                Minv = inverses[key]
             if Minv is None:
                 M = M0.copy()
                 idx = sorted(unit)
                 M[idx, :] = 0.0
                 M[idx, idx] = 1.0
-                Minv = np.linalg.inv(M)
+                Minv = inverses[key] = np.linalg.inv(M)
             last[:] = [unit, Minv]
             bases[key] = (Minv, Minv @ b)
         return bases[key]
@@ -341,15 +346,15 @@ def force_at_slip(
             for pick in itertools.combinations(range(len(tied)), size):
                 S = tuple(tied[i] for i in pick)
                 idx = list(range(nb)) + [nb + i for i in pick]
-                Sm = DS[np.ix_(idx, idx)]
+                Sm = DS[idx][:, idx]
                 try:
                     sig1 = np.linalg.solve(Sm, CZ[idx])
                 except np.linalg.LinAlgError:
                     mech.append(S)
                     continue
-                rate = sig1[nb:]
-                tol = RATE_REL * float(np.max(np.abs(rate)))
-                ok = bool(np.all(rate >= -tol))
+                rate = sig1[nb:].tolist()
+                tol = RATE_REL * max(abs(v) for v in rate)
+                ok = all(v >= -tol for v in rate)
                 if ok:
                     w1R = h0 - H[:, idx] @ sig1
                 at = 0
@@ -465,6 +470,22 @@ def force_at_slip(
             X, W = stage_solution()
         except np.linalg.LinAlgError:  # the stage's matrix is singular (every cup slides): gross slip
             return SlipResult(t, "gross_slip", first, _cups(sliding), stages, tuple(notes))
+
+
+#: the last maps' tangent system and sticking systems' inverses (by slack wires and locked joints): the planner
+#: calls force_at_slip per load direction on the same maps, and neither depends on the direction
+_SHARED: list = []
+
+
+def _shared_system(maps: StaticsMaps) -> tuple[tuple[np.ndarray, ...], dict]:
+    """``tangent_system`` of ``maps``' statics without locked rows, and the inverses built on it so far (a dict
+    the caller fills), kept for the last ``maps`` (by identity) and ``tangent_system`` function."""
+    if _SHARED and _SHARED[0]() is maps and _SHARED[1] is tangent_system:
+        return _SHARED[2], _SHARED[3]
+    st = maps.statics
+    system = tangent_system(replace(st, locked=None), moment_balance=maps.moment_balance, ring=maps.nw == 6)
+    _SHARED[:] = [weakref.ref(maps), tangent_system, system, {}]
+    return system, _SHARED[3]
 
 
 def _names(keys: Any) -> str:
