@@ -201,7 +201,9 @@ def force_at_slip(
                     vA = v @ inv_prev
                     den = 1.0 + vA[r]
                     if abs(den) > 1e-8:
-                        Minv = inv_prev - np.outer(inv_prev[:, r], vA) / den
+                        Minv = np.outer(inv_prev[:, r], vA)
+                        Minv /= den
+                        np.subtract(inv_prev, Minv, out=Minv)  # inv_prev - outer / den, in one buffer
             if Minv is None and key in inverses:  # inverted along another load direction: the same matrix
                 Minv = inverses[key]
             if Minv is None:
@@ -292,9 +294,10 @@ def force_at_slip(
             lk, fr = joints[0], joints[1]
             qt = st.q + X[:nq, 0]  # the joints at t = 0 of the stage's affine state
             # every joint's finger-row residual (both columns at once), read at the locked ones
-            R = st.k[:, None] * np.stack([qt, X[:nq, 1]], axis=1) - st.D @ X[nq + nu : nq + nu + 2] + (W @ Aq).T
+            DX, WA = st.D @ X[nq + nu : nq + nu + 2], W @ Aq
+            R0, R1 = st.k * qt - DX[:, 0] + WA[0], st.k * X[:nq, 1] - DX[:, 1] + WA[1]
             for idx, (t_j, i), kind in (
-                (lk, rise_min(R[:, 0], R[:, 1], 1e-9, t0, True, lk), "release"),
+                (lk, rise_min(R0, R1, 1e-9, t0, True, lk), "release"),
                 (fr, rise_min(qt, X[:nq, 1], 1e-12, t0, True, fr), "lock"),
             ):
                 if i >= 0:
@@ -473,19 +476,22 @@ def force_at_slip(
 
 
 #: the last maps' tangent system and sticking systems' inverses (by slack wires and locked joints): the planner
-#: calls force_at_slip per load direction on the same maps, and neither depends on the direction
-_SHARED: list = []
+#: calls force_at_slip per load direction on the same maps, and neither depends on the direction. One tuple
+#: (weak reference to the maps, the tangent_system function, its output, the inverses), replaced whole
+_SHARED: list[tuple] = []
 
 
 def _shared_system(maps: StaticsMaps) -> tuple[tuple[np.ndarray, ...], dict]:
     """``tangent_system`` of ``maps``' statics without locked rows, and the inverses built on it so far (a dict
     the caller fills), kept for the last ``maps`` (by identity) and ``tangent_system`` function."""
-    if _SHARED and _SHARED[0]() is maps and _SHARED[1] is tangent_system:
-        return _SHARED[2], _SHARED[3]
+    entry = _SHARED[0] if _SHARED else None
+    if entry is not None and entry[0]() is maps and entry[1] is tangent_system:
+        return entry[2], entry[3]
     st = maps.statics
     system = tangent_system(replace(st, locked=None), moment_balance=maps.moment_balance, ring=maps.nw == 6)
-    _SHARED[:] = [weakref.ref(maps), tangent_system, system, {}]
-    return system, _SHARED[3]
+    entry = (weakref.ref(maps), tangent_system, system, {})
+    _SHARED[:] = [entry]
+    return entry[2], entry[3]
 
 
 def _names(keys: Any) -> str:
