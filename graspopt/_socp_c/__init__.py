@@ -21,6 +21,9 @@ The extension is built by ``pip install -e .`` (setuptools ``ext_modules`` in ``
 compiler and the Python headers are needed). :func:`available` says whether it was.
 
 Only a linear objective: a quadratic term ``P`` is not supported (use Clarabel for QPs).
+
+The second extension here, ``_slip`` (``slip_events.c``), is not the solver: it holds the slip analysis' event
+crossings (:mod:`graspopt.planning.stu_crossings`).
 """
 
 from __future__ import annotations

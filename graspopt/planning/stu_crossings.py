@@ -1,7 +1,12 @@
 """The first load at which an affine quantity or a cone condition of the slip analysis
 (:mod:`graspopt.planning.stu_slip`) is crossed, in closed form: every state quantity of a stage is affine in
 the load, so its crossings are linear roots and a cone's ``||a0 + t a1|| <= c0 + t c1`` the ends of a
-quadratic's interval."""
+quadratic's interval.
+
+The slip analysis calls the compiled twins (``graspopt/_socp_c/slip_events.c``: :data:`rise`, :data:`rise_min`,
+:data:`cone_exit_row` and :data:`cup_events`, a stage's every cup in one call: the per-cup Python loop cost more
+than the arithmetic). They do the same operations in the same order, so their results are these functions' to
+the bit (tests/test_stu_slip_events_c.py); these stay the reference, and serve where the extension is not built."""
 
 from __future__ import annotations
 
