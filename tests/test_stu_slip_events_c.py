@@ -11,21 +11,15 @@ from __future__ import annotations
 
 import math
 from dataclasses import replace
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-import graspopt
 from graspopt._socp_c import _slip
-from graspopt.kinematics.model import stu_model
-from graspopt.mechanics.stu_hold import RELINEARISE_HOLD_TOL, nonlinear_hold
-from graspopt.mechanics.stu_statics import statics_at_wrap, statics_maps
+from graspopt.bench.stu_slip import _inputs as slip_inputs
 from graspopt.planning import stu_crossings as sc
 from graspopt.planning import stu_slip
 from graspopt.planning.stu_slip import force_at_slip
-
-ROOT = Path(__file__).resolve().parents[1]
 
 
 def _same(a: float, b: float) -> bool:
@@ -171,26 +165,12 @@ def test_cup_events_match_python_on_random_stages(nw):
     assert c[2] == math.inf and c[3] == -1 and all(x == math.inf for x in c[4])
 
 
-def _inputs(name: str):
-    prob = graspopt.load_problem(ROOT / "problems" / f"stu_{name}.toml")
-    plan = graspopt.plan(prob)
-    g, obj, task = prob.gripper, prob.object, prob.task
-    model = stu_model(g)
-    wrap, st = statics_at_wrap(g, obj.radius, plan.values["mode"], model)
-    gravity = np.array([0.0, 0.0, obj.mass * 9.80665 if task.gravity else 0.0])
-    ring, mb = task.cup_model == "ring", task.moment_balance
-    dirs = np.array([d["direction"] for d in plan.details["directions"]], dtype=float)
-    stroke = plan.si["tendon_stroke"]
-    hold = nonlinear_hold(
-        model, st, wrap.center, stroke, gravity, moment_balance=mb, ring=ring, tol=RELINEARISE_HOLD_TOL
-    )
-    maps = statics_maps(hold.statics, dirs, gravity, moment_balance=mb, ring=ring)
-    return (maps, stroke, plan.si["vacuum_pa"], obj.friction, plan.details["cup_area_m2"]), len(dirs)
-
-
 @pytest.fixture(scope="module", params=["soccer_ball", "fountain_pen"])
 def shipped(request):
-    return _inputs(request.param)
+    """The shipped problem's force_at_slip arguments (the plan's maps, rebuilt as the planner does: the bench's
+    own set-up) and its number of load directions."""
+    args, caps = slip_inputs(request.param)
+    return args, len(caps)
 
 
 def _run_all(args, n, **kw):
