@@ -217,6 +217,7 @@ def force_at_slip(
         return bases[key]
 
     slides: dict[str, Any] = {}  # the sliding modes' blocks of the last stage (rebuilt when one is added)
+    trial: list = []  # the blocks of a tie's trials with every tied mode sliding (resolve_tie)
 
     def stage_solution() -> tuple[np.ndarray, np.ndarray]:
         """(n, 2): the state at load t is X[:, 0] + t X[:, 1] (the stage's system is affine in the load; its
@@ -235,9 +236,14 @@ def force_at_slip(
         if nS == 0:
             X = Z
         else:  # block elimination: [M0 B; C D] [x; σ] = [b; b_S], with M0's inverse shared by every stage
-            Y = Minv @ slide_columns()
             Cf = slides["Cf"]
-            sig = np.linalg.solve(slides["D"] - Cf @ Y, slides["bS"] - Cf @ Z)  # the Schur complement's system
+            kept = slides.get("Y")  # (inverse, Y, Schur matrix) of the tie's trials, where they were this stage's
+            if kept is not None and kept[0] is Minv:
+                Y, DS = kept[1], kept[2]
+            else:
+                Y = Minv @ slide_columns()
+                DS = slides["D"] - Cf @ Y
+            sig = np.linalg.solve(DS, slides["bS"] - Cf @ Z)  # the Schur complement's system
             X = np.vstack([Z - Y @ sig, sig])
         W = (kAq @ X[:nq] - kAu @ X[nq : nq + nu] - kE @ X[n0:]).T
         W[0] += wref
@@ -255,6 +261,7 @@ def force_at_slip(
         """The sliding modes' blocks of the stage (:func:`stage_solution`), in ``slides``."""
         nS = len(sliding)
         if slides.get("n") != nS:  # the slides' blocks change only where a cup starts sliding (they only grow)
+            slides.pop("Y", None)
             E = np.zeros((m * nw, nS))
             Cm = np.zeros((nS, m * nw))
             for j, key in enumerate(sliding):
@@ -334,6 +341,8 @@ def force_at_slip(
         Y = Minv @ slide_columns()
         Cf, kE = slides["Cf"], slides["kE"]
         DS, CZ = slides["D"] - Cf @ Y, slides["bS"][:, 1] - Cf @ Z[:, 1]  # the rates' system (load column)
+        # the stage's own blocks if every tied mode slides (in this order): kept for stage_solution
+        trial[:] = [tuple(sliding), dict(slides), (Minv, Y, DS)]
         # each tied cone's wrench rows (its scaled components, then f_n): their rate is h0 - H[:, idx] σ̇
         per = []
         for c, kind in tied:
@@ -468,7 +477,10 @@ def force_at_slip(
                     if kk not in alts[0]:
                         del dirs[kk], slide_len[kk]
                 sliding.extend(alts[0])
-                slides.clear()  # the trials' blocks
+                slides.clear()  # the trials' blocks, unless every tied mode slides (in their order): then they are
+                if trial and trial[0] == tuple(sliding):  # this stage's (the same arrays, the same numbers)
+                    slides.update(trial[1], Y=trial[2])
+                trial.clear()
         try:
             X, W = stage_solution()
         except np.linalg.LinAlgError:  # the stage's matrix is singular (every cup slides): gross slip
