@@ -34,12 +34,11 @@ the first would slide alone and the rest follow a tie-break by cup index. Instea
 friction and rim modes start sliding is decided by the rate (complementarity) conditions at that load: a
 subset S slides iff, with S sliding (each along its friction wrench's direction there) and the others
 sticking, every slide of S is non-decreasing and every other tied cone function non-increasing in the
-load. That small LCP is solved by enumerating the subsets (``|T| <= 4`` on the shipped problems: 15
-subsets, one system of the slides each; a pivoting method would return one solution and hide the
-others). A member whose slide rate is zero (to round-off) is dropped (it rests on its cone: the same
+load. That small LCP is solved by enumerating the subsets (:mod:`graspopt.planning.stu_ties`). A member whose slide rate is zero (to round-off) is dropped (it rests on its cone: the same
 state). A subset whose slide system is singular to round-off (condition > ``COND_MAX``: a mechanism, its
 slide rates set by round-off, e.g. the pen's roll about its axis with all four cups sliding) is not a
-solution. One solution: it is followed. Several (the pen's F1: one finger's pair or the other's, the other
+solution, whatever its rates (it is recognised before they are tested, so that whether it is reported does not
+hang on round-off). One solution: it is followed. Several (the pen's F1: one finger's pair or the other's, the other
 pair staying exactly on its cones): every one is followed to the end and the least force is the result
 (whichever the grasp's imperfections pick, it carries that much; its ``sliding`` is the union over the
 branches of that force, a symmetric set), reported in ``notes``; the pen's F1 is such a bifurcation: one
@@ -53,7 +52,6 @@ the analysis either way.
 
 from __future__ import annotations
 
-import itertools
 import logging
 import math
 import weakref
@@ -65,6 +63,7 @@ import numpy as np
 from graspopt._units import G0
 from graspopt.mechanics.stu_statics import StaticsMaps, tangent_system
 from graspopt.planning.stu_crossings import cone_exit_row, cup_events, rise, rise_min
+from graspopt.planning.stu_ties import COND_MAX, RATE_REL, mechanism_note, names, tie_sets  # noqa: F401 (the constants: documented above)
 
 __all__ = ["SlipResult", "force_at_slip", "plan_slip_forces"]
 
@@ -75,13 +74,6 @@ log = logging.getLogger(__name__)
 #: equal to round-off (<= 3.5e-12 relative, measured at every stage of the shipped problems' nine directions),
 #: distinct cones >= 1.4e-2 apart; 1e-9 sits more than two decades from either
 TIE_REL = 1e-9
-#: a rate (slide per unit load, or a cone function's derivative) counts as of the sign required if it is
-#: within this fraction of the rates' own scale of it (mirror-symmetric rates cancel to round-off)
-RATE_REL = 1e-9
-#: a sliding set whose stage's slide system is this ill-conditioned is a mechanism (its slide rates are set by
-#: round-off: the pen's F1 with all four cups sliding, its roll about its axis, has ~1e16; the determinate
-#: sets of the shipped problems <= ~1e4)
-COND_MAX = 1e10
 #: ambiguous ties nested deeper than this follow only their first (a largest) set, said in the notes
 MAX_BRANCHES = 8
 
@@ -352,47 +344,10 @@ def force_at_slip(
         R = [i for rr, *_ in per for i in rr]
         h0 = kAq[R] @ Z[:nq, 1] - kAu[R] @ Z[nq : nq + nu, 1]
         H = kAq[R] @ Y[:nq] - kAu[R] @ Y[nq : nq + nu] + kE[R]
-        good: list[tuple] = []
-        mech: list[tuple] = []
-        for size in range(len(tied), 0, -1):
-            for pick in itertools.combinations(range(len(tied)), size):
-                S = tuple(tied[i] for i in pick)
-                idx = list(range(nb)) + [nb + i for i in pick]
-                Sm = DS[idx][:, idx]
-                # a mechanism first: its rates are set by round-off, so whether they would pass the sign tests
-                # below is round-off too (and with it whether the set is reported)
-                sv = np.linalg.svd(Sm, compute_uv=False)  # its 2-norm condition sv[0] / sv[-1] (np.linalg.cond's)
-                if not sv[-1] * COND_MAX >= sv[0]:
-                    mech.append(S)
-                    continue
-                sig1 = np.linalg.solve(Sm, CZ[idx])
-                rate = sig1[nb:].tolist()
-                tol = RATE_REL * max(abs(v) for v in rate)
-                ok = all(v >= -tol for v in rate)
-                if ok:
-                    w1R = h0 - H[:, idx] @ sig1
-                at = 0
-                for i, (rr, sc, a, coef_n) in enumerate(per):
-                    n_r, at = len(rr), at + len(rr)
-                    if not ok or i in pick:
-                        continue
-                    w1 = w1R[at - n_r : at] * sc  # the scaled components' rates, then f_n's
-                    na = max(math.sqrt(float(a @ a)), 1e-300)
-                    dg = float(a @ w1[:-1]) / na - coef_n * w1[-1]  # d/dt (||a|| - coef (f_n + P S)), S sliding
-                    ok = dg <= RATE_REL * (math.sqrt(float(w1[:-1] @ w1[:-1])) + abs(coef_n * w1[-1]))
-                if not ok:
-                    continue
-                red = tuple(kk for kk, v in zip(S, rate, strict=True) if v > tol)
-                if red and red not in good:
-                    good.append(red)
+        good, mech = tie_sets(tied, nb, DS, CZ, h0, H, per)
         sliding[:] = base
         slides.clear()
-        note = ""
-        if mech:
-            sets = "1 sliding set" if len(mech) == 1 else f"{len(mech)} sliding sets"
-            note = f"at {t:.6g} N, {sets} of the tied cones {_names(tied)} {'is a mechanism' if len(mech) == 1 else 'are mechanisms'} "
-            note += f"(largest {_names(mech[0])}: its slide rates are undetermined), not followed"
-        return good, note
+        return good, mechanism_note(t, tied, mech)
 
     notes: list[str] = []
     branch = 0  # the ambiguous ties met (their choices: _choices)
@@ -439,9 +394,7 @@ def force_at_slip(
                 if note:
                     notes.append(note)
                 if not alts:  # no consistent set: all of them slide (symmetric; reported)
-                    notes.append(
-                        f"at {t:.6g} N the tied cones {_names(tied)} have no consistent sliding set: all slide"
-                    )
+                    notes.append(f"at {t:.6g} N the tied cones {names(tied)} have no consistent sliding set: all slide")
                     log.warning("slip analysis: %s", notes[-1])
                     alts = [tuple(tied)]
                 if len(alts) > 1:  # several consistent sets: each is followed, the least force is the result
@@ -467,8 +420,8 @@ def force_at_slip(
                                 )
                                 for j in range(len(alts) if len(_choices) < MAX_BRANCHES else 1)
                             ],
-                            f"at {t:.6g} N the tied cones {_names(tied)} have {len(alts)} consistent sliding sets "
-                            f"({', '.join(_names(S) for S in alts)})"
+                            f"at {t:.6g} N the tied cones {names(tied)} have {len(alts)} consistent sliding sets "
+                            f"({', '.join(names(S) for S in alts)})"
                             + ("" if len(_choices) < MAX_BRANCHES else " (branch depth cap: the first only)"),
                         )
                     branch += 1
@@ -503,10 +456,6 @@ def _shared_system(maps: StaticsMaps) -> tuple[tuple[np.ndarray, ...], dict]:
     entry = (weakref.ref(maps), tangent_system, system, {})
     _SHARED[:] = [entry]
     return entry[2], entry[3]
-
-
-def _names(keys: Any) -> str:
-    return "{" + ", ".join(f"{c}:{kind}" for c, kind in keys) + "}"
 
 
 def _least(results: list[SlipResult], note: str) -> SlipResult:
