@@ -59,7 +59,7 @@ from typing import Any
 import numpy as np
 
 from graspopt.errors import Infeasible
-from graspopt.mechanics.stu_statics import FingerStatics, _contact_stiffness, tangent_system
+from graspopt.mechanics.stu_statics import FingerStatics, _contact_stiffness, _tangent, finger_blocks
 
 __all__ = [
     "HoldState",
@@ -128,20 +128,26 @@ def _rot(w: np.ndarray) -> np.ndarray:
 
 def _log(R: np.ndarray) -> np.ndarray:
     """Rotation vectors (m, 3) of rotation matrices (m, 3, 3)."""
-    th = np.arccos(np.minimum(np.maximum((R[:, 0, 0] + R[:, 1, 1] + R[:, 2, 2] - 1.0) / 2.0, -1.0), 1.0))
-    v = (R[:, _VEE_I, _VEE_J] - R[:, _VEE_J, _VEE_I]) / 2.0  # vee of the skew part
+    Rf = R.reshape(-1, 9)
+    th = np.arccos(np.minimum(np.maximum((Rf[:, 0] + Rf[:, 4] + Rf[:, 8] - 1.0) / 2.0, -1.0), 1.0))
+    v = (Rf[:, _VEE_I] - Rf[:, _VEE_J]) / 2.0  # vee of the skew part: R_21 - R_12, R_02 - R_20, R_10 - R_01
     big = th >= 1e-9
+    if big.all():
+        return v * (th / np.sin(th))[:, None]
     scale = np.where(big, th / np.where(big, np.sin(th), 1.0), 1.0)
     return v * scale[:, None]
 
 
-_VEE_I, _VEE_J = np.array([2, 0, 1]), np.array([1, 2, 0])
+_VEE_I, _VEE_J = np.array([7, 2, 3]), np.array([5, 6, 1])  # flat indices of (2, 1), (0, 2), (1, 0); transposed
 
 
 def _moment_sum(r: np.ndarray, F: np.ndarray) -> np.ndarray:
     """``Σ_c r_c × F_c`` of (m, 3) arrays, from the one product ``S = rᵀ F`` (``S_ij = Σ r_i F_j``)."""
-    S = r.T @ F
-    return np.array([S[1, 2] - S[2, 1], S[2, 0] - S[0, 2], S[0, 1] - S[1, 0]])
+    S = (r.T @ F).reshape(9)
+    return S[_CROSS_I] - S[_CROSS_J]
+
+
+_CROSS_I, _CROSS_J = np.array([5, 6, 1]), np.array([7, 2, 3])  # flat indices of (1, 2), (2, 0), (0, 1); transposed
 
 
 class _Evaluator:
@@ -153,39 +159,52 @@ class _Evaluator:
         self.c0 = np.asarray(center, dtype=float)
         self.nw = 6 if ring else 3
         self.kc = _contact_stiffness(st0, self.nw)
+        self.kc_all = np.tile(self.kc, st0.m)  # tangent_system's k_c (m nw,)
         self.names = [model.frame_id(n) for n in st0.names]  # frame ids: looked up once
         self.a0, self.R_L0, _ = model.frame_kinematics(st0.q, self.names)
+        self.R_L0T = np.ascontiguousarray(self.R_L0.transpose(0, 2, 1))
         self.r0 = self.a0 - self.c0  # the material points' lever arms at the wrap
         # the contact frame turns with the cup's link: frames(q) = R_L(q) @ (R_L(q_w)ᵀ R_c0)
         self.B = np.einsum("mji,mjk->mik", self.R_L0, np.asarray(st0.frames))
+        self.blocks = finger_blocks(st0.J, st0.D)  # the fingers' joints and cups (the tangent's structure)
+        self.DT = np.ascontiguousarray(st0.D.T)
+        nq, nu = st0.nq, (6 if moment_balance else 3)
+        # _scaled_norm's weights: moments per 50 mm of lever, tendon lengths in mm
+        self.scale = np.concatenate([np.full(nq, 1.0 / _LEVER), np.ones(3), np.full(nu - 3, 1.0 / _LEVER), [1e3, 1e3]])
 
     def __call__(self, q: np.ndarray, u: np.ndarray, lam: np.ndarray, s: float, load: np.ndarray, locked=None):
+        """``(residual, data, w)``: ``data`` is what :meth:`statics` turns into the statics at this state."""
         st0, nw, m = self.st0, self.nw, self.st0.m
+        nq, nu = st0.nq, (6 if self.mb else 3)
         p, RL, J = self.model.frame_kinematics(q, self.names)
-        Rot = _rot(u[3:])
         c = self.c0 + u[:3]
-        a = c + self.r0 @ Rot.T
+        a = c + self.r0 @ _rot(u[3:]).T
+        r = a - c
         frames = RL @ self.B
-        w = np.empty((m, nw))
-        RT = frames.transpose(0, 2, 1)
-        w[:, :3] = self.kc[:3] * (RT @ (p - a)[:, :, None])[:, :, 0]  # Rᵀ (p - a)
-        G = np.zeros((m, 6))  # the cup's force and moment on the object, base axes
-        G[:, :3] = (frames @ w[:, :3, None])[:, :, 0]
+        # the lip's deflection and (ring) the link's rotation from q_w less the object's, in base axes
+        d = np.empty((m, nw // 3, 3))
+        d[:, 0] = p - a
         if self.ring:
-            th = _log(RL @ self.R_L0.transpose(0, 2, 1))  # the link's rotation vector from q_w
-            w[:, 3:] = self.kc[3:] * (RT @ (th - u[3:])[:, :, None])[:, :, 0]
-            G[:, 3:] = (frames @ w[:, 3:, None])[:, :, 0]
-        fin = st0.k * q - st0.D @ lam + J.reshape(m * 6, -1).T @ G.reshape(m * 6)
-        obj = np.empty(6)
-        obj[:3] = load + G[:, :3].sum(axis=0)
-        obj[3:] = _moment_sum(a - c, G[:, :3]) + G[:, 3:].sum(axis=0)
-        ten = st0.D.T @ q - s
-        st = replace(
-            st0, q=np.asarray(q, dtype=float).copy(), J=J, frames=frames, r=a - c, w_ref=w.copy(), locked=locked
+            d[:, 1] = _log(RL @ self.R_L0T) - u[3:]
+        w = (d @ frames).reshape(m, nw) * self.kc  # K_c Rᵀ d: d @ R = (Rᵀ d)ᵀ per cup
+        G = np.zeros((m, 6))  # the cup's force and moment on the object, base axes
+        G[:, :nw] = (w.reshape(m, nw // 3, 3) @ frames.transpose(0, 2, 1)).reshape(m, nw)
+        res = np.empty(nq + nu + 2)
+        res[:nq] = st0.k * q - st0.D @ lam + J.reshape(m * 6, -1).T @ G.reshape(m * 6)
+        tot = G.sum(axis=0)
+        res[nq : nq + 3] = load + tot[:3]
+        if self.mb:
+            res[nq + 3 : nq + 6] = _moment_sum(r, G[:, :3]) + tot[3:]
+        res[nq + nu :] = self.DT @ q - s
+        return res, (q, J, frames, r, w, locked), w
+
+    def statics(self, data: tuple) -> FingerStatics:
+        """The :class:`FingerStatics` at an evaluated state (``data`` of :meth:`__call__`; cup wrenches as
+        ``w_ref``)."""
+        q, J, frames, r, w, locked = data
+        return replace(
+            self.st0, q=np.asarray(q, dtype=float).copy(), J=J, frames=frames, r=r, w_ref=w.copy(), locked=locked
         )
-        nu = 6 if self.mb else 3
-        res = np.concatenate([fin, obj[:nu], ten])
-        return res, st, w
 
 
 _LAST: list[_Evaluator] = []  # the last evaluator built: the winding path solves one wrap a dozen times
@@ -208,12 +227,9 @@ def _evaluator(model: Any, st0: FingerStatics, center: Any, moment_balance: bool
     return _LAST[0]
 
 
-def _scaled_norm(res: np.ndarray, nq: int, nu: int) -> float:
-    r = res.copy()
-    r[:nq] /= _LEVER
-    r[nq + 3 : nq + nu] /= _LEVER
-    r[nq + nu :] *= 1e3  # tendon: mm
-    return float(np.max(np.abs(r)))
+def _scaled_norm(res: np.ndarray, scale: np.ndarray) -> float:
+    """The residual's largest component, moments per ``_LEVER`` and tendon lengths in mm (``scale``)."""
+    return float(np.max(np.abs(res * scale)))
 
 
 def nonlinear_hold(
@@ -308,25 +324,29 @@ def _iterate(ev, q, u, lam, stroke, f_ext, slack, locked, *, quasi, max_iter, mo
     q, u, lam = q.copy(), u.copy(), lam.copy()
     B, prev, dx, res_prev = None, math.inf, None, None  # the matrix, the last step and the residual before it
     fresh = 0  # iterations since the tangent was evaluated
-    norm, st, w, reaction = math.inf, None, None, np.zeros(nq)
+    norm, data, w, reaction = math.inf, None, None, np.zeros(nq)
     lk = locked.copy()
+    ilk, isl = np.flatnonzero(lk), np.flatnonzero(slack)
     # the rows of B that are e_i (locked joints, slack wires; Broyden's updates keep them so): dx_i = -res_i
-    fixed = np.concatenate([np.flatnonzero(lk), nq + nu + np.flatnonzero(slack)])
+    fixed = np.concatenate([ilk, nq + nu + isl])
     for k in range(1, max_iter + 1):
-        res, st, w = ev(q, u, lam, stroke, f_ext, lk)
-        reaction = np.where(lk, res[:nq], 0.0)  # the limit's torque on a locked joint (>= 0 to hold it)
-        res[:nq][lk] = q[lk]  # locked: q_j = 0 (tangent_system's row e_j)
-        res[nq + nu :][slack] = lam[slack]
-        norm = _scaled_norm(res, nq, nu)
+        res, data, w = ev(q, u, lam, stroke, f_ext, lk)
+        reaction = np.zeros(nq)  # the limit's torque on a locked joint (>= 0 to hold it)
+        if ilk.size:
+            reaction[ilk] = res[ilk]
+            res[ilk] = q[ilk]  # locked: q_j = 0 (tangent_system's row e_j)
+        if isl.size:
+            res[nq + nu + isl] = lam[isl]
+        norm = _scaled_norm(res, ev.scale)
         if norm <= tol:
-            return q, u, lam, norm, (st, w, reaction), k, True
+            return q, u, lam, norm, (ev.statics(data), w, reaction), k, True
         if not math.isfinite(norm):
             break
         fresh += 1
         if B is None or not quasi or (norm > REFRESH_RATIO * prev and fresh > REFRESH_AFTER):
             fresh = 0
-            B, *_ = tangent_system(st, moment_balance=moment_balance, ring=ring)
-            for f in np.flatnonzero(slack):
+            B = _tangent(ev.statics(data), moment_balance, ring, ev.blocks, ev.kc_all)[0]
+            for f in isl:
                 B[nq + nu + f, :] = 0.0
                 B[nq + nu + f, nq + nu + f] = 1.0
         elif dx is not None and (dd := float(dx @ dx)) > 0.0:  # Broyden: along the last step (the geometric
@@ -342,7 +362,7 @@ def _iterate(ev, q, u, lam, stroke, f_ext, slack, locked, *, quasi, max_iter, mo
         q = q + dx[:nq]
         u[:nu] += dx[nq : nq + nu]
         lam = lam + dx[nq + nu :]
-    return q, u, lam, norm, (st, w, reaction), max_iter, False
+    return q, u, lam, norm, (None if data is None else ev.statics(data), w, reaction), max_iter, False
 
 
 def _solve_fixed(B: np.ndarray, res: np.ndarray, fixed: np.ndarray) -> np.ndarray:

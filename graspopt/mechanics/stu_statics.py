@@ -84,6 +84,7 @@ __all__ = [
     "statics_at_wrap",
     "statics_maps",
     "tangent_system",
+    "finger_blocks",
 ]
 
 SIDES = ("right", "left")
@@ -449,32 +450,108 @@ def tangent_system(
     ``M`` is the derivative of the statics residual (finger, object, tendon rows) without the
     geometric-stiffness terms (derivatives of J, R_c and r_c): the Newton matrix of
     :func:`graspopt.mechanics.stu_hold.nonlinear_hold`."""
+    return _tangent(st, moment_balance, ring, finger_blocks(st.J, st.D))
+
+
+def finger_blocks(J: np.ndarray, D: np.ndarray) -> tuple[tuple[Any, Any], ...] | None:
+    """Per finger (column of ``D``): ``(cups, joints)`` (slices where contiguous, else index arrays) such that
+    every cup's Jacobian in ``J`` (m, 6, nq) is zero outside its finger's joints; ``None`` where ``J`` is not so
+    structured. Each finger is its own kinematic chain, so its cups' Jacobians are: the ``q q`` block of
+    :func:`tangent_system`'s matrix is then block-diagonal per finger (one product per finger instead of one
+    over all joints). The partition is found once per ``D`` (every state of one wrap shares it), the zeros are
+    checked on every ``J``."""
+    if _BLOCKS and _BLOCKS[0][0] is D and _BLOCKS[0][1] == J.shape:
+        blocks = _BLOCKS[0][2]
+    else:
+        blocks = _partition(J, D)
+        _BLOCKS[:] = [(D, J.shape, blocks)]
+    if blocks is None:
+        return None
+    nq = J.shape[2]
+    for cups, cols in blocks:  # the zeros outside each finger's joints, on this J
+        Jc = J[cups]
+        if isinstance(cols, slice):
+            if Jc[:, :, : cols.start].any() or Jc[:, :, cols.stop :].any():
+                return None
+        else:
+            out = np.ones(nq, dtype=bool)
+            out[cols] = False
+            if Jc[:, :, out].any():
+                return None
+    return blocks
+
+
+_BLOCKS: list[tuple[np.ndarray, tuple[int, ...], Any]] = []  # (D, J's shape, its finger_blocks partition)
+
+
+def _as_slice(idx: np.ndarray) -> Any:
+    """``idx`` (sorted indices) as a slice where they are contiguous."""
+    if idx.size and idx[-1] - idx[0] + 1 == idx.size:
+        return slice(int(idx[0]), int(idx[-1]) + 1)
+    return idx
+
+
+def _partition(J: np.ndarray, D: np.ndarray) -> tuple[tuple[Any, Any], ...] | None:
+    """The candidate partition of :func:`finger_blocks`: each finger's joints (``D``'s non-zero rows) and the cups
+    whose Jacobians touch them; ``None`` where a cup touches two fingers or a joint belongs to none or two."""
+    m, _, nq = J.shape
+    if D.shape[1] < 2:
+        return None
+    nz = np.abs(J).max(axis=1) > 0.0  # (m, nq): the cups' non-zero Jacobian columns
+    cup_count, joint_count = np.zeros(m, dtype=int), np.zeros(nq, dtype=int)
+    blocks = []
+    for f in range(D.shape[1]):
+        cols = np.flatnonzero(D[:, f])
+        cups = np.flatnonzero(nz[:, cols].any(axis=1))
+        cup_count[cups] += 1
+        joint_count[cols] += 1
+        blocks.append((_as_slice(cups), _as_slice(cols)))
+    if not (np.all(cup_count == 1) and np.all(joint_count == 1)):
+        return None
+    return tuple(blocks)
+
+
+def _tangent(
+    st: FingerStatics, moment_balance: bool, ring: bool, blocks: Any, kc: np.ndarray | None = None
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`tangent_system` with ``blocks`` of :func:`finger_blocks` (``None``: one dense ``q q`` product) and
+    ``kc`` its ``k_c`` if known."""
     nq, m = st.nq, st.m
     nw = 6 if ring else 3
     nu = 6 if moment_balance else 3
-    kc = np.tile(_contact_stiffness(st, nw), m)  # (m nw,)
-    Aq = np.zeros((m, nw, nq))
-    Au = np.zeros((m, nw, nu))
+    if kc is None:
+        kc = np.tile(_contact_stiffness(st, nw), m)  # (m nw,)
     Rt = np.asarray(st.frames).transpose(0, 2, 1)  # per cup R_cᵀ (all cups at once: stacked products)
-    Aq[:, :3] = Rt @ st.J[:, :3]
+    if ring:  # R_cᵀ on the translation and the rotation rows of J_c at once
+        Aq = Rt[:, None] @ st.J.reshape(m, 2, 3, nq)
+    else:
+        Aq = Rt @ st.J[:, :3]
+    Aq = Aq.reshape(m, nw, nq)
+    Au = np.zeros((m, nw, nu))
     Au[:, :3, :3] = Rt
     if moment_balance:
         Au[:, :3, 3:] = -(Rt @ _skews(np.asarray(st.r)))
-    if ring:
-        Aq[:, 3:] = Rt @ st.J[:, 3:]
-        if moment_balance:
+        if ring:
             Au[:, 3:, 3:] = Rt
-    Aq = Aq.reshape(m * nw, nq)
-    Au = Au.reshape(m * nw, nu)
-    kAq, kAu = kc[:, None] * Aq, kc[:, None] * Au
+    kAq = kc.reshape(m, nw, 1) * Aq
     n = nq + nu + 2
     M = np.zeros((n, n))
-    M[:nq, :nq] = Aq.T @ kAq
-    M[np.arange(nq), np.arange(nq)] += st.k
-    M[:nq, nq : nq + nu] = -(Aq.T @ kAu)
+    if blocks is None:
+        M[:nq, :nq] = Aq.reshape(m * nw, nq).T @ kAq.reshape(m * nw, nq)
+    else:  # block-diagonal per finger: each finger's cups act on its own joints only
+        for cups, cols in blocks:
+            nc = cols.stop - cols.start if isinstance(cols, slice) else cols.size
+            a = Aq[cups][:, :, cols].reshape(-1, nc)
+            ka = kAq[cups][:, :, cols].reshape(-1, nc)
+            M[(cols, cols) if isinstance(cols, slice) else np.ix_(cols, cols)] = a.T @ ka
+    Aq = Aq.reshape(m * nw, nq)
+    Au = Au.reshape(m * nw, nu)
+    M.reshape(-1)[: nq * (n + 1) : n + 1] += st.k  # the diagonal of the q q block
+    uq = M[nq : nq + nu, :nq]
+    np.matmul(Au.T, kAq.reshape(m * nw, nq), out=uq)
+    M[:nq, nq : nq + nu] = -uq.T  # -A_qᵀ K_c A_u (the same sums, transposed)
     M[:nq, nq + nu :] = -st.D
-    M[nq : nq + nu, :nq] = Au.T @ kAq
-    M[nq : nq + nu, nq : nq + nu] = -(Au.T @ kAu)
+    M[nq : nq + nu, nq : nq + nu] = -(Au.T @ (kc[:, None] * Au))
     M[nq + nu :, :nq] = st.D.T
     _lock_rows(st, M)
     return M, Aq, Au, kc
