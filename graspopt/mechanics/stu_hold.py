@@ -59,6 +59,7 @@ from typing import Any
 import numpy as np
 
 from graspopt.errors import Infeasible
+from graspopt.mechanics.stu_hold_solve import BlockInverse, BroydenInverse
 from graspopt.mechanics.stu_statics import FingerStatics, _contact_stiffness, _tangent, finger_blocks
 
 __all__ = [
@@ -166,7 +167,10 @@ class _Evaluator:
         self.r0 = self.a0 - self.c0  # the material points' lever arms at the wrap
         # the contact frame turns with the cup's link: frames(q) = R_L(q) @ (R_L(q_w)ᵀ R_c0)
         self.B = np.einsum("mji,mjk->mik", self.R_L0, np.asarray(st0.frames))
-        self.blocks = finger_blocks(st0.J, st0.D)  # the fingers' joints and cups (the tangent's structure)
+        # the fingers' joints (the tangent's block structure, :func:`finger_blocks`; one group where none)
+        blocks = finger_blocks(st0.J, st0.D)
+        joints = np.arange(st0.nq)
+        self.groups = [joints] if blocks is None else [joints[cols] for _, cols in blocks]
         self.DT = np.ascontiguousarray(st0.D.T)
         nq, nu = st0.nq, (6 if moment_balance else 3)
         # _scaled_norm's weights: moments per 50 mm of lever, tendon lengths in mm
@@ -322,7 +326,7 @@ def _iterate(ev, q, u, lam, stroke, f_ext, slack, locked, *, quasi, max_iter, mo
     st0 = ev.st0
     nq, nu = st0.nq, (6 if moment_balance else 3)
     q, u, lam = q.copy(), u.copy(), lam.copy()
-    B, prev, dx, res_prev = None, math.inf, None, None  # the matrix, the last step and the residual before it
+    inv, prev, dx, step = None, math.inf, None, None  # B⁻¹ (with Broyden's updates), the last step (and unlimited)
     fresh = 0  # iterations since the tangent was evaluated
     norm, data, w, reaction = math.inf, None, None, np.zeros(nq)
     lk = locked.copy()
@@ -343,19 +347,26 @@ def _iterate(ev, q, u, lam, stroke, f_ext, slack, locked, *, quasi, max_iter, mo
         if not math.isfinite(norm):
             break
         fresh += 1
-        if B is None or not quasi or (norm > REFRESH_RATIO * prev and fresh > REFRESH_AFTER):
-            fresh = 0
-            B = _tangent(ev.statics(data), moment_balance, ring, ev.blocks, ev.kc_all)[0]
-            for f in isl:
-                B[nq + nu + f, :] = 0.0
-                B[nq + nu + f, nq + nu + f] = 1.0
-        elif dx is not None and (dd := float(dx @ dx)) > 0.0:  # Broyden: along the last step (the geometric
-            B += np.outer(res - res_prev - B @ dx, dx) / dd  # stiffness the tangent lacks)
-        prev, res_prev = norm, res
         try:
-            dx = _solve_fixed(B, res, fixed)
+            if inv is None or not quasi or (norm > REFRESH_RATIO * prev and fresh > REFRESH_AFTER):
+                fresh = 0
+                blocks = finger_blocks(data[1], st0.D)  # (its zeros checked on this J)
+                B = _tangent(ev.statics(data), moment_balance, ring, blocks, ev.kc_all)[0]
+                for f in isl:
+                    B[nq + nu + f, :] = 0.0
+                    B[nq + nu + f, nq + nu + f] = 1.0
+                groups = ev.groups if blocks is not None else [np.arange(nq)]
+                inv = BroydenInverse(BlockInverse(B, fixed, groups))
+                g = inv.solve(res)
+            elif dx is not None and (dd := float(dx @ dx)) > 0.0:  # Broyden: along the last step (the geometric
+                g = inv.update(inv.solve(res), step, dx, dd)  # stiffness the tangent lacks)
+            else:
+                g = inv.solve(res)
         except np.linalg.LinAlgError:
             break
+        prev = norm
+        step = -g
+        dx = step.copy()
         big = float(np.max(np.abs(dx[:nq])))
         if big > max_step:
             dx *= max_step / big
@@ -363,22 +374,6 @@ def _iterate(ev, q, u, lam, stroke, f_ext, slack, locked, *, quasi, max_iter, mo
         u[:nu] += dx[nq : nq + nu]
         lam = lam + dx[nq + nu :]
     return q, u, lam, norm, (None if data is None else ev.statics(data), w, reaction), max_iter, False
-
-
-def _solve_fixed(B: np.ndarray, res: np.ndarray, fixed: np.ndarray) -> np.ndarray:
-    """``-B⁻¹ res`` where the rows ``fixed`` of ``B`` are unit rows ``e_i`` (so ``dx_i = -res_i``): the other
-    rows solved as the smaller system they leave (a straight root's locked joints: a quarter of the STU
-    hand's rows)."""
-    if not fixed.size:
-        return -np.linalg.solve(B, res)
-    free = np.ones(res.size, dtype=bool)
-    free[fixed] = False
-    fr = np.flatnonzero(free)
-    dx = np.empty_like(res)
-    dx[fixed] = -res[fixed]
-    Bf = B[fr]
-    dx[fr] = -np.linalg.solve(Bf[:, fr], res[fr] + Bf[:, fixed] @ dx[fixed])
-    return dx
 
 
 def winding_path(

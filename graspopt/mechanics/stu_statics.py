@@ -459,14 +459,14 @@ def finger_blocks(J: np.ndarray, D: np.ndarray) -> tuple[tuple[Any, Any], ...] |
     structured. Each finger is its own kinematic chain, so its cups' Jacobians are: the ``q q`` block of
     :func:`tangent_system`'s matrix is then block-diagonal per finger (one product per finger instead of one
     over all joints). The partition is found once per ``D`` (every state of one wrap shares it), the zeros are
-    checked on every ``J``."""
+    checked on every ``J`` (the check is exact: a zero block's product is exactly zero)."""
     if _BLOCKS and _BLOCKS[0][0] is D and _BLOCKS[0][1] == J.shape:
         blocks = _BLOCKS[0][2]
     else:
         blocks = _partition(J, D)
-        _BLOCKS[:] = [(D, J.shape, blocks)]
-    if blocks is None:
-        return None
+        if blocks is None:
+            return None
+        _BLOCKS[:] = [(D, J.shape, blocks)]  # (kept only where found: the zeros are checked below, every time)
     nq = J.shape[2]
     for cups, cols in blocks:  # the zeros outside each finger's joints, on this J
         Jc = J[cups]

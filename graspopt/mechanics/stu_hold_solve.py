@@ -1,0 +1,106 @@
+"""The linear algebra of the hold's quasi-Newton method (:func:`graspopt.mechanics.stu_hold.nonlinear_hold`).
+
+The Newton matrix ``B`` of the STU statics (:func:`~graspopt.mechanics.stu_statics.tangent_system`, with unit
+rows ``e_i`` for the locked joints and slack wires) has the structure of the hand: each finger's cups act on
+that finger's joints only, so its joint block is block-diagonal per finger, coupled through the object's
+``u`` (6) and the two wire tensions. :class:`BlockInverse` applies ``B⁻¹`` by block elimination: an explicit
+inverse per finger (about 40 x 40 each) and the Schur complement of the few coupling unknowns, after which
+each application is a handful of matrix-vector products (NumPy has no reusable LU factorisation, and one
+dense solve of the about 80 free unknowns costs more than the finger inverses).
+
+:class:`BroydenInverse` carries Broyden's rank-one updates of ``B`` (``B += (y - B dx) dxᵀ / dxᵀdx``) as
+Sherman-Morrison corrections of that inverse instead of updating and solving the dense matrix: the same
+matrices, so the same steps up to rounding.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+__all__ = ["BlockInverse", "BroydenInverse"]
+
+
+class BlockInverse:
+    """``B⁻¹`` of a square ``B`` whose rows ``fixed`` are unit rows ``e_i`` and whose rows and columns in
+    ``groups`` (index arrays, e.g. each finger's joints) form a block-diagonal matrix (zero between two groups).
+
+    The indices in no group and not fixed are the coupling unknowns ``v``; ``B`` restricted to the free
+    indices is eliminated group by group (explicit inverses ``P_g⁻¹``) onto the Schur complement in ``v``.
+    Raises :class:`numpy.linalg.LinAlgError` where a block or the Schur complement is singular."""
+
+    def __init__(self, B: np.ndarray, fixed: np.ndarray, groups: list[np.ndarray]):
+        n = B.shape[0]
+        free = np.ones(n, dtype=bool)
+        free[fixed] = False
+        qf = [g[free[g]] for g in groups]  # each group's free indices
+        in_group = np.zeros(n, dtype=bool)
+        for g in groups:
+            in_group[g] = True
+        v = np.flatnonzero(free & ~in_group)
+        order = np.concatenate([*qf, v])
+        nf = order.size - v.size
+        Br = B[order]
+        Bo = Br[:, order]
+        Pinv = np.zeros((nf, nf))  # block-diagonal: one explicit inverse per group
+        o = 0
+        for g in qf:
+            e = o + g.size
+            Pinv[o:e, o:e] = np.linalg.inv(Bo[o:e, o:e])
+            o = e
+        self.Y = Pinv @ Bo[:nf, nf:]  # P⁻¹ E
+        self.Ep = Bo[nf:, :nf]
+        self.Sinv = np.linalg.inv(Bo[nf:, nf:] - self.Ep @ self.Y)
+        self.Pinv, self.order, self.nf, self.n = Pinv, order, nf, n
+        self.fixed = fixed
+        self.C = Br[:, fixed] if fixed.size else None  # the free rows' coupling to the fixed unknowns
+
+    def solve(self, r: np.ndarray) -> np.ndarray:
+        """``x = B⁻¹ r``."""
+        nf, order = self.nf, self.order
+        x = np.empty(self.n)
+        rf = r[order]
+        if self.C is not None:
+            xf = r[self.fixed]  # the unit rows: x_i = r_i
+            x[self.fixed] = xf
+            rf -= self.C @ xf
+        t = self.Pinv @ rf[:nf]
+        xv = self.Sinv @ (rf[nf:] - self.Ep @ t)
+        x[order[:nf]] = t - self.Y @ xv
+        x[order[nf:]] = xv
+        return x
+
+
+class BroydenInverse:
+    """``B_k⁻¹`` where ``B_k`` is ``B_0`` (a :class:`BlockInverse`) after ``k`` of Broyden's updates
+    ``B_{j+1} = B_j + a_j b_jᵀ``, ``a_j = y_j - B_j dx_j``, ``b_j = dx_j / dx_jᵀdx_j`` (Sherman-Morrison:
+    ``B_{j+1}⁻¹ r = x - z_j (b_jᵀ x) / (1 + b_jᵀ z_j)``, ``x = B_j⁻¹ r``, ``z_j = B_j⁻¹ a_j``).
+
+    The fixed rows stay unit rows (``z_j`` is zero there): what the dense update gives them up to rounding, and
+    the solve reads ``x_i = r_i`` there in either form."""
+
+    def __init__(self, inv0: BlockInverse):
+        self.inv0 = inv0
+        self.terms: list[tuple[np.ndarray, np.ndarray, float]] = []
+
+    def solve(self, r: np.ndarray) -> np.ndarray:
+        """``B_k⁻¹ r``."""
+        x = self.inv0.solve(r)
+        for z, b, den in self.terms:
+            x -= z * (float(b @ x) / den)
+        return x
+
+    def update(self, g: np.ndarray, step: np.ndarray, dx: np.ndarray, dd: float) -> np.ndarray:
+        """Broyden's update along the last step ``dx`` (``dd = dxᵀdx``), from the residual ``r`` there as
+        ``g = B_k⁻¹ r`` and ``step = -B_k⁻¹ r_prev`` (the previous step before its length limit): then
+        ``z = B_k⁻¹ (r - r_prev - B_k dx) = g + step - dx``. Returns ``B_{k+1}⁻¹ r`` (the next step is its
+        negative). Raises :class:`numpy.linalg.LinAlgError` where the update makes ``B`` singular."""
+        z = g + step - dx
+        z[self.inv0.fixed] = 0.0
+        b = dx / dd
+        den = 1.0 + float(b @ z)
+        if den == 0.0 or not math.isfinite(den):
+            raise np.linalg.LinAlgError("Broyden's update is singular")
+        self.terms.append((z, b, den))
+        return g - z * (float(b @ g) / den)
