@@ -333,6 +333,7 @@ def _iterate(ev, q, u, lam, stroke, f_ext, slack, locked, *, quasi, max_iter, mo
     ilk, isl = np.flatnonzero(lk), np.flatnonzero(slack)
     # the rows of B that are e_i (locked joints, slack wires; Broyden's updates keep them so): dx_i = -res_i
     fixed = np.concatenate([ilk, nq + nu + isl])
+    layout = None  # BlockInverse's (the fixed rows do not change in here)
     for k in range(1, max_iter + 1):
         res, data, w = ev(q, u, lam, stroke, f_ext, lk)
         reaction = np.zeros(nq)  # the limit's torque on a locked joint (>= 0 to hold it)
@@ -351,12 +352,13 @@ def _iterate(ev, q, u, lam, stroke, f_ext, slack, locked, *, quasi, max_iter, mo
             if inv is None or not quasi or (norm > REFRESH_RATIO * prev and fresh > REFRESH_AFTER):
                 fresh = 0
                 blocks = finger_blocks(data[1], st0.D)  # (its zeros checked on this J)
-                B = _tangent(ev.statics(data), moment_balance, ring, blocks, ev.kc_all)[0]
-                for f in isl:
-                    B[nq + nu + f, :] = 0.0
-                    B[nq + nu + f, nq + nu + f] = 1.0
-                groups = ev.groups if blocks is not None else [np.arange(nq)]
-                inv = BroydenInverse(BlockInverse(B, fixed, groups))
+                # the fixed rows (unit rows: tangent_system's locked joints, the slack wires) are not read
+                B = _tangent(ev.statics(data), moment_balance, ring, blocks, ev.kc_all, lock=False)[0]
+                if blocks is None:
+                    layout = None  # the whole joint block as one
+                elif layout is None:
+                    layout = BlockInverse.layout(B.shape[0], fixed, ev.groups)
+                inv = BroydenInverse(BlockInverse(B, fixed, ev.groups if blocks else [np.arange(nq)], layout))
                 g = inv.solve(res)
             elif dx is not None and (dd := float(dx @ dx)) > 0.0:  # Broyden: along the last step (the geometric
                 g = inv.update(inv.solve(res), step, dx, dd)  # stiffness the tangent lacks)

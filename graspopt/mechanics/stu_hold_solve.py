@@ -30,23 +30,18 @@ class BlockInverse:
     indices is eliminated group by group (explicit inverses ``P_g⁻¹``) onto the Schur complement in ``v``.
     Raises :class:`numpy.linalg.LinAlgError` where a block or the Schur complement is singular."""
 
-    def __init__(self, B: np.ndarray, fixed: np.ndarray, groups: list[np.ndarray]):
+    def __init__(self, B: np.ndarray, fixed: np.ndarray, groups: list[np.ndarray], layout: tuple | None = None):
+        """``layout``: :meth:`layout` of these ``B.shape[0]``, ``fixed``, ``groups`` (computed here if not given:
+        the hold solver keeps it while its fixed rows do not change). Only ``B``'s free rows are read."""
         n = B.shape[0]
-        free = np.ones(n, dtype=bool)
-        free[fixed] = False
-        qf = [g[free[g]] for g in groups]  # each group's free indices
-        in_group = np.zeros(n, dtype=bool)
-        for g in groups:
-            in_group[g] = True
-        v = np.flatnonzero(free & ~in_group)
-        order = np.concatenate([*qf, v])
-        nf = order.size - v.size
+        order, sizes = layout if layout is not None else self.layout(n, fixed, groups)
+        nf = sum(sizes)
         Br = B[order]
         Bo = Br[:, order]
         Pinv = np.zeros((nf, nf))  # block-diagonal: one explicit inverse per group
         o = 0
-        for g in qf:
-            e = o + g.size
+        for size in sizes:
+            e = o + size
             Pinv[o:e, o:e] = np.linalg.inv(Bo[o:e, o:e])
             o = e
         self.Y = Pinv @ Bo[:nf, nf:]  # P⁻¹ E
@@ -55,6 +50,19 @@ class BlockInverse:
         self.Pinv, self.order, self.nf, self.n = Pinv, order, nf, n
         self.fixed = fixed
         self.C = Br[:, fixed] if fixed.size else None  # the free rows' coupling to the fixed unknowns
+
+    @staticmethod
+    def layout(n: int, fixed: np.ndarray, groups: list[np.ndarray]) -> tuple[np.ndarray, list[int]]:
+        """The free unknowns in elimination order (each group's, then the coupling unknowns) and the groups'
+        free sizes."""
+        free = np.ones(n, dtype=bool)
+        free[fixed] = False
+        qf = [g[free[g]] for g in groups]  # each group's free indices
+        in_group = np.zeros(n, dtype=bool)
+        for g in groups:
+            in_group[g] = True
+        order = np.concatenate([*qf, np.flatnonzero(free & ~in_group)])
+        return order, [g.size for g in qf]
 
     def solve(self, r: np.ndarray) -> np.ndarray:
         """``x = B⁻¹ r``."""

@@ -512,10 +512,16 @@ def _partition(J: np.ndarray, D: np.ndarray) -> tuple[tuple[Any, Any], ...] | No
 
 
 def _tangent(
-    st: FingerStatics, moment_balance: bool, ring: bool, blocks: Any, kc: np.ndarray | None = None
+    st: FingerStatics,
+    moment_balance: bool,
+    ring: bool,
+    blocks: Any,
+    kc: np.ndarray | None = None,
+    lock: bool = True,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """:func:`tangent_system` with ``blocks`` of :func:`finger_blocks` (``None``: one dense ``q q`` product) and
-    ``kc`` its ``k_c`` if known."""
+    """:func:`tangent_system` with ``blocks`` of :func:`finger_blocks` (``None``: one dense ``q q`` product),
+    ``kc`` its ``k_c`` if known; ``lock = False`` leaves the locked joints' rows as they are (for a caller that
+    reads only the other rows)."""
     nq, m = st.nq, st.m
     nw = 6 if ring else 3
     nu = 6 if moment_balance else 3
@@ -553,7 +559,8 @@ def _tangent(
     M[:nq, nq + nu :] = -st.D
     M[nq : nq + nu, nq : nq + nu] = -(Au.T @ (kc[:, None] * Au))
     M[nq + nu :, :nq] = st.D.T
-    _lock_rows(st, M)
+    if lock:
+        _lock_rows(st, M)
     return M, Aq, Au, kc
 
 
