@@ -233,7 +233,7 @@ def _evaluator(model: Any, st0: FingerStatics, center: Any, moment_balance: bool
 
 def _scaled_norm(res: np.ndarray, scale: np.ndarray) -> float:
     """The residual's largest component, moments per ``_LEVER`` and tendon lengths in mm (``scale``)."""
-    return float(np.max(np.abs(res * scale)))
+    return float(np.abs(res * scale).max())
 
 
 def nonlinear_hold(
@@ -369,7 +369,7 @@ def _iterate(ev, q, u, lam, stroke, f_ext, slack, locked, *, quasi, max_iter, mo
         prev = norm
         step = -g
         dx = step.copy()
-        big = float(np.max(np.abs(dx[:nq])))
+        big = float(np.abs(dx[:nq]).max())
         if big > max_step:
             dx *= max_step / big
         q = q + dx[:nq]
