@@ -17,8 +17,8 @@ import pytest
 import graspopt
 from graspopt.kinematics.model import stu_model
 from graspopt.mechanics.stu_hold import RELINEARISE_HOLD_TOL, nonlinear_hold
-from graspopt.mechanics.stu_hold_solve import BlockInverse, BroydenInverse
-from graspopt.mechanics.stu_statics import _tangent, finger_blocks, statics_at_wrap, tangent_system
+from graspopt.mechanics.stu_hold_solve import BlockInverse, BroydenInverse, finger_blocks
+from graspopt.mechanics.stu_statics import _tangent, statics_at_wrap, tangent_system
 
 ROOT = Path(__file__).resolve().parents[1]
 G = 9.80665

@@ -59,8 +59,8 @@ from typing import Any
 import numpy as np
 
 from graspopt.errors import Infeasible
-from graspopt.mechanics.stu_hold_solve import BlockInverse, BroydenInverse
-from graspopt.mechanics.stu_statics import FingerStatics, _contact_stiffness, _tangent, finger_blocks
+from graspopt.mechanics.stu_hold_solve import BlockInverse, BroydenInverse, finger_blocks
+from graspopt.mechanics.stu_statics import FingerStatics, _contact_stiffness, _tangent
 
 __all__ = [
     "HoldState",

@@ -75,6 +75,7 @@ import numpy as np
 
 from graspopt._validate import positive
 from graspopt.errors import InvalidInput
+from graspopt.mechanics.stu_hold_solve import finger_blocks
 
 __all__ = [
     "FingerParameters",
@@ -84,7 +85,6 @@ __all__ = [
     "statics_at_wrap",
     "statics_maps",
     "tangent_system",
-    "finger_blocks",
 ]
 
 SIDES = ("right", "left")
@@ -451,64 +451,6 @@ def tangent_system(
     geometric-stiffness terms (derivatives of J, R_c and r_c): the Newton matrix of
     :func:`graspopt.mechanics.stu_hold.nonlinear_hold`."""
     return _tangent(st, moment_balance, ring, finger_blocks(st.J, st.D))
-
-
-def finger_blocks(J: np.ndarray, D: np.ndarray) -> tuple[tuple[Any, Any], ...] | None:
-    """Per finger (column of ``D``): ``(cups, joints)`` (slices where contiguous, else index arrays) such that
-    every cup's Jacobian in ``J`` (m, 6, nq) is zero outside its finger's joints; ``None`` where ``J`` is not so
-    structured. Each finger is its own kinematic chain, so its cups' Jacobians are: the ``q q`` block of
-    :func:`tangent_system`'s matrix is then block-diagonal per finger (one product per finger instead of one
-    over all joints). The partition is found once per ``D`` (every state of one wrap shares it), the zeros are
-    checked on every ``J`` (the check is exact: a zero block's product is exactly zero)."""
-    if _BLOCKS and _BLOCKS[0][0] is D and _BLOCKS[0][1] == J.shape:
-        blocks = _BLOCKS[0][2]
-    else:
-        blocks = _partition(J, D)
-        if blocks is None:
-            return None
-        _BLOCKS[:] = [(D, J.shape, blocks)]  # (kept only where found: the zeros are checked below, every time)
-    nq = J.shape[2]
-    for cups, cols in blocks:  # the zeros outside each finger's joints, on this J
-        Jc = J[cups]
-        if isinstance(cols, slice):
-            if Jc[:, :, : cols.start].any() or Jc[:, :, cols.stop :].any():
-                return None
-        else:
-            out = np.ones(nq, dtype=bool)
-            out[cols] = False
-            if Jc[:, :, out].any():
-                return None
-    return blocks
-
-
-_BLOCKS: list[tuple[np.ndarray, tuple[int, ...], Any]] = []  # (D, J's shape, its finger_blocks partition)
-
-
-def _as_slice(idx: np.ndarray) -> Any:
-    """``idx`` (sorted indices) as a slice where they are contiguous."""
-    if idx.size and idx[-1] - idx[0] + 1 == idx.size:
-        return slice(int(idx[0]), int(idx[-1]) + 1)
-    return idx
-
-
-def _partition(J: np.ndarray, D: np.ndarray) -> tuple[tuple[Any, Any], ...] | None:
-    """The candidate partition of :func:`finger_blocks`: each finger's joints (``D``'s non-zero rows) and the cups
-    whose Jacobians touch them; ``None`` where a cup touches two fingers or a joint belongs to none or two."""
-    m, _, nq = J.shape
-    if D.shape[1] < 2:
-        return None
-    nz = np.abs(J).max(axis=1) > 0.0  # (m, nq): the cups' non-zero Jacobian columns
-    cup_count, joint_count = np.zeros(m, dtype=int), np.zeros(nq, dtype=int)
-    blocks = []
-    for f in range(D.shape[1]):
-        cols = np.flatnonzero(D[:, f])
-        cups = np.flatnonzero(nz[:, cols].any(axis=1))
-        cup_count[cups] += 1
-        joint_count[cols] += 1
-        blocks.append((_as_slice(cups), _as_slice(cols)))
-    if not (np.all(cup_count == 1) and np.all(joint_count == 1)):
-        return None
-    return tuple(blocks)
 
 
 def _tangent(
