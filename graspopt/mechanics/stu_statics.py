@@ -75,6 +75,7 @@ import numpy as np
 
 from graspopt._validate import positive
 from graspopt.errors import InvalidInput
+from graspopt.mechanics.stu_hold_solve import finger_blocks
 
 __all__ = [
     "FingerParameters",
@@ -449,34 +450,59 @@ def tangent_system(
     ``M`` is the derivative of the statics residual (finger, object, tendon rows) without the
     geometric-stiffness terms (derivatives of J, R_c and r_c): the Newton matrix of
     :func:`graspopt.mechanics.stu_hold.nonlinear_hold`."""
+    return _tangent(st, moment_balance, ring, finger_blocks(st.J, st.D))
+
+
+def _tangent(
+    st: FingerStatics,
+    moment_balance: bool,
+    ring: bool,
+    blocks: Any,
+    kc: np.ndarray | None = None,
+    lock: bool = True,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`tangent_system` with ``blocks`` of :func:`finger_blocks` (``None``: one dense ``q q`` product),
+    ``kc`` its ``k_c`` if known; ``lock = False`` leaves the locked joints' rows as they are (for a caller that
+    reads only the other rows)."""
     nq, m = st.nq, st.m
     nw = 6 if ring else 3
     nu = 6 if moment_balance else 3
-    kc = np.tile(_contact_stiffness(st, nw), m)  # (m nw,)
-    Aq = np.zeros((m, nw, nq))
-    Au = np.zeros((m, nw, nu))
+    if kc is None:
+        kc = np.tile(_contact_stiffness(st, nw), m)  # (m nw,)
     Rt = np.asarray(st.frames).transpose(0, 2, 1)  # per cup R_cᵀ (all cups at once: stacked products)
-    Aq[:, :3] = Rt @ st.J[:, :3]
+    if ring:  # R_cᵀ on the translation and the rotation rows of J_c at once
+        Aq = Rt[:, None] @ st.J.reshape(m, 2, 3, nq)
+    else:
+        Aq = Rt @ st.J[:, :3]
+    Aq = Aq.reshape(m, nw, nq)
+    Au = np.zeros((m, nw, nu))
     Au[:, :3, :3] = Rt
     if moment_balance:
         Au[:, :3, 3:] = -(Rt @ _skews(np.asarray(st.r)))
-    if ring:
-        Aq[:, 3:] = Rt @ st.J[:, 3:]
-        if moment_balance:
+        if ring:
             Au[:, 3:, 3:] = Rt
-    Aq = Aq.reshape(m * nw, nq)
-    Au = Au.reshape(m * nw, nu)
-    kAq, kAu = kc[:, None] * Aq, kc[:, None] * Au
+    kAq = kc.reshape(m, nw, 1) * Aq
     n = nq + nu + 2
     M = np.zeros((n, n))
-    M[:nq, :nq] = Aq.T @ kAq
-    M[np.arange(nq), np.arange(nq)] += st.k
-    M[:nq, nq : nq + nu] = -(Aq.T @ kAu)
+    if blocks is None:
+        M[:nq, :nq] = Aq.reshape(m * nw, nq).T @ kAq.reshape(m * nw, nq)
+    else:  # block-diagonal per finger: each finger's cups act on its own joints only
+        for cups, cols in blocks:
+            nc = cols.stop - cols.start if isinstance(cols, slice) else cols.size
+            a = Aq[cups][:, :, cols].reshape(-1, nc)
+            ka = kAq[cups][:, :, cols].reshape(-1, nc)
+            M[(cols, cols) if isinstance(cols, slice) else np.ix_(cols, cols)] = a.T @ ka
+    Aq = Aq.reshape(m * nw, nq)
+    Au = Au.reshape(m * nw, nu)
+    M.reshape(-1)[: nq * (n + 1) : n + 1] += st.k  # the diagonal of the q q block
+    uq = M[nq : nq + nu, :nq]
+    np.matmul(Au.T, kAq.reshape(m * nw, nq), out=uq)
+    M[:nq, nq : nq + nu] = -uq.T  # -A_qᵀ K_c A_u (the same sums, transposed)
     M[:nq, nq + nu :] = -st.D
-    M[nq : nq + nu, :nq] = Au.T @ kAq
-    M[nq : nq + nu, nq : nq + nu] = -(Au.T @ kAu)
+    M[nq : nq + nu, nq : nq + nu] = -(Au.T @ (kc[:, None] * Au))
     M[nq + nu :, :nq] = st.D.T
-    _lock_rows(st, M)
+    if lock:
+        _lock_rows(st, M)
     return M, Aq, Au, kc
 
 
