@@ -180,10 +180,150 @@ done:
     return ret;
 }
 
+/* ------------------------------------------------------------------ the tangent */
+
+/* tangent(frames, J, r, kc, k, D, ring, mb, M): the Newton matrix of stu_statics._tangent (lock = False) into M
+ * (n x n, n = nq + nu + 2), the same sums as its NumPy form: A_q = R_cᵀ J_c, A_u = R_cᵀ [I, -[r_c]×; 0, I],
+ *   M_qq = K + Σ A_qᵀ (k_c A_q),  M_uq = A_uᵀ (k_c A_q),  M_qu = -M_uqᵀ,  M_uu = -A_uᵀ (k_c A_u),  ±D.
+ * Each cup's sums run over its Jacobian's non-zero columns only (a cup acts on the joints before it on its
+ * finger: the products left out are exact zeros, as are the other finger's blocks). */
+/* a column of J_c (nq columns) with a non-zero in one of its first rows */
+static int nonzero_column(const double *Jc, Py_ssize_t nq, int rows, Py_ssize_t j) {
+    for (int row = 0; row < rows; row++)
+        if (Jc[nq * row + j] != 0.0) return 1;
+    return 0;
+}
+
+static PyObject *py_tangent(PyObject *self, PyObject *args) {
+    enum { TF, TJ, TR, TKC, TK, TD, TM, TN };
+    PyObject *o[TN];
+    int ring, mb;
+    if (!PyArg_ParseTuple(args, "OOOOOOppO", &o[TF], &o[TJ], &o[TR], &o[TKC], &o[TK], &o[TD], &ring, &mb, &o[TM]))
+        return NULL;
+    static const char *names[TN] = {"frames", "J", "r", "kc", "k", "D", "M"};
+    Buf b[TN];
+    for (int i = 0; i < TN; i++) b[i].held = 0;
+    PyObject *ret = NULL;
+    double *work = NULL;
+    if (get_buf(o[TK], &b[TK], 0, -1, names[TK]) || get_buf(o[TR], &b[TR], 0, -1, names[TR])) goto done;
+    const Py_ssize_t nq = b[TK].n, m = b[TR].n / 3;
+    const int nw = ring ? 6 : 3, nu = mb ? 6 : 3, nb = nw / 3;
+    const Py_ssize_t n = nq + nu + 2;
+    const Py_ssize_t size[TN] = {9 * m, 6 * m * nq, 3 * m, nw * m, nq, 2 * nq, n * n};
+    if (b[TR].n != 3 * m) {
+        PyErr_SetString(PyExc_ValueError, "r: expected (m, 3) values");
+        goto done;
+    }
+    for (int i = 0; i < TN; i++) {
+        if (i == TK || i == TR) continue;
+        if (get_buf(o[i], &b[i], i == TM, size[i], names[i])) goto done;
+    }
+    work = PyMem_Malloc(sizeof(double) * (size_t)(2 * nw * nq + 1) + sizeof(Py_ssize_t) * (size_t)nq);
+    if (!work) {
+        PyErr_NoMemory();
+        goto done;
+    }
+    {
+        const double *F = b[TF].p, *J = b[TJ].p, *r = b[TR].p, *kc = b[TKC].p, *k = b[TK].p, *Dp = b[TD].p;
+        double *M = b[TM].p, *Aq = work, *kAq = work + nw * nq;
+        Py_ssize_t *rowhi = (Py_ssize_t *)(work + 2 * nw * nq); /* per joint: the end of the cups' supports */
+        memset(M, 0, sizeof(double) * (size_t)(n * n));
+        for (Py_ssize_t i = 0; i < nq; i++) rowhi[i] = 0;
+        for (Py_ssize_t cup = 0; cup < m; cup++) {
+            const double *Fc = F + 9 * cup, *Jc = J + 6 * nq * cup, *rc = r + 3 * cup, *kcc = kc + nw * cup;
+            /* the cup's non-zero Jacobian columns [lo, hi) (its rows that enter A_q) */
+            Py_ssize_t lo = 0, hi = nq;
+            while (lo < nq && !nonzero_column(Jc, nq, nw, lo)) lo++;
+            while (hi > lo && !nonzero_column(Jc, nq, nw, hi - 1)) hi--;
+            /* A_u (nw x nu) of this cup: R_cᵀ, -R_cᵀ [r_c]×, (ring) R_cᵀ */
+            double Au[6][6];
+            memset(Au, 0, sizeof Au);
+            for (int i = 0; i < 3; i++)
+                for (int j = 0; j < 3; j++) Au[i][j] = Fc[3 * j + i];
+            if (mb) {
+                for (int i = 0; i < 3; i++) { /* (Rᵀ [r]×)_ij = Σ_k R_ki S_kj, S = [r]× */
+                    const double t0 = Fc[i], t1 = Fc[3 + i], t2 = Fc[6 + i];
+                    Au[i][3] = -(t1 * rc[2] + t2 * -rc[1]);
+                    Au[i][4] = -(t0 * -rc[2] + t2 * rc[0]);
+                    Au[i][5] = -(t0 * rc[1] + t1 * -rc[0]);
+                }
+                if (ring)
+                    for (int i = 0; i < 3; i++)
+                        for (int j = 0; j < 3; j++) Au[3 + i][3 + j] = Fc[3 * j + i];
+            }
+            /* M_uu -= A_uᵀ (k_c A_u) */
+            for (int row = 0; row < nw; row++)
+                for (int a = 0; a < nu; a++)
+                    for (int c = 0; c < nu; c++) M[(nq + a) * n + nq + c] -= Au[row][a] * (kcc[row] * Au[row][c]);
+            if (hi <= lo) continue;
+            for (Py_ssize_t i = lo; i < hi; i++) rowhi[i] = rowhi[i] > hi ? rowhi[i] : hi;
+            /* A_q = R_cᵀ J_c and k_c A_q on [lo, hi) */
+            for (int bl = 0; bl < nb; bl++)
+                for (int i = 0; i < 3; i++) {
+                    double *A = Aq + nq * (3 * bl + i), *kA = kAq + nq * (3 * bl + i);
+                    const double *J0 = Jc + nq * (3 * bl), *J1 = J0 + nq, *J2 = J1 + nq;
+                    const double R0 = Fc[i], R1 = Fc[3 + i], R2 = Fc[6 + i], kk = kcc[3 * bl + i];
+                    for (Py_ssize_t j = lo; j < hi; j++) {
+                        A[j] = R0 * J0[j] + R1 * J1[j] + R2 * J2[j];
+                        kA[j] = kk * A[j];
+                    }
+                }
+            /* M_qq += A_qᵀ (k_c A_q), the upper triangle (mirrored below: the matrix is symmetric; its lower
+             * triangle is the same sums with the factors' roles swapped, equal up to rounding) */
+            const double *A0 = Aq, *A1 = Aq + nq, *A2 = Aq + 2 * nq, *A3 = Aq + 3 * nq, *A4 = Aq + 4 * nq,
+                         *A5 = Aq + 5 * nq;
+            const double *K0 = kAq, *K1 = kAq + nq, *K2 = kAq + 2 * nq, *K3 = kAq + 3 * nq, *K4 = kAq + 4 * nq,
+                         *K5 = kAq + 5 * nq;
+            for (Py_ssize_t i = lo; i < hi; i++) {
+                double *Mi = M + i * n;
+                const double a0 = A0[i], a1 = A1[i], a2 = A2[i];
+                if (ring) {
+                    const double a3 = A3[i], a4 = A4[i], a5 = A5[i];
+                    for (Py_ssize_t j = i; j < hi; j++)
+                        Mi[j] += a0 * K0[j] + a1 * K1[j] + a2 * K2[j] + a3 * K3[j] + a4 * K4[j] + a5 * K5[j];
+                } else {
+                    for (Py_ssize_t j = i; j < hi; j++) Mi[j] += a0 * K0[j] + a1 * K1[j] + a2 * K2[j];
+                }
+            }
+            for (int a = 0; a < nu; a++) { /* M_uq += A_uᵀ (k_c A_q) */
+                double *Ma = M + (nq + a) * n;
+                const double u0 = Au[0][a], u1 = Au[1][a], u2 = Au[2][a];
+                if (ring) {
+                    const double u3 = Au[3][a], u4 = Au[4][a], u5 = Au[5][a];
+                    for (Py_ssize_t j = lo; j < hi; j++)
+                        Ma[j] += u0 * K0[j] + u1 * K1[j] + u2 * K2[j] + u3 * K3[j] + u4 * K4[j] + u5 * K5[j];
+                } else {
+                    for (Py_ssize_t j = lo; j < hi; j++) Ma[j] += u0 * K0[j] + u1 * K1[j] + u2 * K2[j];
+                }
+            }
+        }
+        for (Py_ssize_t i = 0; i < nq; i++) /* the lower triangle: non-zero only where a cup's support is */
+            for (Py_ssize_t j = i + 1; j < rowhi[i]; j++) M[j * n + i] = M[i * n + j];
+        for (Py_ssize_t i = 0; i < nq; i++) {
+            M[i * n + i] += k[i];
+            for (int a = 0; a < nu; a++) M[i * n + nq + a] = -M[(nq + a) * n + i];
+            for (int f = 0; f < 2; f++) {
+                M[i * n + nq + nu + f] = -Dp[2 * i + f];
+                M[(nq + nu + f) * n + i] = Dp[2 * i + f];
+            }
+        }
+    }
+    ret = Py_None;
+    Py_INCREF(ret);
+done:
+    PyMem_Free(work);
+    for (int i = 0; i < TN; i++)
+        if (b[i].held) PyBuffer_Release(&b[i].b);
+    return ret;
+}
+
 static PyMethodDef methods[] = {
     {"residual", py_residual, METH_VARARGS,
      "residual(q, u, lam, s, load, p, RL, J, c0, r0, B, RL0T, kc, k, D, ring, mb, res, frames, r, w): the STU "
      "hold's residual rows, contact frames, lever arms and cup wrenches, in place"},
+    {"tangent", py_tangent, METH_VARARGS,
+     "tangent(frames, J, r, kc, k, D, ring, mb, M): the hold's Newton matrix (stu_statics._tangent, no locked "
+     "rows) into M"},
     {NULL, NULL, 0, NULL},
 };
 

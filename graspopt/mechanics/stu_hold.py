@@ -61,7 +61,7 @@ import numpy as np
 from graspopt.errors import Infeasible
 from graspopt.mechanics.stu_hold_eval import _evaluator
 from graspopt.mechanics.stu_hold_solve import BlockInverse, BroydenInverse, finger_blocks
-from graspopt.mechanics.stu_statics import FingerStatics, _tangent
+from graspopt.mechanics.stu_statics import FingerStatics
 
 __all__ = [
     "HoldState",
@@ -233,7 +233,7 @@ def _iterate(ev, q, u, lam, stroke, f_ext, slack, locked, *, quasi, max_iter, mo
                 fresh = 0
                 blocks = finger_blocks(data[1], st0.D)  # (its zeros checked on this J)
                 # the fixed rows (unit rows: tangent_system's locked joints, the slack wires) are not read
-                B = _tangent(ev.statics(data), moment_balance, ring, blocks, ev.kc_all, lock=False)[0]
+                B = ev.tangent(data, blocks)
                 if blocks is None:
                     layout = None  # the whole joint block as one
                 elif layout is None:

@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from graspopt.mechanics.stu_hold_solve import finger_blocks
-from graspopt.mechanics.stu_statics import FingerStatics, _contact_stiffness
+from graspopt.mechanics.stu_statics import FingerStatics, _contact_stiffness, _tangent
 
 try:
     from graspopt._socp_c import _hold
@@ -79,7 +79,7 @@ class _Evaluator:
         self.c0 = np.asarray(center, dtype=float)
         self.nw = 6 if ring else 3
         self.kc = _contact_stiffness(st0, self.nw)
-        self.kc_all = np.tile(self.kc, st0.m)  # tangent_system's k_c (m nw,)
+        self.kc_all = np.ascontiguousarray(np.tile(self.kc, st0.m))  # tangent_system's k_c (m nw,)
         self.names = [model.frame_id(n) for n in st0.names]  # frame ids: looked up once
         self.a0, self.R_L0, _ = model.frame_kinematics(st0.q, self.names)
         self.R_L0T = np.ascontiguousarray(self.R_L0.transpose(0, 2, 1))
@@ -157,6 +157,23 @@ class _Evaluator:
             res[nq + 3 : nq + 6] = _moment_sum(r, G[:, :3]) + tot[3:]
         res[nq + nu :] = self.DT @ q - s
         return res, frames, r, w
+
+    def tangent(self, data: tuple, blocks: Any) -> np.ndarray:
+        """The Newton matrix at an evaluated state (``data`` of :meth:`__call__`): ``tangent_system``'s ``M``
+        without the locked rows (the hold solver's fixed rows are not read), by the compiled kernel where it is
+        built, else :func:`~graspopt.mechanics.stu_statics._tangent` (the reference; ``blocks`` its
+        :func:`finger_blocks`)."""
+        if _hold is None:
+            return _tangent(self.statics(data), self.mb, self.ring, blocks, self.kc_all, lock=False)[0]
+        _, J, frames, r, _, _ = data
+        n = self.st0.nq + (6 if self.mb else 3) + 2
+        M = np.empty((n, n))
+        f64 = np.ascontiguousarray
+        k, D = self._const[5], self._const[6]
+        _hold.tangent(
+            f64(frames, dtype=float), f64(J, dtype=float), f64(r, dtype=float), self.kc_all, k, D, self.ring, self.mb, M
+        )
+        return M
 
     def statics(self, data: tuple) -> FingerStatics:
         """The :class:`FingerStatics` at an evaluated state (``data`` of :meth:`__call__`; cup wrenches as
