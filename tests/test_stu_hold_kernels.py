@@ -1,7 +1,7 @@
-"""The hold's compiled residual kernel (graspopt._socp_c._hold, hold_kernels.c) against its NumPy form.
+"""The hold's compiled kernels (graspopt._socp_c._hold, hold_kernels.c) against their NumPy forms.
 
-The reference is the evaluator's NumPy glue (``_Evaluator.glue``, the code the kernel replaces) fed the same
-Pinocchio kinematics. The kernel does the same elementwise operations; the small products NumPy hands to BLAS
+The references are the evaluator's NumPy glue (``_Evaluator.glue``, the code the residual kernel replaces) fed
+the same Pinocchio kinematics, and ``stu_statics._tangent`` (the Newton matrix the tangent kernel replaces). The kernel does the same elementwise operations; the small products NumPy hands to BLAS
 (``RL @ B``, ``Jᵀ G``, ``D λ``, ...) it sums left to right, so the two agree to rounding: each element within
 1e-14 of the size of the terms it is summed from (bounds written out below from the reference's own operands,
 not from either result). The whole hold solve on either path must reach the same state to the solver's
@@ -20,7 +20,8 @@ from graspopt.kinematics.model import stu_model
 from graspopt.mechanics import stu_hold_eval
 from graspopt.mechanics.stu_hold import RELINEARISE_HOLD_TOL, nonlinear_hold
 from graspopt.mechanics.stu_hold_eval import _Evaluator, _rot
-from graspopt.mechanics.stu_statics import statics_at_wrap
+from graspopt.mechanics.stu_hold_solve import finger_blocks
+from graspopt.mechanics.stu_statics import _skews, _tangent, statics_at_wrap
 
 ROOT = Path(__file__).resolve().parents[1]
 G = 9.80665
@@ -180,3 +181,83 @@ def _closure(ev: _Evaluator, res: np.ndarray, h) -> float:
     res[:nq][lk] = h.q[lk]
     res[nq + nu :][h.slack] = h.lam[h.slack]
     return float(np.abs(res * ev.scale).max())
+
+
+def _tangent_bound(st, mb: bool, ring: bool, kc: np.ndarray) -> np.ndarray:
+    """``_tangent``'s matrix with every factor by its absolute value (``|A_q| <= |R_c|ᵀ |J_c|``, ...): the size
+    of the terms each element sums."""
+    m, nq = st.m, st.nq
+    nw, nu = (6 if ring else 3), (6 if mb else 3)
+    Rt = np.abs(st.frames).transpose(0, 2, 1)
+    Aq = (Rt[:, None] @ np.abs(st.J).reshape(m, 2, 3, nq))[:, : nw // 3].reshape(m * nw, nq)
+    Au = np.zeros((m, nw, nu))
+    Au[:, :3, :3] = Rt
+    if mb:
+        Au[:, :3, 3:] = Rt @ np.abs(_skews(st.r))
+        if ring:
+            Au[:, 3:, 3:] = Rt
+    Au = Au.reshape(m * nw, nu)
+    n = nq + nu + 2
+    M = np.zeros((n, n))
+    M[:nq, :nq] = Aq.T @ (kc[:, None] * Aq) + np.diag(np.abs(st.k))
+    M[nq : nq + nu, :nq] = Au.T @ (kc[:, None] * Aq)
+    M[:nq, nq : nq + nu] = M[nq : nq + nu, :nq].T
+    M[nq : nq + nu, nq : nq + nu] = Au.T @ (kc[:, None] * Au)
+    M[:nq, nq + nu :] = np.abs(st.D)
+    M[nq + nu :, :nq] = np.abs(st.D).T
+    return M
+
+
+def _compare_tangent(ev: _Evaluator, data: tuple) -> None:
+    st = ev.statics(data)
+    blocks = finger_blocks(st.J, st.D)
+    ref = _tangent(st, ev.mb, ev.ring, blocks, ev.kc_all, lock=False)[0]
+    got = ev.tangent(data, blocks)
+    bound = _tangent_bound(st, ev.mb, ev.ring, ev.kc_all)
+    assert got.shape == ref.shape
+    assert np.all(np.abs(got - ref) <= EPS * bound), float(np.max(np.abs(got - ref) / np.where(bound > 0, bound, 1)))
+    if blocks is not None:  # the fingers' q q blocks do not couple: exact zeros between them, as in NumPy's
+        j = np.arange(st.nq)
+        (_, c0), (_, c1) = blocks
+        assert not got[np.ix_(j[c0], j[c1])].any() and not got[np.ix_(j[c1], j[c0])].any()
+
+
+@pytest.mark.parametrize("name", ["stu_soccer_ball", "stu_melon", "pen_arc"])
+@pytest.mark.parametrize("mb, ring", [(True, True), (True, False), (False, True), (False, False)])
+@pytest.mark.parametrize("where", ["wrap", "hold"])
+def test_tangent_kernel_equals_the_numpy_tangent_on_the_shipped_grasps(cases, name, mb, ring, where):
+    model, wrap, st, g, h, stroke = cases[name]
+    ev = _Evaluator(model, st, wrap.center, mb, ring)
+    q, u, lam = (st.q, np.zeros(6), np.zeros(2)) if where == "wrap" else (h.q, h.u.copy(), h.lam)
+    if not mb:
+        u = u.copy()
+        u[3:] = 0.0
+    locked = None if where == "wrap" else h.statics.locked
+    _compare_tangent(ev, ev(q, u, lam, stroke, g, locked)[1])
+
+
+@pytest.mark.parametrize("ring", [True, False])
+@pytest.mark.parametrize("mb", [True, False])
+@pytest.mark.parametrize("coupled", [False, True])
+def test_tangent_kernel_equals_the_numpy_tangent_on_random_inputs(cases, mb, ring, coupled):
+    """Random frames, lever arms and chain-shaped Jacobians (each cup on the first joints of its finger, random
+    zeros inside); ``coupled``: one cup's Jacobian also on the other finger's joints (no finger blocks: the
+    NumPy form's dense product)."""
+    model, wrap, st, _, _, _ = cases["stu_soccer_ball"]
+    ev = _Evaluator(model, st, wrap.center, mb, ring)
+    rng = np.random.default_rng(5)
+    m, nq = st.m, st.nq
+    fingers = [np.flatnonzero(st.D[:, f]) for f in range(2)]
+    for _ in range(10):
+        J = np.zeros((m, 6, nq))
+        for c in range(m):
+            cols = fingers[c * 2 // m]
+            n_on = int(rng.integers(1, cols.size + 1))
+            J[c][:, cols[:n_on]] = rng.standard_normal((6, n_on)) * (rng.random(n_on) < 0.9)
+        if coupled:
+            J[0, :, fingers[1][:3]] = rng.standard_normal((3, 6))
+        frames = np.linalg.qr(rng.standard_normal((m, 3, 3)))[0]
+        r = 0.1 * rng.standard_normal((m, 3))
+        data = (st.q, J, frames, r, np.zeros((m, ev.nw)), None)
+        assert (finger_blocks(J, st.D) is None) == coupled
+        _compare_tangent(ev, data)
