@@ -101,7 +101,7 @@ def test_the_extension_is_built():
 @pytest.mark.parametrize("name", ["stu_soccer_ball", "stu_melon", "pen_arc"])
 @pytest.mark.parametrize("mb, ring", [(True, True), (True, False), (False, True), (False, False)])
 @pytest.mark.parametrize("where", ["wrap", "hold"])
-def test_kernel_equals_the_numpy_glue_on_the_shipped_grasps(cases, name, mb, ring, where):
+def test_kernels_equal_the_numpy_forms_on_the_shipped_grasps(cases, name, mb, ring, where):
     model, wrap, st, g, h, stroke = cases[name]
     ev = _Evaluator(model, st, wrap.center, mb, ring)
     if where == "wrap":
@@ -119,6 +119,8 @@ def test_kernel_equals_the_numpy_glue_on_the_shipped_grasps(cases, name, mb, rin
     ref, got = _compare(ev, q, u, lam, stroke, g, p, RL, J)
     if where == "wrap":  # the wrap touches with zero force: both give (rounding-)zero wrenches
         assert np.abs(got[3]).max() < 1e-12
+    # and the Newton matrix there
+    _compare_tangent(ev, ev(q, u, lam, stroke, g, None if where == "wrap" else h.statics.locked)[1])
 
 
 @pytest.mark.parametrize("ring", [True, False])
@@ -220,20 +222,6 @@ def _compare_tangent(ev: _Evaluator, data: tuple) -> None:
         j = np.arange(st.nq)
         (_, c0), (_, c1) = blocks
         assert not got[np.ix_(j[c0], j[c1])].any() and not got[np.ix_(j[c1], j[c0])].any()
-
-
-@pytest.mark.parametrize("name", ["stu_soccer_ball", "stu_melon", "pen_arc"])
-@pytest.mark.parametrize("mb, ring", [(True, True), (True, False), (False, True), (False, False)])
-@pytest.mark.parametrize("where", ["wrap", "hold"])
-def test_tangent_kernel_equals_the_numpy_tangent_on_the_shipped_grasps(cases, name, mb, ring, where):
-    model, wrap, st, g, h, stroke = cases[name]
-    ev = _Evaluator(model, st, wrap.center, mb, ring)
-    q, u, lam = (st.q, np.zeros(6), np.zeros(2)) if where == "wrap" else (h.q, h.u.copy(), h.lam)
-    if not mb:
-        u = u.copy()
-        u[3:] = 0.0
-    locked = None if where == "wrap" else h.statics.locked
-    _compare_tangent(ev, ev(q, u, lam, stroke, g, locked)[1])
 
 
 @pytest.mark.parametrize("ring", [True, False])
