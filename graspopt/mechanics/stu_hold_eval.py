@@ -13,6 +13,7 @@ small products BLAS sums in its own order agree to rounding) and the path where 
 
 from __future__ import annotations
 
+import logging
 import math
 from dataclasses import replace
 from typing import Any
@@ -24,8 +25,13 @@ from graspopt.mechanics.stu_statics import FingerStatics, _contact_stiffness, _t
 
 try:
     from graspopt._socp_c import _hold
-except ImportError:  # pragma: no cover - the extension is not built: the NumPy glue
+except ImportError as _e:  # pragma: no cover - the extension is not built: the NumPy glue
     _hold = None
+    logging.getLogger(__name__).warning(
+        "graspopt._socp_c._hold is not built (%s): the hold's residual and tangent run on their NumPy forms "
+        "(slower, same model); run `pip install -e .`",
+        _e,
+    )
 
 _LEVER = 0.05  # m: scale of the moment rows in the convergence test (moments per 50 mm of lever)
 

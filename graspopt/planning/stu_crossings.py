@@ -10,6 +10,7 @@ the bit (tests/test_stu_slip_events_c.py); these stay the reference, and serve w
 
 from __future__ import annotations
 
+import logging
 import math
 from typing import Any
 
@@ -117,8 +118,13 @@ def _cup_events(
 try:  # the compiled twins (graspopt/_socp_c/slip_events.c: the same operations, the same bits); absent only if
     # the build was skipped, when these Python forms serve
     from graspopt._socp_c import _slip
-except ImportError:  # pragma: no cover - exercised only on a broken install
+except ImportError as _e:  # pragma: no cover - exercised only on a broken install
     _slip = None
+    logging.getLogger(__name__).warning(
+        "graspopt._socp_c._slip is not built (%s): the slip analysis' crossings run on their Python forms "
+        "(slower, the same numbers); run `pip install -e .`",
+        _e,
+    )
 
 #: the functions the slip analysis calls: the compiled ones where built, else the Python references above
 rise = _rise if _slip is None else _slip.rise
