@@ -33,6 +33,7 @@ nav:
       - Fluid fingertip and fragile objects: models/fluid-fingertip.md
       - Bent sheet: models/sheet.md
       - STU hand: models/stu.md
+      - STU design studies: models/stu-design.md
       - Contacts and the SOCP: models/contact-socp.md
   - Reproduction report: reproduction.md
   - Reference:

@@ -1,5 +1,6 @@
 """Task script: ask for a grasp of soft tofu (refused: its published class cannot be grasped safely), then
-plan a potato chip, run it in closed loop on the simulated gripper, and replay the run's pressure log.
+plan a small sushi rice piece whose user accepts 5 % of the class at risk, run it in closed loop on the
+simulated gripper, and replay the run's pressure log.
 
     python examples/grasp_tofu_in_simulation.py
 
@@ -25,15 +26,15 @@ try:
     graspopt.plan(graspopt.load_problem(problems / "soft_tofu.toml"))
 except Infeasible as e:
     print(f"soft tofu refused: {e.problem['at_risk_fraction']:.0%} of its class at risk; {e}")
-problem = graspopt.load_problem(problems / "potato_chip.toml")
+problem = graspopt.load_problem(problems / "sushi_rice.toml")
 plan = graspopt.plan(problem)
 v = plan.values
 print(
     f"plan: p0 = {v['fluid_pressure_kpa']:.2f} kPa, {v['approach_speed_mm_per_s']:g} mm/s, detector "
-    f"{v['detector']}, worst-case margin {v['worst_margin_mm']:.2f} mm over {v['members']} class members"
+    f"{v['detector']}, {v['at_risk_fraction']:.1%} of {v['members']} class members at risk (accepted: risk_max)"
 )
 
-log = Path(tempfile.mkdtemp()) / "chip.csv"
+log = Path(tempfile.mkdtemp()) / "rice.csv"
 run = run_grasp(problem, plan, "sim", seed=3, log_path=log)
 r = run.report
 print(

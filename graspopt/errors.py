@@ -63,12 +63,17 @@ class Infeasible(GraspOptError):
     """An optimisation problem has no solution.
 
     ``group`` names the constraint group that cannot be met (e.g. ``"equilibrium"``,
-    ``"vacuum_bound"``); ``problem`` keeps the built problem for inspection.
+    ``"vacuum_bound"``); ``cause`` a finer code where callers tell causes apart (e.g. the STU hold's
+    ``"no_hold_state"``, ``"unsettled"``, ``"slack_wrap"``, ``"no_grasp_state"``), so that nobody parses the message;
+    ``problem`` keeps the built problem for inspection.
     """
 
-    def __init__(self, message: str, *, group: str | None = None, problem: Any = None) -> None:
+    def __init__(
+        self, message: str, *, group: str | None = None, cause: str | None = None, problem: Any = None
+    ) -> None:
         super().__init__(message)
         self.group = group
+        self.cause = cause
         self.problem = problem
 
 

@@ -3,7 +3,16 @@ planner's evaluation cache lives in a temporary folder too, never in ``~/.cache/
 
 from __future__ import annotations
 
-import pytest
+import os
+import sys
+
+# The suite's linear algebra is tiny, as the CLI's (graspopt/cli.py sets the same): OpenBLAS's thread pool only
+# contends for the 2 cores (a targeted STU run measured 324 s with it against 41 s without, on a loaded machine).
+# Set before NumPy is first imported; an explicit setting of the user wins.
+if "numpy" not in sys.modules:
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+import pytest  # noqa: E402
 
 
 @pytest.fixture(autouse=True, scope="session")

@@ -191,21 +191,21 @@ def test_fragment_for_object():
 
 def test_calibrate_a_run_log_recovers_the_modulus(tmp_path, capsys):
     """A closed-loop `graspopt run` log of the simulated gripper (accelerating actuator, 5 ms delay, 2 Pa
-    noise): the fit of the constant-speed push holds the simulated chip's E = 40 kPa in its interval; the
+    noise): the fit of the constant-speed push holds the simulated rice piece's E = 30 kPa in its interval; the
     problem's [object.physics] (the simulator's) is never read by calibrate: a copy without it, or with a
     Poisson ratio far off, gives the same fit."""
     from pathlib import Path
 
     root = Path(__file__).resolve().parents[1]
     log = tmp_path / "chip.csv"
-    prob = root / "problems" / "potato_chip.toml"
+    prob = root / "problems" / "sushi_rice.toml"
     assert main(["run", str(prob), "--log", str(log)]) == 0
     capsys.readouterr()
     assert main(["calibrate", str(log), "--object", str(prob), "--json"]) == 0
     fit = json.loads(capsys.readouterr().out)["fits"][0]["estimates"]
     e = fit["youngs_modulus_kpa"]
-    assert e["lo"] <= PAPER_OBJECTS["potato_chip"].youngs_modulus / 1e3 <= e["hi"]
-    text = prob.read_text().replace("poisson_ratio = 0.3", "poisson_ratio = 0.01")
+    assert e["lo"] <= PAPER_OBJECTS["sushi"].youngs_modulus / 1e3 <= e["hi"]  # sushi_rice.toml's physics
+    text = prob.read_text().replace("poisson_ratio = 0.35", "poisson_ratio = 0.01")
     assert "poisson_ratio = 0.01" in text
     other = tmp_path / "chip_other.toml"
     other.write_text(text)

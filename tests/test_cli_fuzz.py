@@ -549,6 +549,14 @@ def _check(argv: list[str], code: int, out: str, err: str) -> str | None:
 def test_bad_input_never_crashes(path, parser, files, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)  # nothing a case writes may land outside the test's folder
     monkeypatch.delenv("GRASPOPT_DEBUG", raising=False)
+    if path[0] == "reproduce":  # the rows are the same for every case: computed once (what is fuzzed is the CLI)
+        import functools
+
+        from graspopt.reproduce import registry
+
+        compute = registry.compute
+        memo = functools.lru_cache(maxsize=None)(lambda paper, engines: compute(paper, engines=engines))
+        monkeypatch.setattr(registry, "compute", lambda paper=None, *, engines=False: list(memo(paper, engines)))
     cases = _specific_cases(path, files, tmp_path) + _generic_cases(path, parser, files)
     assert len(cases) >= MIN_CASES
     failures = []

@@ -62,7 +62,7 @@ def work(tmp_path, monkeypatch):
 
 @pytest.fixture()
 def run_log(work) -> Path:
-    code, _, err = run_cli(["run", str(PROBLEMS / "potato_chip.toml"), "--log", str(work / "run.csv")])
+    code, _, err = run_cli(["run", str(PROBLEMS / "sushi_rice.toml"), "--log", str(work / "run.csv")])
     assert code == 0, err
     return work / "run.csv"
 
@@ -90,8 +90,8 @@ def test_log_export_refuses_its_log_and_sidecar_by_path_and_inode(work, run_log)
 
 
 def test_calibrate_write_refuses_its_logs_sidecars_and_object(work, run_log):
-    prob = work / "potato_chip.toml"
-    prob.write_bytes((PROBLEMS / "potato_chip.toml").read_bytes())
+    prob = work / "sushi_rice.toml"
+    prob.write_bytes((PROBLEMS / "sushi_rice.toml").read_bytes())
     side = run_log.with_suffix(".json")
     before = _digest(run_log, side, prob)
     for target in (run_log, side, prob):
@@ -117,7 +117,7 @@ def test_view_refuses_the_problem_and_the_plan(work):
 
 def test_run_log_refuses_a_sidecar_that_is_the_problem(work):
     prob = work / "p.json"  # a TOML problem file named .json: `--log p.csv`'s sidecar would be it
-    prob.write_bytes((PROBLEMS / "potato_chip.toml").read_bytes())
+    prob.write_bytes((PROBLEMS / "sushi_rice.toml").read_bytes())
     before = _digest(prob)
     code, _, err = run_cli(["run", str(prob), "--log", str(work / "p.csv")])
     _one_line(code, err, 2)
@@ -179,7 +179,7 @@ def _replaced(link: Path, victim: Path, digest: str) -> None:
 
 def test_outputs_replace_planted_links_never_write_through(work, run_log):
     cases = {
-        "v.html": ["view", str(PROBLEMS / "potato_chip.toml"), "-o", "v.html"],
+        "v.html": ["view", str(PROBLEMS / "sushi_rice.toml"), "-o", "v.html"],
         "e.mcap": ["log", "export", str(run_log), "-o", "e.mcap"],
         "f.toml": ["calibrate", str(_press_log(work / "press.csv")), "--write", "f.toml"],
         "p.png": ["detect", str(run_log), "--plot", "p.png"],
@@ -195,7 +195,7 @@ def test_outputs_replace_planted_links_never_write_through(work, run_log):
 def test_run_log_and_sidecar_replace_planted_links(work):
     v1, l1, d1 = _plant(work, "r.csv")
     v2, l2, d2 = _plant(work, "r.json")
-    code, _, err = run_cli(["run", str(PROBLEMS / "potato_chip.toml"), "--log", str(l1)])
+    code, _, err = run_cli(["run", str(PROBLEMS / "sushi_rice.toml"), "--log", str(l1)])
     assert code == 0, err
     _replaced(l1, v1, d1)
     _replaced(l2, v2, d2)
@@ -216,7 +216,7 @@ def test_a_run_folder_open_to_others_is_refused(work, monkeypatch):
     d.mkdir()
     os.chmod(d, 0o777)
     monkeypatch.setenv("GRASPOPT_RUN_DIR", str(d))
-    code, _, err = run_cli(["run", str(PROBLEMS / "potato_chip.toml")])
+    code, _, err = run_cli(["run", str(PROBLEMS / "sushi_rice.toml")])
     _one_line(code, err, 1)
     assert os.listdir(d) == []
 
@@ -227,7 +227,7 @@ def test_a_run_folder_of_another_user_is_refused(work, monkeypatch):
     d.mkdir(mode=0o755)
     os.chown(d, 65534, 65534)  # nobody
     monkeypatch.setenv("GRASPOPT_RUN_DIR", str(d))
-    code, _, err = run_cli(["run", str(PROBLEMS / "potato_chip.toml")])
+    code, _, err = run_cli(["run", str(PROBLEMS / "sushi_rice.toml")])
     _one_line(code, err, 1)
     assert os.listdir(d) == []
 
@@ -242,7 +242,7 @@ def test_the_shared_temp_fallback_planted_by_another_falls_back_to_a_private_fol
     planted = tmp / f"graspopt-runs-{os.getuid()}"
     planted.mkdir()
     os.chmod(planted, 0o777)
-    code, out, err = run_cli(["run", str(PROBLEMS / "potato_chip.toml"), "--json"])
+    code, out, err = run_cli(["run", str(PROBLEMS / "sushi_rice.toml"), "--json"])
     assert code == 0, err
     log = Path(json.loads(out)["log"])
     assert os.listdir(planted) == [] and log.exists()
@@ -254,10 +254,10 @@ def test_unwritable_outputs_exit_1_everywhere(work, run_log):
     bad = "/proc/graspopt-no-such/dir"
     press = str(_press_log(work / "press.csv"))
     for argv in (
-        ["view", str(PROBLEMS / "potato_chip.toml"), "-o", f"{bad}/v.html"],
+        ["view", str(PROBLEMS / "sushi_rice.toml"), "-o", f"{bad}/v.html"],
         ["log", "export", str(run_log), "-o", f"{bad}/e.mcap"],
         ["calibrate", press, "--write", f"{bad}/f.toml"],
-        ["run", str(PROBLEMS / "potato_chip.toml"), "--log", f"{bad}/r.csv"],
+        ["run", str(PROBLEMS / "sushi_rice.toml"), "--log", f"{bad}/r.csv"],
         ["detect", str(run_log), "--plot", f"{bad}/p.png"],
         ["models", "generate", "fluid-gripper", "-o", f"{bad}/m.urdf"],
         ["study", str(STUDY), "--out", bad, "--workers", "0", "--limit", "1"],
@@ -323,7 +323,7 @@ def test_log_readers_refuse_duplicate_unknown_columns_ragged_rows_and_a_foreign_
         code, _, err = run_cli(["log", "export", str(p), "-o", str(work / f"{name}.mcap")])
         _one_line(code, err, 2)
     other = work / "other.csv"  # another run's log under this sidecar
-    code, _, err = run_cli(["run", str(PROBLEMS / "potato_chip.toml"), "--seed", "7", "--log", str(other)])
+    code, _, err = run_cli(["run", str(PROBLEMS / "sushi_rice.toml"), "--seed", "7", "--log", str(other)])
     assert code == 0, err
     other.with_suffix(".json").write_bytes(run_log.with_suffix(".json").read_bytes())
     code, _, err = run_cli(["log", "export", str(other), "-o", str(work / "o.mcap")])

@@ -140,3 +140,18 @@ def test_fe_comparison_rows_read_the_fe_reference():
     assert by["E300_30x30@15mm:p@5mm"]["engine_value"] == pytest.approx(float(np.interp(5e-3, s, p)) / 1e3)
     assert by["E300_30x30@15mm:cp"]["engine_value"] == pytest.approx(cp * 1e3)
     assert len(rows) == sum(1 + sum(v <= c[0][-1] * 1e3 for v in (2, 5, 8, 11, 14)) for c in curves.values())
+
+
+def test_detectors_side_by_side_on_the_block_law_curves():
+    """Point 4 on the FE-built block law (the 20 FE cases' geometries, CP = the plant's physical CP, 3 seeds);
+    measured (median / p95): drmse 0.19 / 0.82, slope 0.87 / never (6 misses), cusum 0.86 / 1.24 (p5 0.48), pelt
+    0.71 / 1.08, bocpd 0.55 / 0.90. CUSUM meets the upper bounds; no test stops at >= 0.8 x CP on the 5th
+    percentile."""
+    from graspopt.bench.detection import block_curves
+    from graspopt.detection.compare import GOAL_MEDIAN, GOAL_P95, compare
+
+    r = compare(block_curves(), ("slope", "cusum"), seeds=(0, 1, 2))
+    assert r["cusum"]["median"] <= GOAL_MEDIAN and r["cusum"]["p95"] <= GOAL_P95
+    assert r["cusum"]["missed"] == 0
+    assert r["slope"]["missed"] > 0  # the small and the softest blocks: no linear section within the window
+    assert not r["cusum"]["meets_goal"]  # its p5 is below 0.8 x CP

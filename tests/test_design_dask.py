@@ -25,9 +25,7 @@ from tests.test_design_study import SMALL, assert_same_tables, write
 
 distributed = pytest.importorskip("distributed")
 
-SOCP = SMALL.replace("optimise = false", 'optimise = false\nmethod = "socp"').replace(
-    "cup_radius_mm = [4, 5]", "cup_radius_mm = 5"
-)
+SOCP = SMALL.replace('method = "paper"', 'method = "socp"').replace("cup_radius_mm = [4, 5]", "cup_radius_mm = 5")
 
 
 @pytest.fixture(scope="module")

@@ -16,35 +16,83 @@ FLUID = {
 }
 
 
-def test_fluid_study_margin_and_force_against_a_direct_simulation(tmp_path):
-    from graspopt.detection import DetectorConfig, detect
+def _direct(p0s, names, det, overshoot, law="fe-block"):
+    """Per p0: the margins, early margins and forces of a direct simulation with the streaming detector ``det``
+    (as the controller runs it, sample by sample)."""
+    from graspopt.detection import CP, make_detector
     from graspopt.mechanics.fluid_fingertip import FluidFingertip
+    from graspopt.mechanics.fragile.block import LAWS
     from graspopt.mechanics.fragile.classes import object_named
-    from graspopt.mechanics.fragile.objects import FragilePlantModel, simulate_compression
+    from graspopt.mechanics.fragile.objects import simulate_compression
 
-    st = parse_study(FLUID)
-    r = run_study(st, tmp_path / "o", executor="serial", plots=True)
-    t = r.table
-    assert r.n_failed == 0 and len(t) == 2
-    for i, p0 in enumerate((2e3, 5e3)):
-        margins, forces = [], []
-        for j, name in enumerate(("gelatin", "potato_chip")):
-            model = FragilePlantModel(object_named(name), FluidFingertip(radius=0.011, p0=p0))
+    out = []
+    for p0 in p0s:
+        rows = []
+        for j, name in enumerate(names):
+            model = LAWS[law](object_named(name), FluidFingertip(radius=0.011, p0=p0))
             c = simulate_compression(
                 model, speed=2e-3, start_gap=10e-3, sample_rate=200.0, noise=3.0, quantum=1.0, seed=1000 * j
             )
-            det = detect(c.t, c.pressure, DetectorConfig())
-            x = float(np.interp(det.cp_time, c.t, c.x))
-            margins.append(c.fracture_distance - x)
-            forces.append(float(model.resistible_force(np.array([x]), c.fracture_distance)[0]))
-        # the study uses the blocked detector, the check the streaming kernel: same CP (1e-9 m)
-        assert t["margin_min_mm"][i] == pytest.approx(min(margins) * 1e3, abs=1e-6)
+            d, k = make_detector(det), None
+            for i, (t, p) in enumerate(zip(c.t.tolist(), c.pressure.tolist(), strict=True)):
+                if d.update(t, p) == CP:
+                    k = i
+                    break
+            if k is None:  # no CP: the stop never comes
+                rows.append((-np.inf, -np.inf, 0.0))
+                continue
+            x = float(c.x[k]) + overshoot
+            force = float(model.resistible_force(np.array([x]), c.fracture_distance)[0])
+            rows.append((c.fracture_distance - x, x - 0.8 * c.cp_distance, force))
+        out.append(rows)
+    return out
+
+
+@pytest.mark.parametrize("law", ["fe-block", "wrap"])
+def test_fluid_study_runs_the_planners_system_detector_against_a_direct_simulation(tmp_path, law):
+    """The study's object model is the planner's (the FE-built block law by default, the wrap law as a named
+    option: issue 26 point 5) and its detector is the planner's: :func:`system_detector` of a fragile problem file (the fluid
+    gripper's defaults), streamed sample by sample; the stop overshoots by the planner's sensor delay plus one
+    sample period; safe = before fracture and not before 0.8 x CP (the planner's at-risk rule). Same CP to 1e-9 m
+    (the study runs the blocked form)."""
+    import graspopt
+    from graspopt.planning.planners.fragile import SENSOR_DELAY, system_detector
+
+    det = system_detector(graspopt.load_problem("problems/gelatin.toml"))
+    assert det.method == "slope"  # the gripper's default: the study follows it, not the paper's drmse
+    st = parse_study(
+        {**FLUID, "settings": {**FLUID["settings"], **({} if law == "fe-block" else {"contact_law": law})}}
+    )
+    r = run_study(st, tmp_path / "o", executor="serial", plots=True)
+    t = r.table
+    assert r.n_failed == 0 and len(t) == 2
+    assert r.summary["contact_law"] == law
+    rows = _direct((2e3, 5e3), ("gelatin", "potato_chip"), det, 2e-3 * (SENSOR_DELAY + 1 / 200.0), law)
+    for i, per in enumerate(rows):
+        margins, early, forces = zip(*per, strict=True)
+        for key, v in (("margin_min_mm", min(margins)), ("early_margin_min_mm", min(early))):
+            if np.isfinite(v):
+                assert t[key][i] == pytest.approx(v * 1e3, abs=1e-6)
+            else:  # an object without a CP: NaN
+                assert np.isnan(t[key][i])
         assert t["force_min_n"][i] == pytest.approx(min(forces), rel=1e-9)
-        assert t["n_safe"][i] == sum(m > 0 for m in margins)
-    # 2 kPa stops both objects before fracture; 5 kPa breaks the potato chip before its CP is found
-    assert t["n_safe"].tolist() == [2.0, 1.0]
-    assert r.summary["best"]["params"]["p0_kpa"] == 2.0
+        assert t["n_safe"][i] == sum(m > 0 and e > 0 for m, e in zip(margins, early, strict=True))
+    assert r.summary["detector"] == "slope"
+    print("fluid study, slope detector:", t["n_safe"].tolist(), t["margin_min_mm"].tolist())
     assert {p.name for p in r.plots} == {"fluid_force_map.png", "fluid_margin_map.png"}
+
+
+def test_fluid_study_detector_key_is_the_grippers(tmp_path):
+    """``detector = "drmse"`` with the gripper's ``cp_threshold_kpa``: the paper's test (DetectorConfig's own
+    drmse defaults: 7 Pa, beta 5), checked against the streaming SPCPDetector."""
+    from graspopt.detection import DetectorConfig
+    from graspopt.planning.planners.fragile import SENSOR_DELAY
+
+    d = {**FLUID, "parameters": {**FLUID["parameters"], "p0_kpa": 2}, "settings": {"noise_pa": 3, "detector": "drmse"}}
+    r = run_study(parse_study(d), tmp_path / "o", executor="serial", plots=False)
+    (per,) = _direct((2e3,), ("gelatin", "potato_chip"), DetectorConfig(method="drmse"), 2e-3 * (SENSOR_DELAY + 0.005))
+    assert r.table["margin_min_mm"][0] == pytest.approx(min(m for m, _, _ in per) * 1e3, abs=1e-6)
+    assert r.summary["detector"] == "drmse"
 
 
 SHEET = {

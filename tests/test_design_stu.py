@@ -143,7 +143,7 @@ STUDY = {
         "cup_radius_mm": [5, 6],
         "cup_pitch_mm": 12,
     },
-    "settings": {"vacuum_kpa": 40},
+    "settings": {"vacuum_kpa": 40, "method": "paper"},  # the paper's forms (checked against the scalar model)
     "objects": [{"name": "A4 paper", "mu": 0.4}, {"name": "tinfoil", "mu": 0.35}],
 }
 

@@ -35,6 +35,7 @@ cup_radius_mm = [4, 5]
 
 [settings]
 optimise = false
+method = "paper"                      # the runner's mechanics on the fast screening model
 
 [[objects]]
 name = "A4 paper"

@@ -60,7 +60,7 @@ def test_replay_of_run_log_finds_the_same_sp_and_cp(tmp_path, capsys):
         main(
             [
                 "run",
-                str(ROOT / "problems" / "potato_chip.toml"),
+                str(ROOT / "problems" / "sushi_rice.toml"),
                 "--driver",
                 "sim",
                 "--seed",

@@ -8,7 +8,7 @@ from graspopt.demo import execution, steps
 def test_demo_step(tmp_path):
     res = execution.run(tmp_path)
     assert res.ok, res.lines
-    assert {res.data[n]["outcome"] for n in ("potato_chip", "pet_sheet", "stu_soccer_ball")} == {"grasped", "placed"}
+    assert {res.data[n]["outcome"] for n in ("sushi_rice", "pet_sheet", "stu_soccer_ball")} == {"grasped", "placed"}
     for name, fault, _, reason in execution.FAULTS:
         assert res.data[f"{name}-{fault}"]["stop_reason"] == reason
     assert len(list((tmp_path / "execution").glob("*.csv"))) == 6

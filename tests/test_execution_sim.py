@@ -74,7 +74,7 @@ def test_sheet_plant_fluid_pressure_is_the_fingertip_model():
     assert s.pressure == pytest.approx(float(ref), rel=1e-5)
 
 
-def test_suction_pull_capacity_is_paper3_eq11():
+def test_suction_pull_capacity_is_paper3_eq11_with_one_count_of_suction():
     prob = graspopt.load_problem(ROOT / "problems" / "stu_soccer_ball.toml")
     plan = graspopt.plan(prob)
     base, per_pa = suction_pull_capacity(prob, plan)
@@ -82,11 +82,16 @@ def test_suction_pull_capacity_is_paper3_eq11():
     phi = angles[0 : len(angles) // 2 : 2]
     cup = math.pi * prob.gripper.cup_radius**2
     plant = SuctionCupPlant(SuctionCupParams(pull_base=base, pull_per_pa=per_pa, mass=prob.object.mass))
+    mu, fn = prob.object.friction, plan.values["normal_force_n"]
     for v in (0.0, plan.si["vacuum_pa"], 40e3):
-        ref = stu.f1_max(prob.object.friction, plan.values["normal_force_n"], v, cup, phi)
+        # eq. (11) by hand, the suction counted once: 2 [sum mu (F_N + 2PS) cos phi - sum F_N sin phi]
+        ref = 2 * sum(mu * (fn + 2 * v * cup) * math.cos(a) - fn * math.sin(a) for a in phi)
         assert plant.holding_force(v) == pytest.approx(ref, rel=1e-9, abs=1e-9)
-    # the plan's F1 at its vacuum is the same closed form
-    assert plant.holding_force(plan.si["vacuum_pa"]) == pytest.approx(plan.values["f1_max_n"], rel=1e-9)
+        # the printed form adds 4PS sum sin phi (the suction counted twice): the plant never uses it
+        printed = stu.f1_max(mu, fn, v, cup, phi)
+        assert printed - plant.holding_force(v) == pytest.approx(4 * v * cup * sum(map(math.sin, phi)), abs=1e-9)
+    # the plan's consistent F1 at its vacuum is the same closed form
+    assert plant.holding_force(plan.si["vacuum_pa"]) == pytest.approx(plan.values["f1_max_consistent_n"], rel=1e-9)
 
 
 def test_plan_mappings():
@@ -105,13 +110,15 @@ def test_plan_mappings():
     bp = graspopt.plan(ball)
     s = suction_params_from_plan(bp, vacuum_max=80e3)
     v = bp.si["vacuum_pa"]
-    assert s.vacuum_level == pytest.approx(1.5 * v, rel=1e-12)
-    assert s.seal_threshold == pytest.approx(0.95 * 1.5 * v, rel=1e-12)
-    assert s.loss_threshold == pytest.approx(v, rel=1e-12)
+    # 1.5 x the plan's vacuum, at most the pump's (the soccer plan's 61 kPa x 1.5 is above 80 kPa)
+    level = min(1.5 * v, 80e3)
+    assert s.vacuum_level == pytest.approx(level, rel=1e-12)
+    assert s.seal_threshold == pytest.approx(0.95 * level, rel=1e-12)
+    assert s.loss_threshold == pytest.approx(min(v, 0.9 * 0.95 * level), rel=1e-12)
     capped = suction_params_from_plan(bp, vacuum_max=8e3)
     assert capped.vacuum_level == 8e3 and capped.seal_threshold == pytest.approx(7.6e3, rel=1e-6, abs=1e-12)
     # the fragile safety limit comes from the plan (the class), never from the object's physics
-    chip = graspopt.load_problem(ROOT / "problems" / "potato_chip.toml")
+    chip = graspopt.load_problem(ROOT / "problems" / "sushi_rice.toml")
     cp = graspopt.plan(chip)
     setup = grasp_setup(chip, cp)
     assert setup.limits.max_pressure == pytest.approx(cp.si["pressure_limit"], rel=1e-12)

@@ -22,9 +22,9 @@ from graspopt.io.logs import read_log
 
 from .test_objects import ROOT
 
-PROBLEMS = {"fragile": "potato_chip", "sheet": "pet_sheet", "suction": "stu_soccer_ball"}
-# onsets [s after the first sample] inside each grasp's phases: the potato chip (planned p0 4 kPa, 2 mm/s) approaches
-# until ~6.3 s (SP), pushes until the CP at ~7.7 s, holds until ~8.7 s; the sheet (25 mm planned stroke) buckles at ~3.2 s,
+PROBLEMS = {"fragile": "sushi_rice", "sheet": "pet_sheet", "suction": "stu_soccer_ball"}
+# onsets [s after the first sample] inside each grasp's phases: the sushi rice piece (planned p0 1 kPa, 2 mm/s) approaches
+# until ~5.1 s (SP), pushes until the CP at ~7.4 s, holds until ~8.4 s; the sheet (25 mm planned stroke) buckles at ~3.2 s,
 # bends until ~9.4 s, transfers from ~9.7 to ~10.2 s; the STU hand closes until 1.1 s, seals at ~1.27 s and holds until ~2.3 s
 ONSETS = {"fragile": (3.0, 7.0, 8.2), "sheet": (1.0, 5.0, 9.8), "suction": (0.5, 1.15, 1.8)}
 SEEDS = (0, 1)

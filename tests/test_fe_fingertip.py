@@ -164,7 +164,13 @@ def test_fe_cases_rows_have_model_and_engine_values():
     for r in rows:
         assert set(r) >= {"name", "model_value", "engine_value", "quantity"}
     cp_rows = [r for r in rows if r["quantity"] == "cp_mm"]
-    assert len(cp_rows) == len(CASES)
+    # every case with a CP in its FE window (a knee, else a most nearly linear point) has a CP row
+    with_cp = [
+        n
+        for n, (_, c) in table_curves().items()
+        if np.isfinite(c.change_point("knee")) or np.isfinite(c.change_point("flattest"))
+    ]
+    assert len(cp_rows) == len(with_cp) >= 12
 
 
 def test_fe_validation_report_shape():

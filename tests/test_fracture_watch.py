@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from graspopt.execution.safety import FractureWatch
+from graspopt.execution.fracture_watch import FractureWatch
 
 
 def test_silent_on_a_rising_then_held_noisy_curve():

@@ -15,12 +15,10 @@ import pytest
 
 import graspopt
 from graspopt.errors import Infeasible
-from graspopt.execution.fragile_campaign import run_member, summary, with_object_physics
+from graspopt.execution.fragile_campaign import member_problems, run_member, summary
 from graspopt.execution.sim import SensorModel
 from graspopt.mechanics.fluid_fingertip import FluidFingertip
-from graspopt.mechanics.fragile.classes import physics_of, sample_draws
-from graspopt.mechanics.fragile.objects import FragilePlantModel
-from graspopt.planning.fragile.robust import template_of
+from graspopt.mechanics.fragile.block import plant_model
 
 from .test_objects import NAMES, ROOT
 
@@ -35,19 +33,15 @@ def _sensor(rng) -> SensorModel:
 
 
 REFUSALS: dict[str, str] = {}  # food -> the planner's refusal group (filled by campaign())
-
-
-def _draw_problems(prob, n: int, seed: int) -> list:
-    """``n`` draws of the food's published class (all kept, no membership filter) as problems."""
-    draws = sample_draws(template_of(prob), n, seed=seed, class_name=prob.object.object_class)
-    return [with_object_physics(prob, physics_of(o)) for o in draws]
+#: the five paper foods (on the block law all five are refused) and the runnable rice piece (risk_max 0.05)
+FILES = (*NAMES, "sushi_rice")
 
 
 def campaign(paper_seeds: int, members_per_object: int, base: int = 1) -> list[dict]:
     """Runs of each shipped food whose plan exists; a food whose class the planner refuses (exit 1,
     ``class_at_risk``) is recorded in :data:`REFUSALS` and not run (nothing moves)."""
     rows = []
-    for k, name in enumerate(NAMES):
+    for k, name in enumerate(FILES):
         prob = graspopt.load_problem(ROOT / "problems" / f"{name}.toml")
         try:
             plan = graspopt.plan(prob)
@@ -58,7 +52,7 @@ def campaign(paper_seeds: int, members_per_object: int, base: int = 1) -> list[d
         for seed in range(paper_seeds):
             row = run_member(prob, seed=seed, plan=plan, sensor=_sensor(rng), start_gap=rng.uniform(5e-3, 15e-3))
             rows.append(dict(row, _problem=prob, _plan=plan))
-        for i, m in enumerate(_draw_problems(prob, members_per_object, seed=base + 100 + k)):
+        for i, m in enumerate(member_problems(prob, members_per_object, seed=base + 100 + k)):
             row = run_member(m, seed=i, plan=plan, sensor=_sensor(rng), start_gap=rng.uniform(5e-3, 15e-3))
             rows.append(dict(row, _problem=m, _plan=plan))
     return rows
@@ -66,8 +60,8 @@ def campaign(paper_seeds: int, members_per_object: int, base: int = 1) -> list[d
 
 def _recount(rows: list[dict]) -> dict:
     """The campaign figures recounted by the test from each row, not from :func:`summary`: the physical CP
-    and fracture distance come from a fresh :class:`FragilePlantModel` of the member (its own physics, the
-    plan's fluid p0, the gripper's fingertip radius), the weight from m g, the true resistible force at the
+    and fracture distance come from a fresh plant model of the member on the plan's contact law (its own
+    physics, the plan's fluid p0, the gripper's fingertip radius), the weight from m g, the true resistible force at the
     stop from the model's 2 x tangential capacity of the intact state there."""
     n = dict(runs=len(rows), infeasible=0, fractured=0, at_least_0p8_cp=0, grasped=0, grasped_cannot_hold=0)
     for r in rows:
@@ -76,7 +70,7 @@ def _recount(rows: list[dict]) -> dict:
             continue
         pr, plan = r["_problem"], r["_plan"]
         tip = FluidFingertip(radius=pr.gripper.fingertip_radius).with_pressure(plan.si["fluid_p0"])
-        model = FragilePlantModel(pr.object.to_object(), tip)
+        model = plant_model(pr.object.to_object(), tip, law=plan.details["contact_law"])
         x_cp, x_f = model.physical_cp(), model.fracture_distance()
         # the row's truth is the plant's table at the pump's p0, which may drift from the plan's p0 by the
         # plant's 0.5 Pa re-tabulation tolerance: 1 % on the distances is far more than that moves them
@@ -112,8 +106,10 @@ def test_small_campaign():
     foods are refused as class_at_risk (the plan's honest outcome), never run."""
     rows = campaign(3, 3)
     s = check(rows)
-    planned = {r["_problem"].object.material for r in rows}
-    assert len(planned) + len(REFUSALS) == len(NAMES) and set(REFUSALS.values()) <= {"class_at_risk"}
+    planned = {r["_problem"].name for r in rows}
+    # refused: the class at risk, or (sushi at 25 g) the hold at the stop below 1.5 m g
+    assert planned and len(planned) + len(REFUSALS) == len(FILES)
+    assert set(REFUSALS.values()) <= {"class_at_risk", "insufficient_hold"}
     assert s["runs"] == 6 * len(planned) and s["grasped"] == s["runs"]
 
 
@@ -122,4 +118,4 @@ def test_full_campaign():
     """Each planned food x 20 seeds + its geometry x 40 held-out draws of its published class."""
     rows = campaign(20, 40, base=11)
     s = check(rows)
-    assert s["runs"] == 60 * len({r["_problem"].object.material for r in rows})
+    assert s["runs"] == 60 * len({r["_problem"].name for r in rows})

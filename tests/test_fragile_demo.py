@@ -14,6 +14,9 @@ def test_demo_step(tmp_path):
     assert grasped, res.lines
     for name in fragile.OBJECT_FILES:
         d = res.data[name]
+        if d.get("refused") and d["at_risk_fraction"] is None:  # refused for the hold (sushi at 25 g)
+            assert any(name.split("_")[0] in ln and "insufficient_hold" in ln for ln in res.lines)
+            continue
         if d.get("refused"):
             assert 0 < d["at_risk_fraction"] <= 1 and "youngs_modulus_kpa" in d["binding_member"]
             assert any("refused before motion" in ln and "binding member" in ln for ln in res.lines)

@@ -1,7 +1,15 @@
 """The fragile planner: no prior knowledge (never reads [object.physics]), robust over the class, hold check.
 
 The checks recompute outcomes independently through the public simulator (simulate_compression + the
-online detector on a *fresh* set of held-out class members), never from the plan's own details.
+online detector on a *fresh* set of held-out class members), never from the plan's own details. The plans
+and the checks run on the FE-built block law (``BlockPlantModel``, the planner's default ``PLAN_LAW``).
+
+On that law none of the five shipped foods plans at ``risk_max = 0`` (measured, 64 draws of each published
+class, the system's slope test at 7 Pa): gelatin 6 of 64 at risk, soft tofu 22, sushi 1 (0.02 mm early),
+origami and the potato chip 64 of 64 (no linear section before fracture: faces narrower than the bag). The
+tests of what a plan carries (margin, hold, fixed settings, the run) therefore use :func:`_accepting`: the
+shipped sushi with a user's ``risk_max = 0.05`` and a 5 g piece (the class's smallest shear strength holds
+0.12 N at the stop, below the 25 g nigiri's 0.37 N).
 """
 
 from __future__ import annotations
@@ -17,9 +25,10 @@ from graspopt.detection import DetectorConfig
 from graspopt.errors import Infeasible
 from graspopt.execution.fragile_campaign import with_object_physics
 from graspopt.mechanics.fluid_fingertip import FluidFingertip
+from graspopt.mechanics.fragile.block import plant_model
 from graspopt.mechanics.fragile.classes import CLASSES, PAPER_OBJECTS, physics_of, with_physics
-from graspopt.mechanics.fragile.objects import FragilePlantModel, simulate_compression
-from graspopt.planning.fragile.robust import NOISE_LEVELS, PLAN_RATE
+from graspopt.mechanics.fragile.objects import simulate_compression
+from graspopt.planning.fragile.robust import N_MEMBERS, NOISE_LEVELS, PLAN_LAW, PLAN_RATE
 from graspopt.planning.planners.fragile import SENSOR_DELAY, plan_fragile, template_of
 
 from .test_objects import NAMES, ROOT
@@ -29,13 +38,52 @@ def _load(name: str):
     return graspopt.load_problem(ROOT / "problems" / f"{name}.toml")
 
 
+ACCEPTING_TOML = {"mass_g = 25.0": "mass_g = 5.0", 'kind = "fragile-grasp"': 'kind = "fragile-grasp"\nrisk_max = 0.05'}
+
+
+def _accepting_text() -> str:
+    """The shipped sushi as a user who accepts 5 % of the class at risk would write it, for a 5 g piece."""
+    text = (ROOT / "problems" / "sushi.toml").read_text()
+    for a, b in ACCEPTING_TOML.items():
+        assert a in text
+        text = text.replace(a, b)
+    return text
+
+
+def _accepting():
+    pr = _load("sushi")
+    return dataclasses.replace(
+        pr,
+        object=dataclasses.replace(pr.object, mass=5e-3),
+        task=dataclasses.replace(pr.task, risk_max=0.05),
+    )
+
+
+def _binomial_upper95(k: int, n: int) -> float:
+    """One-sided 95 % upper bound on a fraction (k of n) from the binomial sum P(K <= k; n, p) = 0.05 solved by
+    bisection (a second method to the planner's beta quantile)."""
+    import math
+
+    if k >= n:
+        return 1.0
+
+    def cdf(p):
+        return sum(math.comb(n, i) * p**i * (1 - p) ** (n - i) for i in range(k + 1))
+
+    lo, hi = k / n, 1.0
+    for _ in range(80):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if cdf(mid) > 0.05 else (lo, mid)
+    return 0.5 * (lo + hi)
+
+
 def test_plan_identical_whatever_the_physics_holds(tmp_path, monkeypatch):
     """With the file's physics (the shipped table), with every physics number changed far outside the
     class and computed from scratch (no cache), and with no [object.physics] at all: identical plans."""
     monkeypatch.setenv("GRASPOPT_CACHE", str(tmp_path))
-    pr = _load("potato_chip")
+    pr = _accepting()
     a = plan_fragile(pr)
-    other = {k: v * 3.7 for k, v in physics_of(PAPER_OBJECTS["potato_chip"]).items()}
+    other = {k: v * 3.7 for k, v in physics_of(PAPER_OBJECTS["sushi"]).items()}
     other["poisson_ratio"] = 0.1
     other["fracture_strain"] = 0.2
     other["post_fracture_drop"] = 0.9
@@ -45,8 +93,9 @@ def test_plan_identical_whatever_the_physics_holds(tmp_path, monkeypatch):
     assert a.details["binding_member"] == b.details["binding_member"] == c.details["binding_member"]
 
 
-PLANNED = ["potato_chip"]  # the foods whose published class the system grasps safely
-REFUSED = ["gelatin", "soft_tofu", "sushi", "origami"]  # the foods whose published class it cannot (issue 22, point 6)
+PLANNED: list[str] = []  # the foods whose published class the system grasps safely (block law: none)
+REFUSED = ["gelatin", "soft_tofu", "origami", "potato_chip"]  # those it cannot (issue 22, point 6); the 25 g sushi's
+# class is safe (0 of 64 at risk) but its weakest surface does not hold 1.5 m g at the stop (insufficient_hold)
 
 
 def _streaming_stop(model, cfg, gap, x_f, noise, seed):
@@ -72,17 +121,18 @@ def _streaming_stop(model, cfg, gap, x_f, noise, seed):
 
 
 def _model(pr, member, p0):
-    return FragilePlantModel(member, FluidFingertip(radius=pr.gripper.fingertip_radius).with_pressure(p0))
+    return plant_model(member, FluidFingertip(radius=pr.gripper.fingertip_radius).with_pressure(p0), law=PLAN_LAW)
 
 
-@pytest.mark.parametrize("name", PLANNED)
-def test_plan_reports_margin_member_and_hold(name):
+def test_plan_reports_margin_member_and_hold():
     """The reported worst margin is recomputed for the binding member through the public simulator and the
     controller's *streaming* detector (the planner evaluates the same test vectorised), with the margin
     written from its definition min(x_f - x_stop, x_stop - 0.8 x_cp), x_stop the detected push plus the
-    overshoot v (5 ms + one sample period); the hold requirement from 1.5 m g."""
-    pr = _load(name)
-    plan = graspopt.plan(pr)
+    overshoot v (5 ms + one sample period); the hold requirement from 1.5 m g. The user accepts 5 % at risk
+    (:func:`_accepting`): the binding member is the one at risk, within that budget (measured 0 of 64 at risk:
+    the binding member is then the one with the smallest positive margin)."""
+    pr = _accepting()
+    plan = plan_fragile(pr)
     v = plan.values
     bm = plan.details["binding_member"]
     phys = {k: x for k, x in bm.items() if k not in ("index", "side", "length_mm", "width_mm", "height_mm")}
@@ -103,10 +153,10 @@ def test_plan_reports_margin_member_and_hold(name):
     margin = min(x_f - max(stops), min(stops) - 0.8 * x_cp)
     # tolerance: one evaluation step of the slope test (5 samples of the 200 Hz, 2 mm/s press: 50 um)
     assert v["worst_margin_mm"] == pytest.approx(margin * 1e3, abs=0.051)
-    assert margin > 0
-    assert v["at_risk_fraction"] == 0.0
-    # 0 of 64: the one-sided 95 % Clopper-Pearson bound is 1 - 0.05^(1/64) (closed form for k = 0)
-    assert v["at_risk_fraction_upper95"] == pytest.approx(1 - 0.05 ** (1 / 64), rel=1e-9)
+    k = plan.details["risk"]["at_risk"]
+    assert (margin <= 0) == (k > 0)  # the binding member is at risk exactly when some member is
+    assert 0 <= k <= pr.task.risk_max * N_MEMBERS and v["at_risk_fraction"] == k / N_MEMBERS
+    assert v["at_risk_fraction_upper95"] == pytest.approx(_binomial_upper95(k, N_MEMBERS), rel=1e-6)
     # hold: safety factor 1.5 x m g with standard gravity 9.80665 m/s² (3rd CGPM), to rounding
     assert v["hold_required_n"] == pytest.approx(1.5 * pr.object.mass * 9.80665, rel=1e-12)
     assert v["resistible_force_min_n"] >= v["hold_required_n"]
@@ -126,7 +176,8 @@ def test_a_class_that_cannot_be_grasped_safely_is_refused_with_its_binding_membe
     assert err.group == "class_at_risk"
     d = err.problem
     assert 0 < d["at_risk"] <= d["members"] and d["at_risk_fraction"] == d["at_risk"] / d["members"]
-    assert d["at_risk_fraction"] < d["at_risk_fraction_upper95"] <= 1
+    assert d["at_risk_fraction"] <= d["at_risk_fraction_upper95"] <= 1
+    assert d["at_risk_fraction_upper95"] == pytest.approx(_binomial_upper95(d["at_risk"], d["members"]), abs=1e-6)
     bm = d["binding_member"]
     assert (bm["length_mm"], bm["width_mm"], bm["height_mm"]) == pytest.approx(
         (pr.object.length * 1e3, pr.object.width * 1e3, pr.object.height * 1e3)
@@ -159,10 +210,14 @@ def test_one_threshold_for_the_system():
     whatever the object's class or size; the controller runs the detector the planner evaluated."""
     from graspopt.execution.controllers.fragile import params_from_plan
 
-    plans = [graspopt.plan(_load(n)) for n in PLANNED]
-    pr = _load("potato_chip")
-    big = dataclasses.replace(pr.object, length=0.025, width=0.02, height=0.012)
+    pr = _accepting()
+    gel = _load("gelatin")
+    plans = [plan_fragile(pr)]
+    big = dataclasses.replace(pr.object, length=0.05)
     plans.append(plan_fragile(dataclasses.replace(pr, object=big)))
+    light_gel = dataclasses.replace(gel.object, mass=2e-3)
+    gel_task = dataclasses.replace(gel.task, risk_max=0.1)
+    plans.append(plan_fragile(dataclasses.replace(gel, object=light_gel, task=gel_task)))
     g = pr.gripper
     for p in plans:
         assert p.values["threshold_kpa"] == pytest.approx(0.007)  # paper 1, Sec. 3: 7 Pa
@@ -183,16 +238,17 @@ def test_one_threshold_for_the_system():
         assert main(["plan", str(f)]) == 2
 
 
-@pytest.mark.parametrize("name", PLANNED)
-def test_held_out_draws_stop_between_cp_and_fracture(name):
+def test_held_out_draws_stop_between_cp_and_fracture():
     """The robustness claim on draws of the published class the planner never saw (seed 7, all kept): the
     plan's p0 and speed, the system detector streaming on a 500 Hz press with 2 Pa noise; the stop in
-    [0.8 x CP, fracture) for >= 18 of 20 (the plan bounds the class's risk by 4.6 % at 95 %)."""
+    [0.8 x CP, fracture) for >= 18 of 20 (the plan: 0 of 64 at risk, 95 % bound 4.6 %; measured 20 of 20 with
+    the earlier CP definition, where the plan had 1 of 64 at risk)."""
     from graspopt.detection import CP, make_detector
     from graspopt.mechanics.fragile.classes import sample_draws
 
-    pr = _load(name)
-    plan = graspopt.plan(pr)
+    name = "sushi"
+    pr = _accepting()
+    plan = plan_fragile(pr)
     cfg = DetectorConfig(method=plan.values["detector"], beta=plan.values["beta"])
     ok = 0
     draws = sample_draws(template_of(pr), 20, seed=7, class_name=name)
@@ -210,7 +266,7 @@ def test_held_out_draws_stop_between_cp_and_fracture(name):
 
 
 def test_frictionless_or_heavy_object_is_infeasible_before_motion(tmp_path, capsys):
-    pr = _load("potato_chip")
+    pr = _accepting()
     with pytest.raises(Infeasible) as e:
         plan_fragile(dataclasses.replace(pr, object=dataclasses.replace(pr.object, friction=0.0)))
     assert e.value.group == "insufficient_hold"
@@ -218,7 +274,7 @@ def test_frictionless_or_heavy_object_is_infeasible_before_motion(tmp_path, caps
         plan_fragile(dataclasses.replace(pr, object=dataclasses.replace(pr.object, mass=10.0)))
     assert e.value.group == "insufficient_hold"
     # the CLI: exit 1 for plan and run, one line naming the reason
-    text = (ROOT / "problems" / "potato_chip.toml").read_text().replace("mass_g = 2.0", "mass_g = 10000.0")
+    text = _accepting_text().replace("mass_g = 5.0", "mass_g = 10000.0")
     f = tmp_path / "heavy.toml"
     f.write_text(text)
     assert main(["plan", str(f)]) == 1
@@ -231,8 +287,8 @@ def test_insufficient_hold_at_the_stop_ends_stopped(tmp_path):
     at the change point stops the run (stop_reason insufficient_hold) instead of reporting grasped."""
     from graspopt.execution.controllers.fragile import simulate_fragile_grasp
 
-    pr = _load("potato_chip")
-    plan = graspopt.plan(pr)
+    pr = _accepting()
+    plan = plan_fragile(pr)
     heavy_si = dict(plan.si, hold_required=30 * plan.si["hold_required"])
     heavy = dataclasses.replace(plan, si=heavy_si)
     res, truth, _ = simulate_fragile_grasp(pr, heavy, seed=1)
@@ -241,8 +297,8 @@ def test_insufficient_hold_at_the_stop_ends_stopped(tmp_path):
 
 
 def test_fixed_task_settings_are_used():
-    pr = _load("potato_chip")
-    task = dataclasses.replace(pr.task, p0=2e3, approach_speed=1e-3)
+    pr = _accepting()
+    task = dataclasses.replace(pr.task, p0=2e3, approach_speed=1e-3, risk_max=1.0)
     plan = plan_fragile(dataclasses.replace(pr, task=task), cache=False)
     assert plan.values["fluid_pressure_kpa"] == 2.0
     assert plan.values["approach_speed_mm_per_s"] == 1.0
@@ -283,7 +339,7 @@ def test_a_run_whose_plan_cannot_hold_is_stopped_insufficient_hold_before_moving
     import json
     import re
 
-    text = re.sub(r"(?m)^friction = .*$", "friction = 0.0", (ROOT / "problems" / "potato_chip.toml").read_text())
+    text = re.sub(r"(?m)^friction = .*$", "friction = 0.0", _accepting_text())
     f = tmp_path / "chip_mu0.toml"
     f.write_text(text)
     log = tmp_path / "run.csv"
@@ -293,3 +349,24 @@ def test_a_run_whose_plan_cannot_hold_is_stopped_insufficient_hold_before_moving
     side = json.loads(log.with_suffix(".json").read_text())
     assert side["outcome"]["stop_reason"] == "insufficient_hold"
     assert side["outcome"]["plan_group"] == "insufficient_hold"
+
+
+def test_the_wrap_law_stays_an_explicit_option():
+    """``law="wrap"`` evaluates the class on the older wrap law (member by member), a third name is refused; the
+    wrap table's physical CPs are FragilePlantModel's (the second method), the block table's BlockPlantModel's."""
+    from graspopt.errors import InvalidInput
+    from graspopt.mechanics.fragile.classes import sample_draws
+    from graspopt.mechanics.fragile.objects import FragilePlantModel
+    from graspopt.planning.fragile import robust as fr
+
+    pr = _load("potato_chip")
+    ft = FluidFingertip(radius=pr.gripper.fingertip_radius)
+    det = DetectorConfig(method="slope")
+    tpl = template_of(pr)
+    wrap = fr.member_table(tpl, ft, [2e3], det, "potato_chip", cache=False, law="wrap")
+    block = fr.member_table(tpl, ft, [2e3], det, "potato_chip", cache=False, law="fe-block")
+    o = sample_draws(tpl, fr.N_MEMBERS, seed=fr.SEED, class_name="potato_chip")[5]
+    assert wrap.cp[5, 0] == pytest.approx(FragilePlantModel(o, ft.with_pressure(2e3)).physical_cp(), abs=1e-9)
+    assert block.cp[5, 0] == pytest.approx(_model(pr, o, 2e3).physical_cp(), abs=1e-9)
+    with pytest.raises(InvalidInput):
+        fr.member_table(tpl, ft, [2e3], det, "potato_chip", cache=False, law="hertz")

@@ -20,8 +20,8 @@ from graspopt.execution.controllers.fragile import (
 from graspopt.execution.driver import Driver
 from graspopt.execution.plants import LinearContactPlant
 from graspopt.execution.sim import ActuatorModel, FragileObjectPlant, SensorModel, SimulatedGripper
+from graspopt.mechanics.fragile.block import plant_model
 from graspopt.mechanics.fragile.classes import PAPER_OBJECTS as OBJECTS
-from graspopt.mechanics.fragile.objects import FragilePlantModel
 
 from .test_objects import ROOT
 
@@ -73,7 +73,7 @@ def test_stop_decelerates_within_accel_limit():
 
 
 def test_controller_grasps_at_cp():
-    prob = graspopt.load_problem(ROOT / "problems" / "potato_chip.toml")
+    prob = graspopt.load_problem(ROOT / "problems" / "sushi_rice.toml")
     plan = graspopt.plan(prob)
     res, truth, rec = simulate_fragile_grasp(prob, plan, seed=2, record=True)
     assert res.ok and not truth["fractured"]
@@ -87,8 +87,8 @@ def test_controller_grasps_at_cp():
     assert np.ptp(log.position[hold]) == 0.0
     # resistible force at the stop: 2 A min(mu q, tau_s) (Coulomb capped by the shear strength), from the
     # quasi-static model at the stop distance (the plant tabulates it on a 5 um grid)
-    st = FragilePlantModel(OBJECTS["potato_chip"], plan_ft(plan)).state(truth["stop_distance_m"])
-    o = OBJECTS["potato_chip"]
+    o = prob.object.to_object()
+    st = plant_model(o, plan_ft(plan), law=plan.details["contact_law"]).state(truth["stop_distance_m"])
     expect = 2 * float(st.area) * min(o.friction * float(st.stress), o.shear_strength)
     assert truth["resistible_force_n"] == pytest.approx(expect, rel=1e-3)
     assert res.hold_estimate <= truth["resistible_force_n"] * (1 + 1e-9)
@@ -151,7 +151,7 @@ def test_controller_watchdog():
 
 
 def test_run_cli_json(capsys):
-    assert main(["run", str(ROOT / "problems" / "potato_chip.toml"), "--driver", "sim", "--seed", "1", "--json"]) == 0
+    assert main(["run", str(ROOT / "problems" / "sushi_rice.toml"), "--driver", "sim", "--seed", "1", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     for key in (
         "stopped_at_mm",
@@ -167,11 +167,19 @@ def test_run_cli_json(capsys):
     ):
         assert key in out
     assert out["fractured"] is False and out["outcome"] == "grasped"
-    # the physical CP is the mechanics' output: the chip's face is smaller than the bag, so the wrap saturates
-    # at h_s = r - sqrt(r^2 - A_face / pi) and x_cp = h_s + F(h_s) / k_b
-    chip = OBJECTS["potato_chip"]
-    m = FragilePlantModel(chip, plan_ft(graspopt.plan(graspopt.load_problem(ROOT / "problems" / "potato_chip.toml"))))
-    assert out["physical_cp_mm"] == pytest.approx(float(m.along_wrap(m.saturation_depth)["x"]) * 1e3, rel=2e-3)
+    # the physical CP is the mechanics' output: on the block law the soft knee of the intact curve over the CP
+    # strokes (validation.fe.fit.soft_knee: a direct solve per candidate knee), moved to its most nearly linear
+    # point by the depth of the curvature's valley (this rice piece's curve has no linear section)
+    from graspopt.mechanics.fragile.block import cp_of, most_linear_of
+    from graspopt.validation.fe.fit import soft_knee
+
+    prob = graspopt.load_problem(ROOT / "problems" / "sushi_rice.toml")
+    plan = graspopt.plan(prob)
+    m = plant_model(prob.object.to_object(), plan_ft(plan), law=plan.details["contact_law"])
+    s = m.cp_strokes()
+    p = m.intact_state(s).pressure
+    ref = cp_of(soft_knee(s, p, n_grid=400), *most_linear_of(s, p))
+    assert out["physical_cp_mm"] == pytest.approx(ref * 1e3, abs=1e-6)
     assert 0.8 * out["physical_cp_mm"] <= out["stop_mm"] < out["true_fracture_mm"]
     assert math.isfinite(out["resistible_force_n"]) and out["resistible_force_n"] > 0
 

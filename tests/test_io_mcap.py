@@ -24,9 +24,9 @@ def runs(tmp_path_factory):
     d = tmp_path_factory.mktemp("runs")
     logs = {}
     for name, problem, extra in (
-        ("tofu", "potato_chip", []),
+        ("tofu", "sushi_rice", []),
         ("melon", "stu_melon", []),
-        ("spike", "potato_chip", ["--fault", "spike"]),
+        ("spike", "sushi_rice", ["--fault", "spike"]),
     ):
         log = d / f"{name}.csv"
         main(["run", str(ROOT / "problems" / f"{problem}.toml"), "--log", str(log), "--json", *extra])

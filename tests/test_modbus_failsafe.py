@@ -121,7 +121,7 @@ def test_run_over_a_failing_bus_stops_logs_and_says_where(tmp_path, beh, reason)
         code, out, err = run_cli(
             [
                 "run",
-                str(PROBLEMS / "potato_chip.toml"),
+                str(PROBLEMS / "sushi_rice.toml"),
                 "--driver",
                 f"modbus://127.0.0.1:{srv.port}?timeout=0.15&period=0.002",
                 "--log",
@@ -146,7 +146,7 @@ def test_unreachable_driver_exits_1_with_the_log_path(tmp_path):
         port = s.getsockname()[1]
     log = tmp_path / "dead.csv"
     code, out, err = run_cli(
-        ["run", str(PROBLEMS / "potato_chip.toml"), "--driver", f"modbus://127.0.0.1:{port}", "--log", str(log)]
+        ["run", str(PROBLEMS / "sushi_rice.toml"), "--driver", f"modbus://127.0.0.1:{port}", "--log", str(log)]
     )
     assert code == 1 and "cannot connect" in err and len(err.strip().splitlines()) == 1
     assert str(log) in out and log.exists()
@@ -164,5 +164,5 @@ def test_unreachable_driver_exits_1_with_the_log_path(tmp_path):
     ],
 )
 def test_bad_modbus_urls_exit_2(url):
-    code, _, err = run_cli(["run", str(PROBLEMS / "potato_chip.toml"), "--driver", url])
+    code, _, err = run_cli(["run", str(PROBLEMS / "sushi_rice.toml"), "--driver", url])
     assert code == 2 and "--driver" in err and len(err.strip().splitlines()) == 1

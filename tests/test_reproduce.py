@@ -25,6 +25,18 @@ def rows():
     return compute()
 
 
+@pytest.fixture
+def computed_once(rows, monkeypatch):
+    """The CLI tests read the module's rows instead of computing them again (the CLI is what they test)."""
+    from graspopt.reproduce import registry
+
+    def once(paper=None, *, engines=False, ctx=None):
+        assert not engines and ctx is None
+        return [r for r in rows if paper is None or r.paper == paper]
+
+    monkeypatch.setattr(registry, "compute", once)
+
+
 def test_agreement_arithmetic_by_hand():
     r = Row(paper_value=100.0, model_value=103.0, source="s", tolerance=0.05)
     a = r.agreement()
@@ -104,7 +116,7 @@ def test_summary_counts(rows):
         assert c["rows"] == c["pass"] + c["fail"] + c["not_compared"] == sum(r.paper == p for r in rows)
 
 
-def test_cli_json_text_and_markdown():
+def test_cli_json_text_and_markdown(computed_once):
     code, out, err = run_cli(["reproduce", "stu", "--json"])
     assert code == 0, err
     data = json.loads(out)
@@ -120,7 +132,7 @@ def test_cli_bad_paper_is_exit_2():
     assert code == 2 and "invalid choice" in err
 
 
-def test_cli_out_writes_page_plots_and_json(tmp_path):
+def test_cli_out_writes_page_plots_and_json(tmp_path, computed_once):
     code, _, err = run_cli(["reproduce", "stu", "--out", str(tmp_path / "rep")])
     assert code == 0, err
     d = tmp_path / "rep"
@@ -131,7 +143,7 @@ def test_cli_out_writes_page_plots_and_json(tmp_path):
     assert (d / "report.md").read_text().startswith("# Reproduction report")
 
 
-@pytest.mark.parametrize("name", ["stu_soccer_ball", "pet_sheet", "potato_chip"])
+@pytest.mark.parametrize("name", ["stu_soccer_ball", "pet_sheet", "sushi_rice"])
 def test_plain_plan_is_a_short_summary_of_the_json(name):
     """Plain ``plan`` prints at most 30 lines whose numbers are the --json plan's (to their 3 printed digits)."""
     f = str(Path(__file__).resolve().parents[1] / "problems" / f"{name}.toml")
@@ -140,5 +152,5 @@ def test_plain_plan_is_a_short_summary_of_the_json(name):
     assert "n/a" not in out and " - " not in out
     code, js, _ = run_cli(["plan", f, "--json"])
     d = json.loads(js)
-    key = {"stu_soccer_ball": "vacuum_kpa", "pet_sheet": "f_cr_n", "potato_chip": "expected_stop_max_mm"}[name]
+    key = {"stu_soccer_ball": "vacuum_kpa", "pet_sheet": "f_cr_n", "sushi_rice": "expected_stop_max_mm"}[name]
     assert f"{d[key]:.3g}" in out

@@ -8,6 +8,7 @@ import json
 
 import pytest
 
+import graspopt
 from graspopt.cli import main
 from graspopt.io.logs import read_log
 
@@ -25,7 +26,7 @@ def run_json(capsys, *argv: str) -> tuple[int, dict]:
 
 def test_run_fragile_sim_keeps_issue3_fields_and_replays(tmp_path, capsys):
     log = tmp_path / "chip.csv"
-    code, r = run_json(capsys, str(P / "potato_chip.toml"), "--seed", "3", "--log", str(log))
+    code, r = run_json(capsys, str(P / "sushi_rice.toml"), "--seed", "3", "--log", str(log))
     assert code == 0 and r["outcome"] == "grasped" and r["stop_reason"] is None
     for key in (*COMMON, "stopped_at_mm", "pressure_kpa", "resistible_force_n", "true_cp_mm", "true_fracture_mm"):
         assert key in r
@@ -66,8 +67,8 @@ def test_run_stu_sim_holds(tmp_path, capsys):
     code, r = run_json(capsys, str(P / "stu_soccer_ball.toml"), "--log", str(log))
     assert code == 0 and r["outcome"] == "grasped" and r["held"] and not r["dropped"]
     assert r["max_pressure_kpa"] is None  # the STU hand has no fluid sensor
-    # regulated at 1.5 x the plan's least vacuum, sealed at 95 % of that level
-    assert r["vacuum_level_kpa"] == pytest.approx(1.5 * r["planned_vacuum_kpa"], rel=1e-12)
+    # regulated at 1.5 x the plan's least vacuum but at most the pump's 80 kPa, sealed at 95 % of that level
+    assert r["vacuum_level_kpa"] == pytest.approx(min(1.5 * r["planned_vacuum_kpa"], 80.0), rel=1e-12)
     assert r["vacuum_reached_kpa"] >= 0.95 * r["vacuum_level_kpa"]
     # first-order build-up (tau 0.15 s) to 95 %: 3 tau = 0.449 s, within a period or two
     assert r["seal_time_s"] == pytest.approx(0.15 * 3.0, abs=3e-3)
@@ -76,7 +77,7 @@ def test_run_stu_sim_holds(tmp_path, capsys):
 
 
 def test_run_stopped_exits_1_with_the_reason(tmp_path, capsys):
-    code = main(["run", str(P / "potato_chip.toml"), "--fault", "timeout", "--log", str(tmp_path / "t.csv")])
+    code = main(["run", str(P / "sushi_rice.toml"), "--fault", "timeout", "--log", str(tmp_path / "t.csv")])
     assert code == 1
     cap = capsys.readouterr()
     assert "stopped" in cap.out and "timeout" in cap.err
@@ -95,7 +96,7 @@ def test_run_stopped_exits_1_with_the_reason(tmp_path, capsys):
     ],
 )
 def test_run_bad_input_exits_2(capsys, argv, needle):
-    assert main(["run", str(P / "potato_chip.toml"), *argv]) == 2
+    assert main(["run", str(P / "sushi_rice.toml"), *argv]) == 2
     assert needle in capsys.readouterr().err
 
 
@@ -122,17 +123,18 @@ def test_default_log_path(tmp_path, capsys, monkeypatch):
 
 def test_run_fragile_over_modbus_against_the_emulator(tmp_path, capsys):
     """A fragile grasp with the fingers on the emulated AZ drives and the pressure from the emulated I/O module,
-    whose plant is the potato chip; the emulator runs 2.5x faster than real time, the driver samples on the
+    whose plant is the sushi rice piece on the plan's block law; the emulator runs 2.5x faster than real time, the driver samples on the
     device clock (io_rate) every 2 ms of wall time, i.e. ~200 Hz of emulated time (the detector holds from
     100 Hz, issue 3, so a machine twice as slow still samples fast enough)."""
     pytest.importorskip("pymodbus")
     from graspopt.execution.modbus_emulator import ModbusEmulator
     from graspopt.execution.sim import FragileObjectPlant
-    from graspopt.mechanics.fragile.classes import PAPER_OBJECTS as OBJECTS
+    from graspopt.planning.fragile.robust import PLAN_LAW
 
-    prob = tmp_path / "chip.toml"
-    prob.write_text((P / "potato_chip.toml").read_text() + "start_gap_mm = 3.0\n")
-    plant = FragileObjectPlant(OBJECTS["potato_chip"], gap=3e-3)
+    prob = tmp_path / "rice.toml"
+    prob.write_text((P / "sushi_rice.toml").read_text() + "start_gap_mm = 3.0\n")
+    obj = graspopt.load_problem(P / "sushi_rice.toml").object.to_object()
+    plant = FragileObjectPlant(obj, gap=3e-3, law=PLAN_LAW)
     log = tmp_path / "modbus.csv"
     with ModbusEmulator(plant, time_scale=2.5, fluid_p0=0.0) as emu:
         url = f"{emu.url}?period=0.002&io_rate=1000"
@@ -180,7 +182,7 @@ def test_log_kept_when_the_driver_fails(tmp_path, capsys):
         s.bind(("127.0.0.1", 0))
         port = s.getsockname()[1]
     log = tmp_path / "dead.csv"
-    code = main(["run", str(P / "potato_chip.toml"), "--driver", f"modbus://127.0.0.1:{port}", "--log", str(log)])
+    code = main(["run", str(P / "sushi_rice.toml"), "--driver", f"modbus://127.0.0.1:{port}", "--log", str(log)])
     assert code == 1
     assert "cannot connect" in capsys.readouterr().err
     side = json.loads(log.with_suffix(".json").read_text())

@@ -22,7 +22,7 @@ PROBLEMS = Path(__file__).resolve().parents[1] / "problems"
 
 @pytest.fixture
 def heavy(tmp_path) -> Path:
-    """The STU soccer-ball problem with a 90 kg ball: the planner finds no vacuum (Infeasible)."""
+    """The STU soccer-ball problem with a 90 kg ball: the planner refuses it (Infeasible)."""
     text = re.sub(r"mass_g = [0-9.]+", "mass_g = 90000", (PROBLEMS / "stu_soccer_ball.toml").read_text())
     p = tmp_path / "heavy.toml"
     p.write_text(text)
@@ -40,7 +40,8 @@ def test_a_plan_failure_still_writes_a_log_and_prints_its_path(tmp_path, heavy, 
     else:
         assert str(log) in out
     side = json.loads(log.with_suffix(".json").read_text())
-    assert side["outcome"]["stop_reason"] == "plan_failed" and "vacuum" in side["outcome"]["error"]
+    # the planner's refusal (a 90 kg ball: no vacuum, or no hold state of the finger statics under its weight)
+    assert side["outcome"]["stop_reason"] == "plan_failed" and side["outcome"]["error"].startswith("Infeasible: ")
     assert log.read_text().startswith("t_s")
 
 
@@ -56,7 +57,7 @@ def test_the_triggering_sample_is_the_last_row(tmp_path):
     """A +30 kPa spike trips the safety layer (implausible rise); the controller never sees that sample, the
     log keeps it as its last row and the stop event points at it."""
     log = tmp_path / "spike.csv"
-    code, out, _ = run_cli(["run", str(PROBLEMS / "potato_chip.toml"), "--fault", "spike", "--log", str(log), "--json"])
+    code, out, _ = run_cli(["run", str(PROBLEMS / "sushi_rice.toml"), "--fault", "spike", "--log", str(log), "--json"])
     assert code == 1
     rep = json.loads(out)
     assert rep["stop_reason"] == "invalid_sample"

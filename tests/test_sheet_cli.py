@@ -97,7 +97,7 @@ def test_sheet_resistible_fields_and_fig15_claims(capsys):
     for i in range(5):
         assert rows["rigid"][i]["resistible_force_n"] > rows["elastic"][i]["resistible_force_n"]
         assert rows["elastic"][i]["resistible_force_n"] > rows["fluid"][i]["resistible_force_n"]
-    # rigid: no migration, so at the limit V = mu N exactly: Q = 2 * 0.5 * N_crit. Plumbing-level consistency of
+    # rigid: no envelopment, so at the limit V = mu N exactly: Q = 2 * 0.5 * N_crit. Plumbing-level consistency of
     # two CLI fields (both from the same BVP solution); the independent check of the rigid limit is the
     # fixed-load brentq root in tests/test_sheet_planner.py::test_plan_pet_sheet and the PyElastica rod in
     # tests/test_sheet_resistible_pyelastica.py (slow)

@@ -1,4 +1,4 @@
-"""Fig. 15 of the bent-sheet paper from the contact-migration mechanism (mechanics.sheet_tips), strokes 5–25 mm.
+"""Fig. 15 of the bent-sheet paper from the grasp's mechanics (mechanics.sheet), strokes 5–25 mm.
 
 Bars come from the paper's statements (Sec. III-B, V):
 
@@ -69,8 +69,21 @@ def test_fluid_resistible_force_stays_small_as_grasp_force_rises(fig15):
 
 
 def test_order_rigid_elastic_fluid_at_every_stroke(fig15):
-    r, e, f6, f3 = (fig15[k][1] for k in ("rigid", "elastic", "fluid 6 kPa", "fluid 3 kPa"))
-    assert np.all(r > e) and np.all(e > f6) and np.all(f6 > f3)
+    """The paper's Fig. 15 tips (rigid, elastic, fluid 3 kPa) at the same stroke."""
+    r, e, f3 = (fig15[k][1] for k in ("rigid", "elastic", "fluid 3 kPa"))
+    assert np.all(r > e) and np.all(e > f3)
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="finding (issue 24 point 1): at 25 mm the fluid 6 kPa tip (0.875 N) resists more than the elastic one "
+    "(0.855 N): the bag's FE-measured envelopment (gamma = c sqrt(d/r)) lifts its cone, the silicone's is unmeasured "
+    "(its FE stalls before sliding) and kept at 0",
+)
+def test_order_elastic_over_the_stiffer_bag_at_every_stroke(fig15):
+    """Stiffer above softer (Sec. III-B), for the 6 kPa bag the paper does not plot in Fig. 15."""
+    e, f6, f3 = (fig15[k][1] for k in ("elastic", "fluid 6 kPa", "fluid 3 kPa"))
+    assert np.all(e > f6) and np.all(f6 > f3)
 
 
 def test_grasp_force_range(fig15):
@@ -94,10 +107,12 @@ def test_tested_strokes_lie_in_the_valid_regime(fig15):
             assert r.end_angle <= END_ANGLE_MAX
 
 
-def test_migration_tilt_orders_with_stiffness(fig15):
-    """The contact normal's tilt at the limit (the mechanism): 0 for rigid, and larger for the softer bag."""
+def test_envelopment_tilts_the_bags_normal_against_the_load(fig15):
+    """The contact normal's tilt at the limit (the FE's sign, issue 24): 0 for rigid; against the load (< 0) for
+    the bags, more for the softer one (its edge sits deeper at the same stroke), and by less than 15° (the FE's
+    γ on the ring is 3.5-5.5° over the tested strokes)."""
     assert all(r.state.tilt == 0.0 for r in fig15["rigid"][2])
     t6 = np.array([r.state.tilt for r in fig15["fluid 6 kPa"][2]])
     t3 = np.array([r.state.tilt for r in fig15["fluid 3 kPa"][2]])
-    assert np.all(t3 > t6) and np.all(t6 > 0)
-    assert np.all(t3 < math.atan(0.5))  # inside the friction angle: the cone is tilted, not lost
+    assert np.all(t3 < t6) and np.all(t6 < 0)
+    assert np.all(t3 > -math.radians(15))

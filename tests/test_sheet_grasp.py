@@ -21,6 +21,7 @@ from graspopt.mechanics.sheet.grasp import (
     resistible_force,
 )
 from graspopt.mechanics.sheet.strip import SheetProperties, elastica_from_shortening, force_ratio_eq9
+from graspopt.mechanics.sheet.tips import ENVELOPMENT_C
 
 PET = SheetProperties(length=0.100, width=0.070, thickness=0.41e-3, youngs=3e9)
 TIPS = paper_fingertips(PET.thickness)
@@ -124,8 +125,9 @@ def _shoot(state, sheet: SheetProperties):
 @pytest.mark.parametrize("name", ["rigid", "fluid 3 kPa"])
 def test_resistible_force_state_is_an_equilibrium(name):
     """At the limit, shooting from the BVP's end angle reproduces θ(l0/2) = 0 and the end closure (1e-5),
-    and the end force sits on the cone about the migrated normal: V/N = tan(atan μ − β) (1e-9), with
-    β = V / (π r² p) for the bag (p its pressure at the limit's indentation) and β = 0 for the rigid tip."""
+    and the end force sits on the cone about the tilted normal: V/N = tan(atan μ − β), with
+    β = −c √(d / r) for the bag (the FE's envelopment, d the limit's indentation) and β = 0 for the rigid tip
+    (1e-7: the cone is a boundary condition of the BVP, solved to 1e-7)."""
     tip = TIPS[name]
     r = resistible_force(PET, tip, 20e-3)
     th, x, _y = _shoot(r.state, PET)
@@ -136,10 +138,9 @@ def test_resistible_force_state_is_an_equilibrium(name):
     if tip.rigid:
         beta = 0.0
     else:
-        p = float(tip.tip.pressure(r.state.indentation, SheetEdgeContact(PET.thickness)))
-        beta = V / (math.pi * tip.tip.radius**2 * p)
-        assert beta > math.radians(3)  # the bag's contact does migrate
-    assert V / N == pytest.approx(math.tan(math.atan(r.mu) - beta), rel=1e-9)
+        beta = -ENVELOPMENT_C["fluid"] * math.sqrt(r.state.indentation / tip.tip.radius)
+        assert beta < -math.radians(3)  # the bag envelops the edge: its normal tilts against the load
+    assert V / N == pytest.approx(math.tan(math.atan(r.mu) - beta), rel=1e-7)  # the BVP's condition, to its tol
 
 
 def test_load_path_grasp_force_drops_and_crosses_cone_once():

@@ -82,7 +82,7 @@ def test_plan_pet_sheet(problem):
     q_core = resistible_force(nlp_sheet(problem), RigidFingertip(), locked, mu=problem.task.friction).force
     assert ph["contact"]["resistible_force_n"] == pytest.approx(q_contact, rel=1e-4)
     # the second method: equilibria at *fixed* loads (loaded_state), the Coulomb limit written here for a
-    # rigid tip (no contact migration): mu N(Q) - Q/2 = 0, root by brentq between Q = 0 (margin mu N0 > 0)
+    # rigid tip (no envelopment): mu N(Q) - Q/2 = 0, root by brentq between Q = 0 (margin mu N0 > 0)
     # and Q = 2 mu N0 (N has fallen, margin < 0). Tolerance 1e-5: the BVP is solved to 1e-7.
     n0 = grasp_state(nlp_sheet(problem), RigidFingertip(), locked).force
 
@@ -99,10 +99,11 @@ def test_plan_pet_sheet(problem):
     assert ph["transfer"]["deflection_mm"] == pytest.approx(g_soft.deflection * 1e3, rel=1e-9)
     assert abs(plan.details["edge_shift_mm"]) <= 0.5
     assert plan.details["core_depth_mm"] == pytest.approx(g_soft.indentation * 1e3, rel=1e-9)
-    # the ratio the consistent core reaches: the post-buckling grasp force stays near f_cr (paper finding 1), so
-    # a locked core only removes the contact's migration; below the paper's 1.5x goal (reported, not asserted up)
+    # the ratio the consistent core reaches: the post-buckling grasp force stays near f_cr (paper finding 1), and
+    # the locked core loses the bag's envelopment of the edge (FE, issue 24); below the paper's 1.5x goal
+    # (reported; whether it exceeds 1 is test_locked_core_resists_more_than_the_soft_contact)
     assert v["transfer_contact_ratio"] == pytest.approx(q_core / q_contact, rel=1e-4)
-    assert 1.0 < v["transfer_contact_ratio"] < 1.5
+    assert v["transfer_contact_ratio"] < 1.5
     assert v["fluid_transfer_contact_ratio"] > 1.0
     # every fluid phase's bag pressure stays inside the AP-12S's +-100 kPa
     for name in ("contact", "transfer"):
@@ -113,6 +114,18 @@ def test_plan_pet_sheet(problem):
     assert ph["release"]["resistible_force_n"] == 0.0 and ph["release"]["stroke_mm"] == 0.0
     d = plan.to_dict()
     assert "phases" in d and "binding" in d and d["stroke_mm"] == v["stroke_mm"]
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="finding (issue 24 points 1 and 3): with the FE's envelopment in the contact model the soft 3 kPa "
+    "contact phase at 25 mm (edge 5.7 mm deep, gamma 5.8 deg, V/N 0.634 at sliding) resists more than the rigid core "
+    "locked where it left the edge (gamma 0, V/N 0.5): transfer/contact 0.78, not > 1 as Fig. 16 has it",
+)
+def test_locked_core_resists_more_than_the_soft_contact(problem):
+    """Paper Sec. IV, Fig. 16: 'stiffer fingertips are preferable because they can resist large external forces'."""
+    plan = graspopt.plan(problem)
+    assert plan.values["transfer_contact_ratio"] > 1.0
 
 
 def nlp_sheet(problem):
@@ -130,19 +143,19 @@ def test_planner_not_below_a_dense_grid(nlp, optimum):
     assert optimum.load >= best * (1 - 1e-6)
     assert abs(optimum.load - best) <= 0.01 * best
     assert s_best == pytest.approx(optimum.stroke, rel=1e-6) and p_best == pytest.approx(optimum.p0, rel=1e-6)
-    # along every row the resistible force rises with p0 (the stiffer bag tilts its contact less)
+    # along every row the resistible force rises with p0 (the stiffer bag presses the edge harder)
     assert np.all(np.diff(gs["load"], axis=0)[np.isfinite(np.diff(gs["load"], axis=0))] > 0)
 
 
 def test_p0_is_a_decision_with_a_positive_multiplier(nlp, optimum):
     """No tie-break: pinning p0 below p0_max (with the stroke free) loses resistible force, at the rate the
-    bound's multiplier predicts (first order, 5 %)."""
-    lower = nlp.solve(fix_p0=nlp.p0_max - 1e3, warm=False)
+    bound's multiplier predicts (first order over 0.25 kPa, 5 %)."""
+    lower = nlp.solve(fix_p0=nlp.p0_max - 250.0, warm=False)
     assert lower.success
     assert lower.load < optimum.load * (1 - 1e-4)
     lam = optimum.raw["lam_x"][3]  # CasADi: > 0 on an active upper bound; = dq/d(p0 [kPa]) at the optimum
     assert lam > 0
-    predicted = lam * 1.0 * nlp.sheet.f_cr  # [N] for 1 kPa
+    predicted = lam * 0.25 * nlp.sheet.f_cr  # [N] for 0.25 kPa
     assert optimum.load - lower.load == pytest.approx(predicted, rel=0.05)
 
 

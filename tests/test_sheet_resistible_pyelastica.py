@@ -8,16 +8,16 @@ nodes rest on the fingertips, rotation free, with the tip apexes δ_dsp/2 inside
 
 - along the grasp axis each end node feels the tip's force–indentation law F(d) (mechanics.sheet_tips: the fluid
   bag's membrane-wrap law, the silicone spring; rigid: a penalty spring of 2e5 N/m, 7 µm at 1.4 N);
-- across it the tip's tangential stiffness k_t (rigid: the same penalty), so the end migrates by z = V / k_t;
+- across it a stiff penalty (the same 2e5 N/m): the edge held in its dent;
 - the central load Q acts on the middle node in the bulge direction.
 
 At the model's resistible force Q* (:func:`~graspopt.mechanics.sheet.grasp.resistible_force`, the scipy BVP) the
-simulated end forces N, V and the migration z give the friction utilisation about the tilted normal
-(β = z / r for the deformable tips, 0 for the rigid one)::
+simulated end forces N and V give the friction utilisation about the normal tilted by the tip's envelopment
+(β = −γ, :mod:`graspopt.mechanics.sheet.tips`; 0 for the rigid one)::
 
     u = (N sin β + V cos β) / (μ (N cos β − V sin β))
 
-which is 1 exactly at the limit. u grows at least in proportion to Q (V = Q/2 while N falls and β grows with Q), so
+which is 1 exactly at the limit. u grows at least in proportion to Q (V = Q/2 while N falls), so
 |u − 1| ≤ 5 % bounds the error of Q* by 5 %. The comparison model uses the rod's own section (the same E I and the
 rod's axial stiffness E' π r² — the sheet's is 13 x larger, a 0.02 mm difference at these forces), with the
 fluid tip's edge geometry of the real 0.41 mm sheet. Strokes cover the valid regime, 5–25 mm.
@@ -55,7 +55,7 @@ def _tip_forces(tip, stroke: float, x: np.ndarray) -> dict[str, tuple[float, flo
             n = K_PENALTY * d
         else:
             n = tip.force(d)
-        kt = K_PENALTY if tip.rigid else tip.tangential_stiffness(max(d, 0.0))
+        kt = K_PENALTY  # the edge held in its dent (the FE's envelopment shifts it a fraction of a mm)
         out[side] = (n, kt * x[1, idx], d, x[1, idx])
     return out
 
@@ -103,7 +103,7 @@ def simulate(tip, stroke: float, load: float) -> dict[str, float]:
     for _ in range(int(round(T_END / DT))):
         t = stepper.step(sim, t, DT)
     n, v, d, z = _tip_forces(tip, stroke, rod.position_collection)["L"]
-    beta = 0.0 if tip.rigid else abs(z) / tip.surface_radius
+    beta = tip.tilt(v, max(d, 0.0))  # the model's envelopment tilt at sliding (−γ): the cone the rod is checked on
     c, s = math.cos(beta), math.sin(beta)
     v = abs(v)
     return {

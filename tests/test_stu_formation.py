@@ -135,11 +135,8 @@ def test_certified_states_keep_the_joint_limits(melon):
     assert plan.details["joint_limits_ok"] and plan.details["wire_slack_ok"]
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="issue 23 point 2: the finger body has no contact in the statics; in the BOHE "
-    "holds the free tip beyond the tip cups curls into the object (melon -4.3 mm, soccer -2.9 mm)",
-)
 def test_no_plan_has_the_body_inside_the_object(melon):
+    """Issue 23 point 2: the skin's smallest clearance from the object (the formation's geometric measure of the
+    hold configuration) is at least -0.05 mm (the issue's bound)."""
     _, plan = melon
     assert plan.details["min_body_clearance_mm"] >= -0.05

@@ -83,13 +83,21 @@ def test_small_displacements_agree_with_the_wrap_linearisation(soccer):
 
 def test_plan_hold_state_is_the_nonlinear_hold_at_its_stroke(soccer):
     """The plan's hold state (``si["hold_q"]``) is an equilibrium, recomputed here from Pinocchio FK,
-    Jacobians and the cup springs written out again (ring cups: tilt springs kn r^2/2, torsion kt r^2):
-    the object's displacement is solved from the force balance, the wire tensions from the joint
-    balance, and what is left over must vanish."""
+    Jacobians and the cup springs written out again (ring cups: tilt springs kn r^2/2, torsion kt r^2) about the
+    planner's formed reference, and the skin's contacts from the formation's own gap function (its gradients by
+    the planar chain): the object's displacement is solved from the force balance (a root in 3 unknowns), the wire
+    tensions from the joint balance, and what is left over must vanish."""
+    from scipy.optimize import fsolve
     from scipy.spatial.transform import Rotation
 
-    prob, model, wrap, st = soccer
+    from graspopt.mechanics.stu.formation import _gaps
+    from graspopt.mechanics.stu.formed_state import reference_statics
+
+    prob, model, _, _ = soccer
     plan = graspopt.plan(prob)
+    _, ref = reference_statics(prob.gripper, prob.object.radius, prob.object.kind, "bohe", model)
+    wrap, st = ref.wrap, ref.st
+    bm = st.body_model
     assert prob.task.cup_model == "ring"
     g = np.array([0.0, 0.0, 0.42 * G])
     q = np.asarray(plan.si["hold_q"])
@@ -103,10 +111,27 @@ def test_plan_hold_state_is_the_nonlinear_hold_at_its_stroke(soccer):
         R0 = model.frame_placement(st.q, name).rotation
         R1 = model.frame_placement(q, name).rotation
         Rc.append((R1 @ R0.T @ st.frames[i], Rotation.from_matrix(R1 @ R0.T).as_rotvec()))
-    # force balance sum_c Rc K Rc^T (p_c - a0_c - du) + g = 0 is linear in du (no rotation: symmetric load)
-    A = sum(R @ K @ R.T for R, _ in Rc)
-    du = np.linalg.solve(A, sum(R @ K @ R.T @ (p[i] - a0[i]) for i, (R, _) in enumerate(Rc)) + g)
-    rhs = st.k * q
+
+    def body(du):
+        """Per finger: the skin's forces on the object (3,) and on the joints (nq,) at the object offset du."""
+        F, tq = np.zeros(3), np.zeros(st.nq)
+        for side, sign in ((0, 1.0), (1, -1.0)):
+            idx = bm.joints[side]
+            c2 = np.array([sign * (wrap.center[1] + du[1]), wrap.center[2] + du[2]])
+            gap, grad = _gaps(bm.chain, q[idx], c2, prob.object.radius, False, False)
+            w, _ = bm.forces(gap, np.arange(gap.size) + side * gap.size)
+            pts, _ = bm.chain.points(q[idx], bm.chain.body_seg, bm.chain.body_xi, jac=False)
+            d = np.stack([np.zeros(gap.size), sign * pts[:, 0] - wrap.center[1] - du[1], pts[:, 1] - c2[1]], axis=1)
+            F += (w[:, None] * d / np.linalg.norm(d, axis=1)[:, None]).sum(axis=0)
+            tq[idx] += grad.T @ w
+        return F, tq
+
+    def balance(du):  # no rotation: symmetric load
+        cups = sum(R @ K @ R.T @ (p[i] - (a0[i] + du)) for i, (R, _) in enumerate(Rc))
+        return cups + body(du)[0] + g
+
+    du = fsolve(balance, np.zeros(3), xtol=1e-14)
+    rhs = st.k * q + body(du)[1]
     moment = np.zeros(3)
     for i, name in enumerate(st.names):
         R, th = Rc[i]
@@ -115,17 +140,18 @@ def test_plan_hold_state_is_the_nonlinear_hold_at_its_stroke(soccer):
         J = model.frame_jacobian(q, name, "local_world_aligned")
         rhs = rhs + J[:3].T @ F + J[3:].T @ tau
         moment += np.cross(a0[i] + du - (wrap.center + du), F) + tau
-    # finger balance K q - D lam + sum J^T [F; tau] = r, with r = 0 on free joints and r >= 0 on joints resting
+    assert np.max(np.abs(balance(du))) < 1e-9
+    # finger balance K q - D lam + sum J^T [F; tau] + skin = r, with r = 0 on free joints and r >= 0 on joints resting
     # on their lower limit (q = 0: the finger cannot bend outward)
     free = q > 1e-12
     lam, *_ = np.linalg.lstsq(st.D[free], rhs[free], rcond=None)
-    # Newton's tolerance 1e-6 N per 50 mm lever (seen: 8e-10 N m left over, tension and du to ~1e-9 rel)
+    # Newton's tolerance 1e-8 N per 50 mm lever of the planner's holds
     assert np.max(np.abs(rhs - st.D @ lam)[free]) < 0.05 * 1e-6
-    assert (~free).sum() >= 4 and (rhs - st.D @ lam)[~free].min() > -0.05 * 1e-6 and q.min() >= -1e-12
+    assert (rhs - st.D @ lam)[~free].min(initial=0.0) > -0.05 * 1e-6 and q.min() >= -1e-12
     assert np.max(np.abs(moment)) < 0.05 * 1e-6
     assert plan.values["tendon_tension_n"] == pytest.approx(float(np.max(lam)), rel=1e-6)
     assert float(np.max(st.D.T @ q)) == pytest.approx(plan.si["tendon_stroke"], abs=1e-9)  # the locked spool, 1 nm
-    assert plan.details["object_hold_displacement_mm"] == pytest.approx(np.linalg.norm(du) * 1e3, rel=1e-6)
+    assert plan.details["object_hold_displacement_mm"] == pytest.approx(np.linalg.norm(du) * 1e3, rel=1e-5)
     # plumbing (the same Newton solver, checked independently in the first test): the plan's hold_q
     h = nonlinear_hold(model, st, wrap.center, plan.si["tendon_stroke"], g, ring=True)
     assert np.max(np.abs(q - h.q)) < 1e-6
@@ -186,10 +212,12 @@ def test_winding_path_of_a_heavy_ball_is_found_and_is_an_equilibrium():
     data["object"].update(radius_mm=128.96, mass_g=785.9, friction=0.55)
     data["task"].update(cup_model="point", vacuum_kpa=55.9)
     prob = parse_problem(data, name="heavy ball")
-    # the planner's own verdict: the hold exists, the grasp is too weak at that vacuum (not a solver failure)
-    with pytest.raises(Infeasible) as e:
+    # the planner's own verdict, not a solver failure: with the skin taking the squeeze (the formed reference) no
+    # stroke keeps every cup in its cone in the hold at 55.9 kPa (before the skin was in contact: the hold existed
+    # and was too weak, group "required_force")
+    with pytest.raises(Infeasible, match="does not hold the object") as e:
         graspopt.plan(prob)
-    assert e.value.group == "required_force"
+    assert e.value.group == "hold"
     model = stu_model(prob.gripper)
     wrap, st = statics_at_wrap(prob.gripper, prob.object.radius, "bohe", model)
     g = np.array([0.0, 0.0, 0.7859 * G])

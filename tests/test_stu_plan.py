@@ -29,13 +29,16 @@ def _hold_maps(prob, plan):
     """The plan's statics rebuilt here: the wrap, Newton's nonlinear hold at the plan's stroke, the maps
     linearised there (what the planner's fixed point converges to, within 1 nm of stroke)."""
     from graspopt.kinematics.model import stu_model
+    from graspopt.mechanics.stu.formed_state import reference_statics
     from graspopt.mechanics.stu.hold import nonlinear_hold
-    from graspopt.mechanics.stu.statics import statics_at_wrap, statics_maps
+    from graspopt.mechanics.stu.statics import statics_maps
     from graspopt.planning.planners.stu import load_directions
 
     model = stu_model(prob.gripper)
     mode = plan.values["mode"]
-    wrap, st = statics_at_wrap(prob.gripper, prob.object.radius, mode, model)
+    # the planner's reference: the formed configuration, the body in contact (graspopt.mechanics.stu.formed_state)
+    _, ref = reference_statics(prob.gripper, prob.object.radius, prob.object.kind, mode, model)
+    wrap, st = ref.wrap, ref.st
     g = np.array([0.0, 0.0, prob.object.mass * G])
     ring = prob.task.cup_model == "ring"
     hold = nonlinear_hold(model, st, wrap.center, plan.si["tendon_stroke"], g, ring=ring)
@@ -216,6 +219,9 @@ def test_plan_contact_forces_balance_the_object():
             tau = np.einsum("cij,cj->ci", hs.frames, x["w"][:, 3:])
             net_f = f.sum(axis=0) + load * np.asarray(d["direction"]) + weight
             net_m = np.cross(hs.r, f).sum(axis=0) + tau.sum(axis=0)
+            if hs.body is not None:  # the skin's contacts: along the object's normal at each point (force, moment)
+                net_f += hs.body.U[:, :3].T @ x["wb"]
+                net_m += hs.body.U[:, 3:].T @ x["wb"]
             # linear solve of well-scaled statics: 1e-9 N, N m (the loads are O(10 N))
             assert np.max(np.abs(net_f)) < 1e-9 and np.max(np.abs(net_m)) < 1e-9
             # finger statics through Pinocchio's Jacobians at the hold, evaluated afresh: K q - D λ = -Σ Jᵀ f
@@ -225,14 +231,19 @@ def test_plan_contact_forces_balance_the_object():
             for c, name in enumerate(hs.names):
                 J = model.frame_jacobian(hs.q, name, "local_world_aligned")
                 rhs -= J[:3].T @ f[c] + J[3:].T @ tau[c]
+            if hs.body is not None:
+                rhs -= hs.body.a.T @ x["wb"]
             # joints resting on their lower limit in the hold stay there (δq = 0); their row carries the limit's
             # reaction instead
             lk = np.zeros(hs.nq, dtype=bool) if hs.locked is None else hs.locked
             assert lk.any() and np.all(np.abs(q[lk]) < 1e-12)
             np.testing.assert_allclose(lhs[~lk], rhs[~lk], atol=1e-9)
-        # the first slip is the limit: feasible (IPM tolerance 1e-7 relative), 1 % more is not (by > 1e-4)
+        # the first slip is the limit: feasible (IPM tolerance 1e-7 relative), and 1 % more is not (by > 1e-4), or
+        # the certificate is the event-driven first slip that releases a joint from its limit (below the cones')
         assert _cone_slack(prob, plan, maps.state(s, d["first_slip_force_n"], k)) > -1e-7
-        assert _cone_slack(prob, plan, maps.state(s, 1.01 * d["first_slip_force_n"], k)) < -1e-4
+        if d["first_slip_force_n"] != pytest.approx(d["first_slip_with_limit_release_n"], rel=1e-8):
+            assert _cone_slack(prob, plan, maps.state(s, 1.01 * d["first_slip_force_n"], k)) < -1e-4
+            assert d["first_slip_force_n"] < d["first_slip_with_limit_release_n"]
         assert d["planned_force_n"] > d["first_slip_force_n"]
 
 
@@ -427,15 +438,19 @@ def test_small_displacement_flag(fname):
     """The statics are linearised at the nonlinear hold state (successive linearisation). Recomputed here:
     the hold's distance from the wrap (Newton's hold at the plan's stroke against the wrap's q, to 1e-6
     rad as the hold tests), and every state at the first slip within 0.1 rad of the hold (the linear
-    maps rebuilt at the hold)."""
+    maps rebuilt at the hold, the states those of the slip analysis on them: the certified states, with the joints
+    on their limits and the skin points released where it settles them, issue 23 point 5)."""
+    from graspopt.planning.stu.slip_plan import plan_slip_forces
+
     prob = graspopt.load_problem(ROOT / "problems" / fname)
     plan = graspopt.plan(prob)
     _, st, hold, maps, names = _hold_maps(prob, plan)
     assert plan.details["hold_from_wrap_max_rad"] == pytest.approx(np.max(np.abs(hold.q - st.q)), abs=1e-6)
     s = plan.si["tendon_stroke"]
     by = plan.values["resistible_force_by_direction_n"]
+    paths = {nm: r.path for nm, r in plan_slip_forces(prob, plan).items()}
     dq = [np.max(np.abs(maps.state(s, 0.0, None)["dq"]))]
-    dq += [np.max(np.abs(maps.state(s, by[nm], k)["dq"])) for k, nm in enumerate(names)]
+    dq += [np.max(np.abs(paths[nm].state_at(by[nm])["dq"])) for nm in names]
     assert max(dq) <= 0.1
     assert plan.details["hold_joint_displacement_max_rad"] == pytest.approx(max(dq), abs=1e-6)
     assert plan.details["small_displacement_ok"] is bool(max(dq) <= 0.1)

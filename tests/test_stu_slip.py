@@ -15,10 +15,11 @@ import pytest
 
 import graspopt
 from graspopt.kinematics.model import stu_model
+from graspopt.mechanics.stu.formed_state import reference_statics
 from graspopt.mechanics.stu.hold import nonlinear_hold
-from graspopt.mechanics.stu.statics import statics_at_wrap, statics_maps
+from graspopt.mechanics.stu.statics import statics_maps
 from graspopt.planning.planners.stu import load_directions
-from graspopt.planning.stu.slip import plan_slip_forces
+from graspopt.planning.stu.slip_plan import plan_slip_forces
 from graspopt.planning.stu.socp import StaticsProblem, StaticsSOCP
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -36,7 +37,8 @@ def own_socp(soccer):
     and Newton's hold at the plan's stroke, one StaticsSOCP per direction (states=(k,))."""
     prob, plan = soccer
     model = stu_model(prob.gripper)
-    wrap, st = statics_at_wrap(prob.gripper, prob.object.radius, plan.values["mode"], model)
+    _, ref = reference_statics(prob.gripper, prob.object.radius, prob.object.kind, plan.values["mode"], model)
+    wrap, st = ref.wrap, ref.st  # the planner's formed reference
     g = np.array([0.0, 0.0, prob.object.mass * 9.80665])
     ring = prob.task.cup_model == "ring"
     hold = nonlinear_hold(model, st, wrap.center, plan.si["tendon_stroke"], g, ring=ring)
@@ -62,16 +64,18 @@ def test_first_slip_is_the_socp_certificate(soccer, own_socp):
     """The incremental analysis' first saturation (a linear solve and its first cone crossing in closed
     form) against the conic program's optimum for that direction, solved by the test (rel 1e-7: IPM
     ~1e-8, hold 1 nm of stroke; measured ~3e-9), both with the hold's joints at their lower limits kept
-    there. Released where the load lifts them off, the pull F1 slips later (the root follows the ball) and the
-    plan reports that too; the lateral F2 lifts none."""
+    there. Released where the load lifts them off, the pull F1 slips at another load (the root follows the ball)
+    and the plan reports that too; the lateral F2 lifts none."""
     prob, plan = soccer
-    res = plan_slip_forces(prob, plan, limits=False)
+    res = plan_slip_forces(prob, plan, limits=False, body="bilateral")  # (the SOCP's model of the skin)
     assert set(res) == set(own_socp)
     for name, t in own_socp.items():
         assert res[name].first_slip == pytest.approx(t, rel=1e-7), name
     free = plan_slip_forces(prob, plan)
     assert free["F2"].first_slip == pytest.approx(own_socp["F2"], rel=1e-7)
-    assert free["F1"].first_slip > 1.01 * own_socp["F1"]
+    # the release matters along the pull F1 (measured 13.45 N against 13.82 N, -2.7 %: with the skin in contact a
+    # released root lets the cups slip earlier; before the skin was in contact F1 slipped over 1 % later)
+    assert abs(free["F1"].first_slip / own_socp["F1"] - 1.0) > 0.01
     reported = {d["name"]: d["first_slip_with_limit_release_n"] for d in plan.details["directions"]}
     # plumbing: the plan's own call (rel 1e-8: measured 1.4e-9 with the cups on the skin)
     assert reported["F1"] == pytest.approx(free["F1"].first_slip, rel=1e-8)
@@ -138,8 +142,11 @@ def test_plan_reports_the_slip_force_as_planned_and_first_slip_as_certificate(so
         # plumbing: the planner reports plan_slip_forces' number (the same code path). The independent
         # check of the slip force is MuJoCo's, test_validate_mujoco.py (soccer F2 within 5 %).
         assert d["planned_force_n"] == pytest.approx(res[d["name"]].force, rel=1e-4)
-        # the reported first slip against the test's own per-direction SOCP (rel 1e-5, as above)
-        assert d["first_slip_force_n"] == pytest.approx(own_socp[d["name"]], rel=1e-5)
+        # the reported first slip against the test's own per-direction SOCP (rel 1e-5, as above), or below it where
+        # the event-driven first slip with the limits released binds (the soccer ball's F1 since the skin is in
+        # contact: 13.45 N against the cones' 13.82 N)
+        own = min(own_socp[d["name"]], res[d["name"]].first_slip)
+        assert d["first_slip_force_n"] == pytest.approx(own, rel=1e-5)
         assert d["planned_force_n"] > d["first_slip_force_n"]
 
 

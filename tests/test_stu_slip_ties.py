@@ -20,8 +20,9 @@ import pytest
 
 import graspopt
 from graspopt.kinematics.model import stu_model
+from graspopt.mechanics.stu.formed_state import reference_statics
 from graspopt.mechanics.stu.hold import RELINEARISE_HOLD_TOL, nonlinear_hold
-from graspopt.mechanics.stu.statics import statics_at_wrap, statics_maps, tangent_system
+from graspopt.mechanics.stu.statics import statics_maps, tangent_system
 from graspopt.planning.stu import slip as stu_slip
 from graspopt.planning.stu.slip import force_at_slip
 
@@ -35,7 +36,8 @@ def _inputs(name: str):
     plan = graspopt.plan(prob)
     g, obj, task = prob.gripper, prob.object, prob.task
     model = stu_model(g)
-    wrap, st = statics_at_wrap(g, obj.radius, plan.values["mode"], model)
+    _, ref = reference_statics(g, obj.radius, obj.kind, plan.values["mode"], model)
+    wrap, st = ref.wrap, ref.st  # the planner's formed reference
     gravity = np.array([0.0, 0.0, obj.mass * 9.80665 if task.gravity else 0.0])
     ring, mb = task.cup_model == "ring", task.moment_balance
     dirs = np.array([d["direction"] for d in plan.details["directions"]], dtype=float)
@@ -104,6 +106,11 @@ def _stepped(maps, stroke, vacuum, mu, cup_area, k, *, h, slip=1e-3, lost=10e-3,
     G0[:, :nq] = kc[:, None] * Aq
     G0[:, nq : nq + nu] = -kc[:, None] * Au
     d = maps.directions[k]
+    body = st.body if st.body is not None and st.body.nb else None
+    if body is not None:  # w_b = w_b,ref + Gb0 x
+        Gb0 = np.zeros((body.nb, n0))
+        Gb0[:, :nq] = body.k[:, None] * body.a
+        Gb0[:, nq : nq + nu] = -body.k[:, None] * body.U[:, :nu]
     locked = np.zeros(nq, bool) if st.locked is None else np.asarray(st.locked, bool).copy()
     slack: set[int] = set()
     sliding: dict[tuple[int, str], np.ndarray] = {}  # mode -> its slide's unit direction (scaled components)
@@ -126,6 +133,13 @@ def _stepped(maps, stroke, vacuum, mu, cup_area, k, *, h, slip=1e-3, lost=10e-3,
         A[nq : nq + nu] = Au.T @ G
         b[nq : nq + nu] = -Au.T @ wref
         b[nq : nq + 3] -= maps.gravity + t * d
+        if body is not None:  # the finger body's contacts (one-component springs of the cups' form)
+            Gb = np.zeros((body.nb, n))
+            Gb[:, :n0] = Gb0
+            A[:nq] += body.a.T @ Gb
+            b[:nq] -= body.a.T @ body.w_ref
+            A[nq : nq + nu] += body.U[:, :nu].T @ Gb
+            b[nq : nq + nu] -= body.U[:, :nu].T @ body.w_ref
         # tendon rows: Dᵀ (q + δq) = stroke, or λ_f = 0 for a slack wire
         A[nq + nu : n0, :nq] = st.D.T
         b[nq + nu : n0] = stroke - st.D.T @ st.q
@@ -193,6 +207,8 @@ def _stepped(maps, stroke, vacuum, mu, cup_area, k, *, h, slip=1e-3, lost=10e-3,
                 continue
             qt = st.q + x[:nq]
             reac = st.k * qt - st.D @ lam + Aq.T @ w.reshape(-1)
+            if body is not None:
+                reac += body.a.T @ (body.w_ref + Gb0 @ x[:n0])
             rel = [j for j in np.flatnonzero(locked) if reac[j] < -1e-9]
             lk = [j for j in np.flatnonzero(~locked) if qt[j] < -1e-12]
             if rel or lk:
@@ -230,6 +246,12 @@ def _mirror(st, axis: int) -> dict[int, int]:
     return out
 
 
+@pytest.mark.xfail(
+    strict=True,
+    reason="finding (issue 23 points 1-2): from the formed reference with the body in contact the pen's F1 is no "
+    "longer a bifurcation: all four cups reach their cones at one load and slide together in one stage (5.62825 N, "
+    "no tie note); stiffness imperfections of 1e-4..1e-3 take 4 stages and land up to 8e-6 lower (5.62782-5.62824 N)",
+)
 def test_pen_f1_is_symmetric_and_decided_by_rates(pen):
     """The pen's F1 (along the fingers' symmetry plane): its four cups reach their cones at one load. The result
     takes no tie-break: the sliding set is its own mirror image in both of the grasp's mirror planes (found from
@@ -262,6 +284,12 @@ def test_pen_f1_perturbed_approaches_the_tied_result(pen, monkeypatch, cup, eps)
     assert res.first_slip == pytest.approx(tied.first_slip, rel=1e-5)
 
 
+@pytest.mark.xfail(
+    strict=True,
+    reason="finding (issue 23 points 1-2): from the formed reference with the body in contact the pen's F1 is no "
+    "longer a bifurcation: all four cups reach their cones at one load and slide together in one stage (5.62825 N, "
+    "no tie note); stiffness imperfections of 1e-4..1e-3 take 4 stages and land up to 8e-6 lower (5.62782-5.62824 N)",
+)
 @pytest.mark.parametrize("eps", [1e-4, -1e-4, 1e-3])
 def test_pen_f1_tied_result_is_the_least_under_larger_imperfections(pen, monkeypatch, eps):
     """The pen's F1 sits at a bifurcation: with one finger's pair sliding, the other pair rests exactly on its

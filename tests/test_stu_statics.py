@@ -28,10 +28,12 @@ def _maps_at_plan_hold(prob, plan, dirs, gravity, ring=True):
     """The statics linearised at the nonlinear hold state of the plan's stroke (what the planner's fixed
     point converges to, within 1 nm of stroke), rebuilt here from the wrap and Newton's method."""
     from graspopt.kinematics.model import stu_model
+    from graspopt.mechanics.stu.formed_state import reference_statics
     from graspopt.mechanics.stu.hold import nonlinear_hold
 
     model = stu_model(prob.gripper)
-    wrap, st = statics_at_wrap(prob.gripper, prob.object.radius, "bohe", model)
+    _, ref = reference_statics(prob.gripper, prob.object.radius, prob.object.kind, "bohe", model)
+    wrap, st = ref.wrap, ref.st  # the planner's formed reference
     hold = nonlinear_hold(model, st, wrap.center, plan.si["tendon_stroke"], gravity, ring=ring)
     return statics_maps(hold.statics, dirs, gravity, moment_balance=True, ring=ring)
 

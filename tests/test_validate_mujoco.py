@@ -112,11 +112,13 @@ def _check(result, hold=0.9):
         assert d.ratio >= hold, f"{result.problem} {d.name}: MuJoCo {d.sim_slip_force_n:.4g} N < {hold} x plan"
 
 
+@pytest.mark.slow  # a strict xfail of 19 s: the finding stays in `make slow`
 @pytest.mark.xfail(
     strict=True,
-    reason="finding (issue 23 point 3): with the cup lips on the skin surface (stuform) the soccer ball's F2 first "
-    "slips in MuJoCo at 2.77 N against a 3.00 N certificate (0.924; 0.997 with the lips on the board's mid-plane); "
-    "the 1 mm slide holds (4.28 N against 4.24 N planned)",
+    reason="finding (issue 23): from the formed reference with the skin in contact the soccer ball's F2 first slips in "
+    "MuJoCo at 1.54 x its certificate (F1 1.43 x: point 3 holds here) and the wire settles at 12.58 N against the "
+    "plan's 12.60 N, but MuJoCo's fingers settle 1.85 mrad from the plan's hold (bound 1 mrad): MuJoCo's skin is a "
+    "box per segment with the object's friction, the planner's a row of frictionless points",
 )
 def test_soccer_ball_lateral_holds_and_settles_at_the_planned_tension():
     prob = graspopt.load_problem("problems/stu_soccer_ball.toml")

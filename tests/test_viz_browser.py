@@ -44,7 +44,7 @@ def _shots(tmp_path: Path) -> Path:
     return d
 
 
-@pytest.mark.parametrize("problem", ["stu_melon", "potato_chip"])
+@pytest.mark.parametrize("problem", ["stu_melon", "sushi_rice"])
 def test_grasp_page_renders(page, tmp_path, problem):
     html = tmp_path / "grasp.html"
     assert main(["view", str(ROOT / "problems" / f"{problem}.toml"), "-o", str(html)]) == 0
@@ -67,7 +67,7 @@ def test_index_page_renders(page, tmp_path):
     assert main(["demo", "--out", str(out), "--only", "view"]) == 0
     index = out / "index.html"
     text = index.read_text()
-    for name in ("grasp_stu_melon.html", "grasp_potato_chip.html", "grasp_pet_sheet.html"):
+    for name in ("grasp_stu_melon.html", "grasp_sushi_rice.html", "grasp_pet_sheet.html"):
         assert f'src="{name}"' in text
     page.open(index.as_uri(), settle=1.5)
     assert page.errors() == []

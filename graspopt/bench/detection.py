@@ -194,6 +194,7 @@ def run(quick: bool) -> list[BenchRow]:
     )
     rows.extend(_ruptures_rows(quick))
     rows.extend(_compare_rows(quick))
+    rows.extend(_block_compare_rows(quick))
     return rows
 
 
@@ -242,3 +243,47 @@ def _compare_rows(quick: bool) -> list[BenchRow]:
 def sensor_samples(curve) -> int:
     """Samples of :func:`graspopt.detection.compare.sensor_log`'s default log along ``curve``."""
     return int((0.5 + (2e-3 + float(curve[0][-1])) / 2e-3) * 200.0)
+
+
+def block_curves() -> dict[str, tuple]:
+    """``{case: (strokes [m], pressure [Pa], physical CP [m])}``: the FE-built block law
+    (:class:`~graspopt.mechanics.fragile.block.BlockPlantModel`) on every FE case's geometry, over the strokes of
+    its physical CP's fit, with that CP."""
+    from graspopt.validation.fe.cases import CASES
+    from graspopt.validation.fe.report import lumped_model
+
+    out = {}
+    for c in CASES:
+        m = lumped_model(c)
+        s = m.cp_strokes()
+        out[c.name] = (s, m.intact_state(s).pressure, m.physical_cp())
+    return out
+
+
+def _block_compare_rows(quick: bool) -> list[BenchRow]:
+    """The CP tests side by side on the block law's curves (the FE cases' geometries, CP = the plant's physical
+    CP): rows ``detection.cp_compare.block.<test>``, median stop / CP with p95, p5 and misses in ``extra``."""
+    from graspopt.detection.compare import GOAL_MEDIAN, GOAL_P95, compare
+
+    curves = block_curves()
+    methods = ("drmse", "slope", "cusum") if quick else ("drmse", "slope", "cusum", "pelt", "bocpd")
+    seeds = (0,) if quick else (0, 1, 2)
+    rows, base = [], None
+    for m in methods:
+        r = compare(curves, (m,), seeds=seeds)[m]
+        if m == "drmse":
+            base = r["median"]
+        rows.append(
+            BenchRow(
+                NAME,
+                f"CP test {m} on {len(curves)} block-law curves x {len(seeds)} seeds: stop / physical CP",
+                r["median"],
+                "x CP",
+                baseline_name="drmse (paper, 7 Pa)" if m != "drmse" else None,
+                baseline_value=base if m != "drmse" else None,
+                target=f"median <= {GOAL_MEDIAN}, p95 <= {GOAL_P95}",
+                extra={"p95": r["p95"], "p5": r["p5"], "missed": r["missed"], "meets_goal": r["meets_goal"]},
+                key=f"detection.cp_compare.block.{m}",
+            )
+        )
+    return rows

@@ -6,7 +6,7 @@
   ratio = period / tick (the headroom; the issue's target is tick ≤ 100 µs, i.e. ratio ≥ 10; stretch 50 µs).
 - **simulated run speed** [× real time]: a complete grasp (plant + :class:`~graspopt.execution.sim.
   SimulatedGripper` with its default sensor model + safety + controller) at 1 kHz, simulated seconds per wall
-  second, for the problem files' plans (potato chip: gelatin's class is refused, PET sheet, STU soccer ball; :mod:`graspopt.execution.runner`
+  second, for the problem files' plans (sushi rice piece: the five foods' classes are refused, PET sheet, STU soccer ball; :mod:`graspopt.execution.runner`
   builds them as ``graspopt run`` does, without the log). Baseline: real time (1×); target ≥ 50×.
 - **protocol round trips** [ms per ``read``]: ModbusGripper against the pymodbus emulator on 127.0.0.1 (five
   requests per read) and SerialVacuumBoard against the MCU emulator on a pty (one request), with a negligible
@@ -71,7 +71,7 @@ def _setups():
     import graspopt
 
     out = {}
-    for kind, name in (("suction", "stu_soccer_ball"), ("sheet", "pet_sheet"), ("fragile", "potato_chip")):
+    for kind, name in (("suction", "stu_soccer_ball"), ("sheet", "pet_sheet"), ("fragile", "sushi_rice")):
         prob = graspopt.load_problem(_problems_dir() / f"{name}.toml")
         out[kind] = (prob, graspopt.plan(prob))
     return out

@@ -25,15 +25,17 @@ def _inputs(name: str):
     import graspopt
     from graspopt._units import G0
     from graspopt.kinematics.model import stu_model
+    from graspopt.mechanics.stu.formed_state import reference_statics
     from graspopt.mechanics.stu.hold import RELINEARISE_HOLD_TOL, nonlinear_hold
-    from graspopt.mechanics.stu.statics import statics_at_wrap, statics_maps
+    from graspopt.mechanics.stu.statics import statics_maps
 
     root = Path(__file__).resolve().parents[2] / "problems"
     prob = graspopt.load_problem(root / f"stu_{name}.toml")
     plan = graspopt.plan(prob)
     g, obj, task = prob.gripper, prob.object, prob.task
     model = stu_model(g)
-    wrap, st = statics_at_wrap(g, obj.radius, plan.values["mode"], model)
+    _, ref = reference_statics(g, obj.radius, obj.kind, plan.values["mode"], model)  # the planner's formed reference
+    wrap, st = ref.wrap, ref.st
     gravity = np.array([0.0, 0.0, obj.mass * G0 if task.gravity else 0.0])
     ring, mb = task.cup_model == "ring", task.moment_balance
     det = plan.details

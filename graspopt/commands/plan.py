@@ -75,15 +75,32 @@ def _sheet(d: dict[str, Any]) -> list[str]:
     return lines
 
 
+#: what the plan's ``detector`` stops on, for the plain summary
+_CP_TESTS = {
+    "slope": "the slope test (the windowed slope of the pressure stops changing: a linear section after a convex one)",
+    "cusum": "the CUSUM test (accumulated evidence that the windowed slope of the pressure stopped changing)",
+    "pelt": "windowed online PELT (ruptures)",
+    "bocpd": "Bayesian online change-point detection",
+}
+
+
 def _fragile(d: dict[str, Any]) -> list[str]:
+    det = d.get("detector") or "drmse"
+    drmse = f"ΔRMSE (quadratic minus cubic fit error) above {_g(d.get('threshold_kpa'), 'kPa')}"
+    margin = d.get("worst_margin_mm")
     return [
         f"approach: {_g(d.get('approach_speed_mm_per_s'), 'mm/s')} from {_g(d.get('start_gap_mm'), 'mm')} away, "
         f"fluid pressure {_g(d.get('fluid_pressure_kpa'), 'kPa')}",
-        f"stop at the change point (CP): ΔRMSE (quadratic minus cubic fit error) above {_g(d.get('threshold_kpa'), 'kPa')}",
+        f"stop at the change point (CP): {_CP_TESTS.get(det, drmse)}",
         f"expected stop over the object class: {_g(d.get('expected_stop_min_mm'), 'mm')} to "
         f"{_g(d.get('expected_stop_max_mm'), 'mm')} past contact",
         f"safety limits: stroke {_g(d.get('stroke_limit_mm'), 'mm')}, pressure {_g(d.get('pressure_limit_kpa'), 'kPa')}",
-        f"worst class member stops {_g(d.get('worst_margin_mm'), 'mm')} before it would fracture",
+        (
+            f"worst class member stops {_g(margin, 'mm')} before it would fracture"
+            if margin is None or margin > 0
+            else f"class members at risk: {_g(d.get('at_risk_fraction'))} (95 % bound "
+            f"{_g(d.get('at_risk_fraction_upper95'))}), accepted by risk_max; worst margin {_g(margin, 'mm')}"
+        ),
         f"hold: weight {_g(d.get('weight_n'), 'N')} x {_g(d.get('hold_safety_factor'))} = "
         f"{_g(d.get('hold_required_n'), 'N')} required, at least {_g(d.get('resistible_force_min_n'), 'N')} resisted",
     ]

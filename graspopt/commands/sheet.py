@@ -41,7 +41,7 @@ def register(sub) -> None:
         help="resistible force of the pinched sheet at a stroke (bent-sheet paper, Fig. 15)",
         description="Two fingertips of one kind pinch the sheet's edges with a total stroke delta_dsp from first "
         "contact; the resistible force is the largest central load before an end contact leaves its friction "
-        "cone, tilted by the contact's migration on the tip (graspopt.mechanics.sheet.tips). 'valid' says whether "
+        "cone, tilted against the load by the tip's envelopment of the edge (graspopt.mechanics.sheet.tips). 'valid' says whether "
         "the state lies in the edge-contact model's regime: stroke 5-25 % of l0 (the paper's 5-25 mm), end "
         "rotation <= 60 deg, bending strain <= --strain-allow. Sheet flags default to the paper's PET sheet.",
     )

@@ -205,6 +205,21 @@ def _table(rows: list[dict[str, Any]], cols: list[str]) -> list[str]:
     return out
 
 
+def _best_validation_lines(bv: dict[str, Any]) -> list[str]:
+    """``best_validation`` of an STU summary for people (graspopt.design.stu.validate_best)."""
+    if "per_object" not in bv:
+        return [f"best validation: {bv.get('reason', 'none')}"]
+    lines = [
+        f"best validation ({bv['engine']}, {bv['design']} design, from the {bv['start']} hand): ok {bv['ok']}, "
+        f"certificates >= the required {bv.get('hold_min_n') or 0:.4g} N: {bv.get('meets_hold_min')}, {bv['seconds']:.3g} s"
+    ]
+    cols = ["object", "case", "radius_mm", "certificate_n", "first_slip_over_certificate", "slide_1mm_over_plan", "ok"]
+    rows = [{c: r.get(c, "") if r.get(c) is not None else "-" for c in cols} for r in bv["per_object"]]
+    lines += _table(rows, cols)
+    lines += [f"  {r['object']} {r['case']}: {r['reason']}" for r in bv["per_object"] if r.get("reason")]
+    return lines
+
+
 def text_report(d: dict[str, Any]) -> str:
     """The summary table of a study run (the ``--json`` data, for people)."""
     lines = [
@@ -236,6 +251,9 @@ def text_report(d: dict[str, Any]) -> str:
                 lines.append("  limited by: " + "; ".join(opt["binding"]))
         if opt.get("error"):
             lines.append(f"  error: {opt['error']}")
+    bv = summ.pop("best_validation", None)
+    if bv:
+        lines += _best_validation_lines(bv)
     for k, v in list(summ.items()):
         if isinstance(v, list) and v and isinstance(v[0], dict) and all(not isinstance(x, list) for x in v[0].values()):
             lines.append(f"{k}:")

@@ -21,7 +21,9 @@ def register(sub) -> None:
     )
     p.add_argument("file", help="problem file (TOML) with an stu-hand gripper")
     p.add_argument(
-        "--engine", default="mujoco", help="physics engine: mujoco (STU hand), fe (sheet edges on the tips, NGSolve)"
+        "--engine",
+        default="mujoco",
+        help="physics engine: mujoco (STU hand), fe (NGSolve: sheet edges on the tips; the fluid fingertip on fragile blocks)",
     )
     p.add_argument(
         "--rate-n-per-s",

@@ -1,6 +1,6 @@
 """Demo step: one grasp of each kind in closed loop on the simulated gripper, as ``graspopt run`` does it.
 
-Fragile object (potato chip: SP → CP → stop → hold, paper 1; the gelatin class is refused by its plan), PET sheet (the Fig. 16 stiffness schedule, paper 2)
+Fragile object (a sushi rice piece, risk 5 % accepted: SP → CP → stop → hold, paper 1; the five foods' classes are refused by their plans), PET sheet (the Fig. 16 stiffness schedule, paper 2)
 and the STU hand with a soccer ball (close → vacuum → seal → lift, paper 3): plan → controller → safety layer →
 :class:`~graspopt.execution.sim.SimulatedGripper`, each run logged (CSV + JSON sidecar) under
 ``out_dir/execution``. Then one fault per kind (a stalled actuator, NaN readings, a seal leak) to show the
@@ -19,9 +19,9 @@ NAME = "execution"
 TITLE = "Execution: one grasp of each kind on the simulated gripper (plan, then controller, safety layer, driver)"
 ORDER = 90
 
-RUNS = (("potato_chip", None), ("pet_sheet", None), ("stu_soccer_ball", None))
+RUNS = (("sushi_rice", None), ("pet_sheet", None), ("stu_soccer_ball", None))
 FAULTS = (
-    ("potato_chip", "stall", 3.0, "stall"),
+    ("sushi_rice", "stall", 3.0, "stall"),
     ("pet_sheet", "nan", 5.0, "invalid_sample"),
     ("stu_soccer_ball", "leak", 1.8, "seal_loss"),
 )
@@ -143,6 +143,6 @@ def run(out_dir: Path) -> DemoResult:
             + ("" if good else "  FAILED")
         )
         data[f"{name}-{fault}"] = r
-    lines.append(f"logs in {out}/ (replay a fragile one: graspopt detect {out / 'potato_chip.csv'})")
+    lines.append(f"logs in {out}/ (replay a fragile one: graspopt detect {out / 'sushi_rice.csv'})")
     terms = ["outcome", "CP", "hold estimate", "physical CP", "δ_dsp", "p0", "vacuum", "fault"]
     return DemoResult(lines=lines, data=data, ok=ok, terms=terms)

@@ -1,4 +1,4 @@
-"""Demo step: grasp the five fragile objects of paper 1 in closed loop on the simulated gripper.
+"""Demo step: plan the five fragile foods of paper 1 and grasp in closed loop on the simulated gripper what plans.
 
 For each object: plan (p0, approach, stroke limit), run the FragileGrasp controller at 1 kHz, write the run
 log (CSV + JSON sidecar) and the detection plot (pressure with SP/CP, RMSE2/RMSE3/dRMSE as in paper 1,
@@ -20,7 +20,9 @@ TITLE = (
 )
 ORDER = 30
 
-OBJECT_FILES = ("gelatin", "soft_tofu", "sushi", "origami", "potato_chip")
+#: the five foods of paper 1 (on the block law every published class is refused) and a rice piece whose user
+#: accepts 5 % of the class at risk (problems/sushi_rice.toml)
+OBJECT_FILES = ("gelatin", "soft_tofu", "sushi", "origami", "potato_chip", "sushi_rice")
 
 
 def _problems_dir() -> Path:

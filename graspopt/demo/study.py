@@ -26,7 +26,7 @@ STUDY = {
         "cup_radius_mm": [4, 5, 6],
         "cup_pitch_mm": [12, 16],
     },
-    "settings": {"vacuum_kpa": 40},
+    "settings": {"vacuum_kpa": 40, "method": "paper"},  # the screening model: seconds for the whole grid
     "objects": [
         {"name": "A4 paper", "mu": 0.4},
         {"name": "polyethylene", "mu": 0.5},
@@ -79,7 +79,8 @@ def run(out_dir: Path) -> DemoResult:
     lines = [
         f"{serial.n_points} hand designs (a grid over root distance s, opening angle theta, finger length l, tip "
         "length l_end, cup sets, cup radius and pitch), each scored on 4 surfaces (friction 0.35 to 0.8) at 3 object "
-        f"sizes (R_max and R_min of BOHE, R_min of SOHE) at a vacuum of 40 kPa: serially in {t_serial:.2f} s, on a "
+        f"sizes (R_max and R_min of BOHE, R_min of SOHE) at a vacuum of 40 kPa with the paper's forces-only forms (a "
+        "screening model; a study's default is the planner's full statics): serially in {t_serial:.2f} s, on a "
         f"2-worker Dask cluster in {t_dask:.2f} s (cluster start included); the two results are identical "
         f"(largest relative difference {diff:.1e})"
         + (

@@ -14,7 +14,7 @@ NAME = "view"
 TITLE = "3-D views of planned grasps in the browser (meshcat, standalone HTML pages)"
 ORDER = 85  # before the execution step, which stays last
 
-PROBLEMS = ("stu_melon", "stu_soccer_ball", "potato_chip", "pet_sheet")
+PROBLEMS = ("stu_melon", "stu_soccer_ball", "sushi_rice", "pet_sheet")
 
 
 def _what(planner: str, v: dict) -> str:

@@ -77,6 +77,8 @@ class Evaluator(ABC):
     outputs: ClassVar[tuple[Output, ...]] = ()
     #: points per task when the study does not say (vectorised closed forms: large; SOCPs: small)
     default_chunk: ClassVar[int] = 1000
+    #: ``[settings]`` values renamed: ``{key: {old: new}}`` (a study file with an old value is refused naming the new)
+    renamed_settings: ClassVar[dict[str, dict[str, str]]] = {}
 
     def __init__(self, settings: Spec, objects: Sequence[Spec]) -> None:
         self.settings = settings

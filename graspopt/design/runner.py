@@ -89,6 +89,7 @@ class StudyRun:
         return {
             "study": self.study.name,
             "kind": self.study.kind,
+            **({"method": self.summary["method"]} if "method" in self.summary else {}),
             "n_points": self.n_points,
             "n_done": len(self.table),
             "n_skipped": self.n_skipped,
@@ -206,13 +207,7 @@ def run_study(
         out, study.fingerprint(), study.keys, [o.key for o in ev_cls.outputs], study_name=study.name, format=format
     )
     done = store.done(include_failed=not retry_failed)
-    todo = np.ones(total, dtype=bool)
-    if done:
-        todo[np.fromiter((i for i in done if 0 <= i < total), dtype=np.int64)] = False
-    pending = np.flatnonzero(todo).astype(np.int64)
-    n_skipped = total - len(pending)
-    if limit is not None:
-        pending = pending[: max(0, int(limit))]
+    pending, n_skipped = _pending(total, done, limit)
     log.info("study %r: %d points, %d already done, %d to compute", study.name, total, n_skipped, len(pending))
     n_computed = 0
     used = executor
@@ -248,6 +243,29 @@ def run_study(
             log.warning("study %r: plots failed: %s", study.name, _error_text(e))
     run.seconds = time.perf_counter() - t0
     return run
+
+
+def _pending(total: int, done: Any, limit: int | None) -> tuple[NDArray[np.int64], int]:
+    """The point indices still to compute (at most ``limit``, lowest first) and how many of ``total`` are ``done``.
+
+    Without recorded points a ``limit`` needs no bookkeeping of the whole study (a 10^8-point study with ``--limit``
+    starts at once); otherwise one flag per point."""
+    if not done:
+        n = total if limit is None else min(total, max(0, int(limit)))
+        return np.arange(n, dtype=np.int64), 0
+    todo = np.ones(total, dtype=bool)
+    todo[np.fromiter((i for i in done if 0 <= i < total), dtype=np.int64)] = False
+    n_skipped = total - int(np.count_nonzero(todo))
+    if limit is None:
+        return np.flatnonzero(todo).astype(np.int64, copy=False), n_skipped
+    want, parts, got = max(0, int(limit)), [], 0
+    for start in range(0, total, 1 << 22):  # the first ``limit`` pending points, block by block
+        if got >= want:
+            break
+        idx = np.flatnonzero(todo[start : start + (1 << 22)])[: want - got] + start
+        parts.append(idx.astype(np.int64, copy=False))
+        got += idx.size
+    return (np.concatenate(parts) if parts else np.zeros(0, dtype=np.int64)), n_skipped
 
 
 def _run_dask(

@@ -182,6 +182,23 @@ def _import_kind(kind: str, file: str | None) -> None:
     importlib.import_module(STUDY_KINDS[kind])
 
 
+def _check_renamed(kind: str, table: Any, file: str | None) -> None:
+    """Refuse a ``[settings]`` value the kind has renamed (:attr:`Evaluator.renamed_settings`), naming the new one."""
+    if not isinstance(table, Mapping):
+        return
+    for key, names in evaluator_class(kind).renamed_settings.items():
+        old = table.get(key)
+        if isinstance(old, str) and old in names:
+            head = f"{file}: " if file else ""
+            raise InvalidInput(
+                f"{head}[settings] {key} = {old!r}: renamed; expected {names[old]!r} for the same model",
+                file=file,
+                key=key,
+                value=old,
+                expected=repr(names[old]),
+            )
+
+
 def study_settings(kind: str, table: Mapping[str, Any] | None = None) -> Any:
     """The ``[settings]`` spec of study ``kind`` from ``table`` (defaults where keys are missing), with the
     kind's module imported first: what scripts and benches use instead of ``parse_spec`` on a kind that
@@ -358,7 +375,9 @@ def parse_study(data: Mapping[str, Any], *, file: str | None = None, name: str |
                 ParameterAxis(key, m.unit, m.scale, (float(d),), False, float(d), float(d), m.kind == "integer")
             )
 
-    settings = parse_spec(SETTINGS, data.get("settings", {}), file=file, kind=kind, prefix="[settings]")
+    settings_raw = data.get("settings", {})
+    _check_renamed(kind, settings_raw, file)
+    settings = parse_spec(SETTINGS, settings_raw, file=file, kind=kind, prefix="[settings]")
     objs_raw = data.get("objects", [])
     if not isinstance(objs_raw, list):
         raise InvalidInput(

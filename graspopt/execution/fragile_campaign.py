@@ -14,7 +14,7 @@ from typing import Any
 
 from graspopt.errors import Infeasible
 from graspopt.io.problem import Problem
-from graspopt.mechanics.fragile.classes import physics_of, sample_members
+from graspopt.mechanics.fragile.classes import physics_of, sample_draws
 from graspopt.planning.planners.fragile import plan_fragile, template_of
 
 __all__ = [
@@ -37,8 +37,9 @@ def with_object_physics(problem: Problem, physics: dict[str, float]) -> Problem:
 
 
 def member_problems(problem: Problem, n: int, seed: int) -> list[Problem]:
-    """``n`` class members with ``problem``'s geometry, drawn with ``seed`` (use seeds other than the planner's 0)."""
-    members = sample_members(template_of(problem), n, seed=seed, class_name=problem.object.object_class)
+    """``n`` draws of ``problem``'s published class (all kept, no membership filter) with its geometry, drawn with
+    ``seed`` (use seeds other than the planner's 0)."""
+    members = sample_draws(template_of(problem), n, seed=seed, class_name=problem.object.object_class)
     return [with_object_physics(problem, physics_of(m)) for m in members]
 
 
@@ -59,9 +60,14 @@ def run_member(
     except Infeasible as e:
         return {"outcome": "infeasible", "stop_reason": e.group, "fractured": False, "flagged": False}
     res, truth, _ = simulate_fragile_grasp(problem, plan, seed=seed, sensor=sensor, start_gap=start_gap, t0=t0)
-    x = truth["stop_distance_m"]
+    return _run_row(problem.name, seed, res, truth, truth["stop_distance_m"])
+
+
+def _run_row(name: str, seed: int | None, res: Any, truth: dict, x: float | None) -> dict[str, Any]:
+    """One campaign row: what the controller ended with (``res``) beside the simulator's ground truth (``truth``,
+    for the campaign's counts only); ``x`` [m] the stop past contact."""
     return {
-        "problem": problem.name,
+        "problem": name,
         "seed": seed,
         "outcome": res.outcome,
         "stop_reason": res.stop_reason,
@@ -138,41 +144,34 @@ def summary(rows: list[dict[str, Any]]) -> dict[str, Any]:
     }
 
 
-def system_run(obj: Any, *, method: str = "drmse", p0: float = 3e3, seed: int = 0, gap: float = 5e-3) -> dict[str, Any]:
+def system_run(
+    obj: Any, *, method: str = "drmse", p0: float = 3e3, seed: int = 0, gap: float = 5e-3, law: str = "fe-block"
+) -> dict[str, Any]:
     """One closed-loop grasp of ``obj`` (a :class:`~graspopt.mechanics.fragile.objects.FragileObject`) with the
     **system** settings, no plan: ``p0``, 2 mm/s, 200 Hz, the default sensor chain, the detector ``method``
-    with its default (system) settings, a 40 mm stroke limit past contact. The row of :func:`run_member`."""
+    with its default (system) settings, a 40 mm stroke limit past contact, the plant on the contact ``law``
+    (:class:`~graspopt.execution.sim.FragileObjectPlant`; default the FE-built block law). The row of
+    :func:`run_member`."""
     from graspopt.detection import DetectorConfig
     from graspopt.execution.controllers.fragile import FragileGrasp, FragileGraspParams
     from graspopt.execution.sim import FragileObjectPlant, SensorModel, SimulatedGripper
 
-    plant = FragileObjectPlant(obj, gap=gap)
+    plant = FragileObjectPlant(obj, gap=gap, law=law)
     drv = SimulatedGripper(plant, sensor=SensorModel(sample_rate=200.0), fluid_p0=p0, seed=seed)
     params = FragileGraspParams(fluid_p0=p0, stroke_limit=gap + 40e-3, detector=DetectorConfig(method=method))
     res = FragileGrasp(drv, params).run()
     drv.close()
     truth = plant.truth()
     x = None if res.final_position is None else res.final_position - gap
-    return {
-        "problem": obj.name,
-        "seed": seed,
-        "outcome": res.outcome,
-        "stop_reason": res.stop_reason,
-        "fractured": bool(truth["fractured"]),
-        "stop_mm": None if x is None else x * 1e3,
-        "physical_cp_mm": truth["physical_cp_m"] * 1e3,
-        "fracture_mm": truth["fracture_distance_m"] * 1e3,
-        "true_fracture_mm": truth["fracture_distance_m"] * 1e3,
-        "flagged": res.stop_reason == "fracture_suspected",
-        "resistible_force_n": truth["resistible_force_n"],
-        "weight_n": truth["weight_n"],
-    }
+    return _run_row(obj.name, seed, res, truth, x)
 
 
-def system_campaign(food: str, n: int, *, method: str = "drmse", seed: int = 1, p0: float = 3e3) -> list[dict]:
+def system_campaign(
+    food: str, n: int, *, method: str = "drmse", seed: int = 1, p0: float = 3e3, law: str = "fe-block"
+) -> list[dict]:
     """``n`` draws of ``food``'s published class (:data:`~graspopt.mechanics.fragile.ranges.FOOD_CLASSES`, all
     kept) at paper 1's size of that food, each grasped by :func:`system_run`."""
     from graspopt.mechanics.fragile.classes import PAPER_OBJECTS, sample_draws
 
     draws = sample_draws(PAPER_OBJECTS[food], n, seed=seed, class_name=food)
-    return [system_run(o, method=method, p0=p0, seed=seed * 100003 + i) for i, o in enumerate(draws)]
+    return [system_run(o, method=method, p0=p0, seed=seed * 100003 + i, law=law) for i, o in enumerate(draws)]

@@ -35,7 +35,8 @@ Plants
   model: a signal with known slope for the protocol, safety and fault-injector tests).
 - :class:`SuctionCupPlant`: the STU hand's cups (paper 3, Sec. 2.1 and eq. (10)): vacuum builds up with a time
   constant when the valve is open and the cups touch the object, leaks on seal loss, holds while the pull
-  capacity (paper 3 eq. (11)/(16), affine in the vacuum; default the bare suction v·S·n) ≥ m·(g + a).
+  capacity (paper 3 eq. (11)/(16) with the suction counted once, affine in the vacuum; default the bare suction
+  v·S·n) ≥ m·(g + a).
 - :class:`SheetPlant`: the sheet of paper 2 between two fluid fingertips: pre-buckling, Euler buckling
   (eq. (1)), post-buckling from eq. (9) with A(δ) from eq. (6) (:mod:`graspopt.mechanics.sheet.strip`, tabulated),
   the fingertips as :class:`~graspopt.mechanics.fluid_fingertip.FluidFingertip` with the sheet-edge contact,
@@ -154,7 +155,7 @@ class SuctionCupParams:
       the valve closed; ``open_vacuum`` [Pa]: what the sensor sees with the valve open and no seal.
     - ``mass`` [kg] of the object and ``lift_accel`` [m/s²] of the lift, which lasts ``lift_time`` [s].
     - ``pull_base`` [N] and ``pull_per_pa`` [N/Pa]: the pull capacity F(v) = pull_base + pull_per_pa·v
-      (paper 3 eq. (11)/(16) is affine in the vacuum: :func:`graspopt.mechanics.stu.geometry.f1_max`); ``None``
+      (paper 3 eq. (11)/(16) is affine in the vacuum: :func:`graspopt.mechanics.stu.geometry.f1_max_consistent`); ``None``
       (default) means the bare suction of the cups in contact, F = v·S·n.
     """
 
@@ -225,7 +226,7 @@ class SuctionCupPlant:
 
     def holding_force(self, vacuum: float) -> float:
         """Pull capacity [N] at a vacuum magnitude ``vacuum`` [Pa]: ``pull_base + pull_per_pa·v`` (paper 3
-        eq. (11)/(16)) or, by default, the suction pull v·S·n (eq. (10), pull term)."""
+        eq. (11)/(16), suction counted once) or, by default, the suction pull v·S·n (eq. (10), pull term)."""
         p = self.p
         if p.pull_per_pa is not None:
             return p.pull_base + p.pull_per_pa * vacuum  # type: ignore[operator]

@@ -45,7 +45,7 @@ from graspopt.errors import InvalidInput
 from graspopt.execution.driver import Sample
 from graspopt.execution.plants import Plant, PlantInput
 from graspopt.mechanics.fluid_fingertip import FluidFingertip
-from graspopt.mechanics.fragile.objects import FragileObject, FragilePlantModel
+from graspopt.mechanics.fragile.objects import FragileObject
 
 __all__ = ["SensorModel", "ActuatorModel", "SimulatedGripper", "FragileObjectPlant"]
 
@@ -104,7 +104,9 @@ class FragileObjectPlant:
     ``x = position - gap``. The quasi-static curve of :class:`FragilePlantModel` is tabulated on a grid of
     ``dx`` [m] (default 5 um, linear interpolation) for the current p0 and rebuilt only when the pump's p0
     moves by more than ``p0_tolerance`` [Pa]. Fracture is irreversible: once the deepest push passed
-    ``x_f`` the pressure follows the post-fracture branch. :meth:`truth` reports the physical CP and the
+    ``x_f`` the pressure follows the post-fracture branch. ``law`` names the contact law
+    (:data:`graspopt.mechanics.fragile.block.LAWS`: ``"wrap"``, the planner's, or ``"fe-block"``, the FE-built
+    one). :meth:`truth` reports the physical CP and the
     fracture point computed by the mechanics (never inputs) and the resistible force at the current push.
     """
 
@@ -117,6 +119,7 @@ class FragileObjectPlant:
         x_max: float = 0.06,
         dx: float = 5e-6,
         p0_tolerance: float = 0.5,
+        law: str = "wrap",
     ) -> None:
         nonneg(gap, "gap", "mm", owner="FragileObjectPlant")
         positive(dx, "dx", "mm", owner="FragileObjectPlant")
@@ -129,7 +132,12 @@ class FragileObjectPlant:
         self._p0_grid = math.nan
         self._grid: list[float] = []
         self._force: list[float] = []
-        self.model = FragilePlantModel(obj, self.fingertip)
+        from graspopt.mechanics.fragile.block import LAWS
+
+        if law not in LAWS:
+            raise InvalidInput(f"FragileObjectPlant: law = {law!r}: expected one of {', '.join(LAWS)}", key="law")
+        self._law = LAWS[law]
+        self.model = self._law(obj, self.fingertip)
         self.reset()
 
     def reset(self) -> None:
@@ -140,7 +148,7 @@ class FragileObjectPlant:
         self.pressure = math.nan
 
     def _tabulate(self, p0: float) -> None:
-        self.model = FragilePlantModel(self.obj, self.fingertip.with_pressure(max(p0, 0.0)))
+        self.model = self._law(self.obj, self.fingertip.with_pressure(max(p0, 0.0)))
         self.x_f = self.model.fracture_distance()
         self.x_cp = self.model.physical_cp()
         self.fracture_mode = self.model.fracture_mode()

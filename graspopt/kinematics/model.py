@@ -86,6 +86,8 @@ class RobotModel:
         self.source = source
         self.urdf = urdf
         self._frame_ids = {f.name: i for i, f in enumerate(model.frames)}
+        self._joint_q: dict[str, int] = {}  # joint name -> index in q (asked for at every wrap and Newton iterate)
+        self._joint_qs: dict[tuple[str, ...], np.ndarray] = {}
 
     @classmethod
     def from_urdf_string(cls, urdf: str, name: str | None = None, source: str = "<string>") -> RobotModel:
@@ -188,13 +190,24 @@ class RobotModel:
 
     def joint_index(self, joint: str) -> int:
         """Index of a one-dof joint in ``q``."""
+        iq = self._joint_q.get(joint)
+        if iq is not None:
+            return iq
         if not self.model.existJointName(joint):
             raise InvalidInput(
                 f"model {self.name!r} has no joint {joint!r}; joints: {', '.join(self.joint_names)}",
                 key="joint",
                 value=joint,
             )
-        return self.model.joints[self.model.getJointId(joint)].idx_q
+        iq = self._joint_q[joint] = int(self.model.joints[self.model.getJointId(joint)].idx_q)
+        return iq
+
+    def joint_indices(self, joints: tuple[str, ...]) -> np.ndarray:
+        """Indices in ``q`` of one-dof ``joints`` (cached per tuple: a wrap asks for the same ones at every iterate)."""
+        idx = self._joint_qs.get(joints)
+        if idx is None:
+            idx = self._joint_qs[joints] = np.array([self.joint_index(j) for j in joints], dtype=np.intp)
+        return idx
 
     def neutral(self) -> np.ndarray:
         return pin.neutral(self.model)

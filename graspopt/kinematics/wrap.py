@@ -31,6 +31,7 @@ Eq. (9) and the cups: the cups of a real hand sit ``l_end + k·pitch`` from the 
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 from typing import Any
@@ -106,12 +107,18 @@ def joint_angles(psi: np.ndarray) -> np.ndarray:
     return np.diff(np.concatenate([[0.0], psi]))
 
 
+@functools.lru_cache(maxsize=64)
+def _finger_joints(segments: int) -> tuple[str, ...]:
+    """``right_j0 .. right_j{N-1}, left_j0 .. left_j{N-1}``."""
+    return tuple(f"{side}_j{j}" for side in SIDES for j in range(segments))
+
+
 def _q_full(model: RobotModel, geom: STUGeometry, qseg: np.ndarray) -> np.ndarray:
     hi = model.upper_limits()
     q = model.neutral()
-    for side in SIDES:
-        for j in range(geom.segments):
-            q[model.joint_index(f"{side}_j{j}")] = qseg[j]
+    n = geom.segments
+    qs = np.asarray(qseg, dtype=float)[:n]
+    q[model.joint_indices(_finger_joints(n))] = np.concatenate([qs, qs])  # both fingers alike
     if np.any(q < -1e-12) or np.any(q > hi + 1e-12):
         raise InvalidInput(
             f"wrap needs joint angles in [{q.min():.4g}, {q.max():.4g}] rad, outside the limits [0, {hi.max():.4g}] "

@@ -358,7 +358,7 @@ def friction_capacity(contacts: ContactSet, fn: np.ndarray, vacuum: float) -> np
 
 def edge_cone_margin(normal: float, tangential: float, tilt: float, mu: float) -> float:
     """Friction margin [N] of a sheet's edge on a fingertip whose contact normal has tilted by ``tilt`` β [rad]
-    towards the tangential load (contact migration, :mod:`graspopt.mechanics.sheet.tips`):
+    towards the tangential load (negative: against it, a soft tip's envelopment, :mod:`graspopt.mechanics.sheet.tips`):
 
     ``μ (N cos β − V sin β) − (N sin β + V cos β)`` for the push ``normal`` N [N] along the grasp axis and the
     load ``tangential`` V [N] across it; ≥ 0 inside the cone. β = 0 gives the grasp-axis cone ``μ N − V``.

@@ -187,9 +187,9 @@ def _save(fig, path: Path) -> None:
 def write_report(rows: Sequence[Row], out_dir: Path) -> Path:
     """Write ``index.html`` (tables with every note, the plots), ``reproduce.json``, ``report.md`` and the PNGs to
     ``out_dir``; returns the page's path."""
-    from graspopt.commands._common import write_text
+    from graspopt.io.atomic import write_text
 
-    out_dir = Path(out_dir)
+    out_dir = Path(out_dir)  # created by the caller (graspopt.commands._common.output_dir)
     rows = list(rows)
     data = {"summary": summary(rows), "rows": [r.to_dict() for r in rows]}
     write_text(out_dir / "reproduce.json", json.dumps(json_safe(data), indent=2), "--out")

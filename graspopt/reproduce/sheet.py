@@ -312,7 +312,10 @@ def fig16_schedule(ctx: Context) -> Row:
         "preferable because they can resist large external forces', soft again after placing",
         quote="stiffer fingertips are preferable because they can resist large external forces",
         inputs=SHEET_INPUTS + "; the sheet-grasp planner's defaults, p0 soft 3 kPa",
-        note=f"phases {phases}; soft again after placing: {'yes' if soft_again else 'no'}",
+        note=f"phases {phases}; soft again after placing: {'yes' if soft_again else 'no'}; transfer tip "
+        f"{ph['transfer']['tip']} (the bag pumped up at the same finger position; the rigid core locked where the "
+        "soft phase left the edges resists less than the soft phase: it loses the bag's envelopment of the edge, "
+        "see docs/models/sheet.md)",
     )
 
 

@@ -278,7 +278,16 @@ def fig9_f2(ctx: Context) -> Row:
         33.0,
         "Sec. 4.1: 'They are 34.0 N and 33.0 N, respectively' (Fig. 9)",
         quote="They are 34.0 N and 33.0 N",
+        why=R_MIN_F2_WHY,
     )
+
+
+#: why the model's R_min F2 stays below Fig. 9's (docs/models/stu.md has the measurements)
+R_MIN_F2_WHY = (
+    "Tolerance 35 % (issue 23). F2 rises with friction but F1 faster: F2/F1 is 0.44-0.70 with full moment balance for "
+    "μ 0.3-1.3 and 1.9 with the balance of forces only, the paper's 0.97 lies between; both rows fall within 35 % only "
+    "for μ 0.76-0.86, a friction fitted to the figure, so the file keeps its 0.5; docs/models/stu.md"
+)
 
 
 @reproduction("stu", "Fig. 10; Sec. 5 (3)", "SOHE pull F1, 8 mm object (all materials over)", "N")

@@ -95,7 +95,7 @@ class Validation:
     directions: list[Any]
     facts: dict[str, Any] = field(default_factory=dict)
     #: per direction name: the planner's model beyond first slip at the same slip distance
-    #: (:func:`graspopt.planning.stu.slip.plan_slip_forces`) [N], next to the engine's
+    #: (:func:`graspopt.planning.stu.slip_plan.plan_slip_forces`) [N], next to the engine's
     model_slip_n: dict[str, float] = field(default_factory=dict)
     first_slip_factor: float = FIRST_SLIP_FACTOR
     #: where the scene starts: ``"open"`` (the open hand winds its spool, cups seal on contact) or ``"hold"``
@@ -185,7 +185,8 @@ def validate(
         plan = graspopt.plan(problem)
     state = hand_state_from_plan(problem, plan)
     state.extra["start"] = start
-    for key in ("rim_points", "lip_reach", "body_contact"):  # scene options (graspopt.validation.mujoco.stu)
+    # scene options (graspopt.validation.mujoco.stu_scene)
+    for key in ("rim_points", "lip_reach", "body_contact", "reach_mode"):
         if key in options:
             state.extra[key] = options.pop(key)
     dirs = plan_directions(plan)
@@ -200,7 +201,7 @@ def validate(
         dirs = [d for d in dirs if d[0] in directions]
     check_budget(state, dirs, float(options.get("rate", 0.3)), float(options.get("slip_mm", 1.0)))
     results, facts = simulate_directions(state, dirs, **options)
-    from graspopt.planning.stu.slip import plan_slip_forces
+    from graspopt.planning.stu.slip_plan import plan_slip_forces
 
     slip = plan_slip_forces(problem, plan, slip=float(options.get("slip_mm", 1.0)) * 1e-3)
     model = {d[0]: slip[d[0]].force for d in dirs}

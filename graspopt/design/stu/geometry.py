@@ -4,15 +4,15 @@ The physics and its reading of the OCR'd paper are :mod:`graspopt.mechanics.stu.
 this module evaluates the *same* equations on arrays of designs at once (numpy, no Python loop per
 design), which the tests check against that module's scalar functions to 1e-12.
 
-**Model: the paper's forces-only simplification** (``moment_balance = false`` in planner terms). The
-holding force here is the closed forms' (or, ``method = "socp"``, the planar contacts' SOCP with the
-push free per direction): one contact per cup set in the finger plane, forces balanced, moments not.
-It ranks geometries the way the paper does and is labelled so in the outputs; it is not the planner's
-certificate. With moments balanced that planar model holds no lateral F2 at all (every contact lies
-below the centre on one side, so the friction along x cannot cancel its own moment): full equilibrium
+**Model: the paper's forces-only simplification, a screening model** (``method = "paper"``; ``moment_balance =
+false`` in planner terms). The holding force here is the closed forms' (or, ``method = "socp"``, the planar
+contacts' SOCP with the push free per direction): one contact per cup set in the finger plane, forces balanced,
+moments not. It ranks geometries the way the paper does and is labelled so in the outputs; it is not the planner's
+certificate, and it is optimistic. With moments balanced that planar model holds no lateral F2 at all (every
+contact lies below the centre on one side, so the friction along x cannot cancel its own moment): full equilibrium
 needs the 3-D hand with finger statics (:mod:`graspopt.mechanics.stu.statics`): ``method = "statics"``
-(:mod:`graspopt.design.stu.statics`), which costs a Pinocchio model and a linear solve per design
-and case, so it suits grids of hundreds of designs (``problems/studies/stu_geometry_statics.toml``).
+(:mod:`graspopt.design.stu.statics`), the study's default (``problems/studies/stu_geometry.toml``; the paper's
+forms on the same grid are ``stu_geometry_paper.toml``).
 The size ratio is geometry only and the same in every model.
 
 Per design (all arrays of shape ``(n,)``, SI):
@@ -67,6 +67,7 @@ from graspopt.io.specs.grippers import ROOT_BEND_LENGTH_MM
 __all__ = [
     "Designs",
     "closed_forms",
+    "feasibility_rows",
     "infeasibility",
     "sohe_beta",
     "arc_sums",
@@ -329,3 +330,22 @@ def pareto_front(x: Array, y: Array) -> NDArray[np.int64]:
     ys = y[order]
     prev = np.concatenate(([-np.inf], np.maximum.accumulate(ys)[:-1]))
     return order[ys > prev][::-1].astype(np.int64)
+
+
+#: [mm] margin of :func:`feasibility_rows`, so that a solution on a constraint passes the strict closed-form checks
+FEASIBILITY_EPS_MM = 1e-6
+
+
+def feasibility_rows(settings: Any, rc, l_end, pitch, length, n, lx2, r_min, h, r_sohe) -> list:  # noqa: ANN001
+    """The design's feasibility as NLP rows ``>= 0`` [mm] (CasADi expressions or numbers; the rules of
+    :func:`closed_forms`): the end and pitch margins in cup radii, the cups on the
+    finger, the SOHE root, the BOHE wrap on the finger, the SOHE seal."""
+    eps = FEASIBILITY_EPS_MM
+    return [
+        (l_end - settings.k_end * rc) * 1e3 - eps,
+        (pitch - settings.k_pitch * rc) * 1e3 - eps,
+        (length - l_end - (n - 1) * pitch) * 1e3 - eps,
+        (length - l_end - lx2) * 1e3 - eps,
+        (length - r_min * h) * 1e3 - eps,
+        (r_sohe - settings.k_seal * rc) * 1e3 - eps,
+    ]

@@ -31,6 +31,7 @@ from typing import Any
 
 import numpy as np
 
+from graspopt.design.stu.geometry import feasibility_rows
 from graspopt.errors import SolverFailed
 
 __all__ = ["optimise_design", "build_problem"]
@@ -113,15 +114,7 @@ def build_problem(
             lbF.append(0.0)
             ubF.append(float(fmax[c_i]))
             k += 1
-    eps = 1e-6  # [mm] margin, so that a solution on a constraint passes the strict closed-form checks
-    feas = [
-        (l_end - settings.k_end * rc) * 1e3 - eps,
-        (pitch - settings.k_pitch * rc) * 1e3 - eps,
-        (length - l_end - (n - 1) * pitch) * 1e3 - eps,
-        (length - l_end - lx2) * 1e3 - eps,
-        (length - r_min * h) * 1e3 - eps,
-        (r_sohe - settings.k_seal * rc) * 1e3 - eps,
-    ]
+    feas = feasibility_rows(settings, rc, l_end, pitch, length, n, lx2, r_min, h, r_sohe)
     g += feas
     lbg += [0.0] * len(feas)
     ubg += [ca.inf] * len(feas)
@@ -203,6 +196,8 @@ def optimise_design(ev: Any, study: Any, table: Any, i_best: int, hold_min: floa
     bounds = {k: (axes[_KEY[k]].lo, axes[_KEY[k]].hi) for k in _ORDER}
     ratio, hold = table["size_ratio"], table["holding_force_n"]
     ok = table.ok & (table["feasible"] == 1.0) & (hold >= hold_min - 1e-9) & study.constraint_mask(table)
+    if getattr(st, "method", "") == "statics":
+        return _optimise_statics(ev, study, table, i_best, hold_min, bounds)
     n_axis = sorted({int(v) for v in axes["cup_sets"].values})
     runs = []
     t0 = time.perf_counter()
@@ -271,3 +266,72 @@ def optimise_design(ev: Any, study: Any, table: Any, i_best: int, hold_min: floa
         "seconds": time.perf_counter() - t0,
         "runs": runs,
     }
+
+
+def _optimise_statics(
+    ev: Any, study: Any, table: Any, i_best: int, hold_min: float, bounds: dict[str, tuple[float, float]]
+) -> dict[str, Any]:
+    """``method = "statics"``: one solve of :func:`graspopt.design.stu.optimize_statics.optimise_statics` from the
+    best grid point (its cup-set count), in the report layout of :func:`optimise_design`."""
+    from graspopt.design.stu.optimize_statics import optimise_statics
+    from graspopt.design.stu.params import si_params
+
+    t0 = time.perf_counter()
+    start_file = table.row(i_best)["params"]
+    start = si_params(start_file)
+    n = int(round(start.pop("cup_sets")))
+    si_bounds = {k: (lo * _SCALE[k], hi * _SCALE[k]) for k, (lo, hi) in bounds.items()}
+    run = optimise_statics(ev.settings, ev.mus, start, n, si_bounds, hold_min)
+    d = ev.closed({k: np.array([val]) for k, val in si_params(run["params"]).items()})
+    held = run["rescored_holding_n"]  # StaticsHolding at the radii the hand reaches (R_max with the skin)
+    outputs = {
+        "size_ratio": float(d.size_ratio[0]),
+        "holding_force_n": held["holding_force_n"],
+        "r_max_bohe_mm": float(d.r_max_bohe[0]) * 1e3,
+        "r_min_bohe_mm": float(d.r_min_bohe[0]) * 1e3,
+        "r_sohe_mm": float(d.r_sohe[0]) * 1e3,
+        "hold_bohe_max_n": held["bohe_rmax"],
+        "hold_bohe_min_n": held["bohe_rmin"],
+        "hold_sohe_n": held["sohe"],
+        "feasible": float(d.feasible[0]),
+    }
+    good = run["verified"] and all(lo <= outputs[k] <= hi for k, lo, hi in study.constraints if k in outputs)
+    run["start"] = {
+        "point": int(table.point[i_best]),
+        "params": start_file,
+        "size_ratio": float(table["size_ratio"][i_best]),
+        "holding_force_n": float(table["holding_force_n"][i_best]),
+    }
+    return {
+        "status": "ok" if good else "not-verified",
+        "method": "CasADi + IPOPT on the full statics (implicit differentiation of the hold equations), "
+        "from the best grid point",
+        "hold_min_n": hold_min,
+        "params": run["params"],
+        "outputs": outputs,
+        "start": run["start"],
+        "improvement": run["size_ratio"] / run["start"]["size_ratio"] if good else None,
+        "ipopt_status": run["ipopt_status"],
+        "binding": _statics_binding(run, bounds),
+        "seconds": time.perf_counter() - t0,
+        "runs": [run],
+    }
+
+
+def _statics_binding(run: dict[str, Any], bounds: dict[str, tuple[float, float]], tol: float = 1e-5) -> list[str]:
+    """What limits a full-statics optimum: parameters at a bound, cases whose NLP force is at the requirement."""
+    from graspopt.design.stu.optimize_statics import CASES, HOLD_MARGIN
+
+    out = []
+    for k in _ORDER:
+        lo, hi = bounds[k]
+        v = run["params"][_KEY[k]]
+        if hi > lo and abs(v - lo) <= tol * max(1.0, abs(lo)):
+            out.append(f"{_KEY[k]} at its lower bound {lo:g}")
+        elif hi > lo and abs(v - hi) <= tol * max(1.0, abs(hi)):
+            out.append(f"{_KEY[k]} at its upper bound {hi:g}")
+    need = run["hold_min_n"] * (1 + HOLD_MARGIN)
+    for case, t in zip(CASES, run["nlp_forces_n"], strict=True):
+        if need > 0 and abs(t - need) <= 1e-4 * need:
+            out.append(f"holding force {case} = the required {run['hold_min_n']:.4g} N")
+    return out

@@ -2,10 +2,18 @@
 
 ``[design]`` (:class:`STUDesignSpec`), ``[settings]`` (:class:`STUSettingsSpec`) and ``[[objects]]``
 (:class:`STUObjectSpec`) of a study file, and :class:`STUGeometryEvaluator`, which evaluates batches of
-designs with the vectorised closed forms of :mod:`graspopt.design.stu.geometry` (the model and its reading of the
-paper are described there), or with the SOCP (:mod:`graspopt.design.stu.socp`) or finger-statics
-(:mod:`graspopt.design.stu.statics`) holding force, and writes the Pareto front and the optimised
-design (:mod:`graspopt.design.stu.optimize`).
+designs and writes the Pareto front and the optimised design (:mod:`graspopt.design.stu.optimize`).
+
+The holding force (``[settings] method``):
+
+- ``"statics"`` (the default): the planner's model, :mod:`graspopt.design.stu.statics`: the hand generated per
+  design, finger statics, forces *and* moments, one grasp state for F1 and F2, ring cups, the formation check;
+- ``"paper"``: a *screening model*, the paper's forces-only closed forms (11)-(18), vectorised
+  (:mod:`graspopt.design.stu.geometry`): fast, optimistic (no moment balance, suction counted on every set);
+- ``"socp"``: the same forces-only planar contacts with exact friction cones (:mod:`graspopt.design.stu.socp`),
+  also a screening model.
+
+The sizes and the size ratio are geometry (eqs. 2-5) in every method.
 """
 
 from __future__ import annotations
@@ -29,6 +37,16 @@ from graspopt.io.specs.grippers import ROOT_BEND_LENGTH_MM
 __all__ = ["STUDesignSpec", "STUSettingsSpec", "STUObjectSpec", "STUGeometryEvaluator"]
 
 log = logging.getLogger(__name__)
+
+#: the holding-force methods of ``[settings] method`` and what each is (reported in the study's summary)
+METHODS = {
+    "statics": "the planner's model: finger statics, forces and moments, one grasp state, ring cups, the winding "
+    "inside the friction cones and the grasp formed from the open hand",
+    "paper": "screening model: the paper's forces-only closed forms (eqs. 11-18)",
+    "socp": "screening model: forces-only planar contacts, exact friction cones (SOCP)",
+}
+#: old names of a method: the study file is refused with the new name
+RENAMED = {"closed-form": "paper"}
 
 
 @spec("study-design", "stu-geometry")
@@ -89,12 +107,32 @@ class STUSettingsSpec(Spec):
     )
     method: str = text(
         "method",
-        choices=["closed-form", "socp", "statics"],
-        default="closed-form",
-        doc="holding force: closed forms or planar SOCP (forces only), or the planner's finger statics (full equilibrium)",
+        choices=list(METHODS),
+        default="statics",
+        doc="holding force: 'statics' the planner's model (finger statics, full equilibrium); 'paper' the paper's "
+        "closed forms and 'socp' planar contacts, both forces-only screening models",
+    )
+    formation: str = text(
+        "formation",
+        choices=["open-hand", "winding"],
+        default="open-hand",
+        doc="method = 'statics': 'open-hand' forms the grasp as the planner (closing from the open hand, cups that "
+        "do not seal left out); 'winding' checks only the winding from the wrap (a simplification, faster)",
+    )
+    stop_at_zero_case: bool = flag(
+        "stop_at_zero_case",
+        default=False,
+        doc="method = 'statics': a design's later sizes are not computed once one holds 0 N (its holding force is "
+        "0 N either way; the skipped sizes' outputs are NaN)",
     )
     optimise: bool = flag("optimise", default=True, doc="run the CasADi + IPOPT design optimisation")
     front_max: int = integer("front_max", lo=1, hi=100000, default=40, doc="front points listed in the summary")
+    validate_best: str = text(
+        "validate_best",
+        choices=["none", "binding", "all"],
+        default="none",
+        doc="plan the best design on every object and check it in MuJoCo (graspopt validate): at the size that binds its holding force, or all three",
+    )
 
 
 @spec("study-object", "stu-geometry")
@@ -113,13 +151,22 @@ _OUTPUTS = (
     Output("size_ratio", "R_max^BOHE / R^SOHE (eqs. 2, 5)", "max"),
     Output("holding_force_n", "least max-min(F1, F2) over sizes and objects [N]", "max"),
     Output("r_max_bohe_mm", "eq. (2) [mm]"),
+    Output(
+        "r_max_bohe_hand_mm",
+        "the hand's own R_max^BOHE, eq. (2) for the board's mid-plane less the skin (where method = 'statics' holds) [mm]",
+    ),
     Output("r_min_bohe_mm", "eq. (3) [mm]"),
     Output("r_sohe_mm", "eq. (5) [mm]"),
     Output("hold_bohe_max_n", "holding at R_max^BOHE, least over objects [N]"),
     Output("hold_bohe_min_n", "holding at R_min^BOHE, least over objects [N]"),
     Output("hold_sohe_n", "holding at R^SOHE, least over objects [N]"),
     Output("feasible", "1 if the design meets the feasibility checks, else 0"),
+    Output("why_0n_bohe_max", "method = 'statics': why R_max^BOHE holds 0 N (code of ZERO_REASONS; 0: it holds)"),
+    Output("why_0n_bohe_min", "method = 'statics': why R_min^BOHE holds 0 N (code; 0: it holds)"),
+    Output("why_0n_sohe", "method = 'statics': why R^SOHE holds 0 N (code; 0: it holds)"),
 )
+#: the per-size outputs and their label in the summary's ``zero_reasons``
+_WHY = {"why_0n_bohe_max": "BOHE at R_max", "why_0n_bohe_min": "BOHE at R_min", "why_0n_sohe": "SOHE at R^SOHE"}
 
 
 @register_evaluator
@@ -130,17 +177,19 @@ class STUGeometryEvaluator(Evaluator):
     kind = "stu-geometry"
     outputs = _OUTPUTS
     default_chunk = 200_000
+    renamed_settings = {"method": RENAMED}
 
     def __init__(self, settings: Spec, objects: Sequence[Spec]) -> None:
         super().__init__(settings, objects)
         self.mus = [float(o.mu) for o in self.objects]  # type: ignore[attr-defined]
         self._socp: Any = None
-        if getattr(settings, "method", "closed-form") == "socp":
+        self.method = getattr(settings, "method", "statics")
+        if self.method == "socp":
             from graspopt.design.stu.socp import SOCPHolding
 
             self._socp = SOCPHolding(settings, self.mus)
             self.default_chunk = 200
-        elif getattr(settings, "method", "closed-form") == "statics":
+        elif self.method == "statics":
             from graspopt.design.stu.statics import StaticsHolding
 
             self._socp = StaticsHolding(settings, self.mus)
@@ -177,8 +226,14 @@ class STUGeometryEvaluator(Evaluator):
         hold_cases = d.hold_cases
         holding = d.holding
         if self._socp is not None:
-            hold_cases = self._socp.cases(params, d)
-            holding = hold_cases.reshape(-1, len(holding)).min(axis=0)
+            if self.method == "statics":
+                hold_cases = self._socp.cases(params, d, stop_at_zero=self.settings.stop_at_zero_case)  # type: ignore[attr-defined]
+            else:
+                hold_cases = self._socp.cases(params, d)
+            flat = hold_cases.reshape(-1, len(holding))
+            done = np.isfinite(flat).any(axis=0)  # (a case skipped after a 0 N one is NaN: the least is 0 N)
+            holding = np.full(len(holding), np.nan)
+            holding[done] = np.nanmin(flat[:, done], axis=0)
         feas = d.feasible
         nan = np.nan
 
@@ -189,6 +244,7 @@ class STUGeometryEvaluator(Evaluator):
             "size_ratio": f(d.size_ratio),
             "holding_force_n": f(holding),
             "r_max_bohe_mm": d.r_max_bohe * 1e3,
+            "r_max_bohe_hand_mm": (d.r_max_bohe - _skin_offset()) * 1e3,
             "r_min_bohe_mm": d.r_min_bohe * 1e3,
             "r_sohe_mm": d.r_sohe * 1e3,
             "hold_bohe_max_n": f(hold_cases[0].min(axis=0)),
@@ -196,6 +252,9 @@ class STUGeometryEvaluator(Evaluator):
             "hold_sohe_n": f(hold_cases[2].min(axis=0)),
             "feasible": feas.astype(float),
         }
+        why = getattr(self._socp, "reasons", None) if self.method == "statics" else None
+        for k, key in enumerate(_WHY):
+            values[key] = np.full(len(feas), np.nan) if why is None else f(why[k])
         errors = [
             "" if ok else "InvalidInput: SOHE: the fingertips cannot meet (eq. 4 has no root for beta in (0, pi))"
             for ok in d.solvable
@@ -214,7 +273,7 @@ class STUGeometryEvaluator(Evaluator):
         ok = feasible & study.constraint_mask(table)
         ratio, hold = table["size_ratio"], table["holding_force_n"]
         ratio_m = np.where(ok, ratio, np.nan)
-        hold_m = np.where(ok, hold, np.nan)
+        hold_m = np.where(ok & (hold > 0), hold, np.nan)  # a design that holds nothing is on no front
         front = pareto_front(ratio_m, hold_m)
         tol = 1e-9
         hold_min = ref["holding_force_n"]
@@ -224,6 +283,13 @@ class STUGeometryEvaluator(Evaluator):
         beats = ok & (hold >= hold_min - tol)
         i_best = table.best_index(*self.objective(study), mask=beats)
         out: dict[str, Any] = {
+            "method": st.method,
+            "model": METHODS[st.method]
+            + (
+                " (formation = 'winding': the closing from the open hand left out, a simplification)"
+                if st.method == "statics" and st.formation != "open-hand"
+                else ""
+            ),
             "reference": {"design": "Table 2", "params": file_params(TABLE2), "outputs": ref},
             "n_feasible": int(feasible.sum()),
             "n_meeting_constraints": int(ok.sum()),
@@ -241,6 +307,19 @@ class STUGeometryEvaluator(Evaluator):
             ],
             "bounds": {a.key: [a.lo, a.hi] for a in study.axes},
         }
+        if st.method == "statics":  # why sizes hold 0 N, over the feasible designs
+            from graspopt.design.stu.statics import ZERO_REASONS
+
+            out["zero_reasons"] = {
+                label: {
+                    ZERO_REASONS[int(c)]: int(np.sum(feasible & (table[key] == c)))
+                    for c in sorted(ZERO_REASONS)
+                    if c and np.any(feasible & (table[key] == c))
+                }
+                for key, label in _WHY.items()
+            }
+        if st.method != "paper":  # what the screening model says of the same designs
+            out["paper_check"] = self._paper_check(ref, None if i_best is None else table.row(i_best))
         if i_best is None:
             out["best"] = None
             out["beats_table2"] = False
@@ -267,12 +346,38 @@ class STUGeometryEvaluator(Evaluator):
             except Exception as e:  # an optimiser failure must not lose the grid results
                 log.warning("STU design optimisation failed: %s", e)
                 out["optimised"] = {"status": "failed", "error": f"{type(e).__name__}: {e}"}
-        if st.method == "closed-form":
+        if st.method == "paper":
             try:
                 out["socp_check"] = self._socp_check(out)
             except Exception as e:  # the cross-check must not lose the grid results
                 log.warning("STU SOCP cross-check failed: %s", e)
+        if st.validate_best != "none":
+            from graspopt.design.stu.validate_best import summary_validation
+
+            out["best_validation"] = summary_validation(self, out, study, table)
         return out
+
+    def _paper_check(self, ref: Mapping[str, float], best: Mapping[str, Any] | None) -> list[dict[str, Any]]:
+        """Table 2 and the best grid design: this method's holding force next to the paper's forms' (a screening
+        model: forces only, suction on every set)."""
+        rows = []
+        cands = [("Table 2", file_params(TABLE2), ref)]
+        if best:
+            cands.append(("best grid", best["params"], best["outputs"]))
+        for label, fp, outs in cands:
+            si = {k: np.array([v]) for k, v in si_params(fp).items()}
+            d = self.closed(si)
+            rows.append(
+                {
+                    "design": label,
+                    "holding_force_n": float(outs["holding_force_n"]),
+                    "paper_holding_n": float(d.holding[0]),
+                    "paper_bohe_max_n": float(d.hold_cases[0].min()),
+                    "paper_bohe_min_n": float(d.hold_cases[1].min()),
+                    "paper_sohe_n": float(d.hold_cases[2].min()),
+                }
+            )
+        return rows
 
     def _socp_check(self, summary: Mapping[str, Any]) -> list[dict[str, Any]]:
         """Table 2, the best grid design and the optimised design re-scored with the general model
@@ -312,6 +417,16 @@ class STUGeometryEvaluator(Evaluator):
 
         fig, _ = pareto_plot(table, summary)
         return [save(fig, Path(out_dir) / "pareto.png")]
+
+
+def _skin_offset() -> float:
+    """The skin surface's distance from the distal board's mid-plane [m] of the study's hands, half the board and the
+    skin (:attr:`graspopt.kinematics.urdf.STUGeometry.skin_offset`, whose module would import Pinocchio) with the
+    gripper's defaults: a design study varies the geometry, not the board or the skin."""
+    from graspopt.io.specs.grippers import STUHandSpec
+
+    spec = STUHandSpec()
+    return spec.board_thickness / 2.0 + spec.skin_thickness
 
 
 def _spread(idx: NDArray[np.int64], k: int) -> NDArray[np.int64]:

@@ -18,7 +18,7 @@ States:
     a :class:`~graspopt.execution.safety.StopReason` value from a safety layer's
     :class:`~graspopt.errors.SafetyStop`, ``"driver_fault"``/``"timeout"`` when the driver failed,
     ``"watchdog"`` (``max_missing`` samples in a row missing), ``"fracture_suspected"``: the controller's own
-    :class:`~graspopt.execution.safety.FractureWatch` saw the pressure fall from its peak by more than its
+    :class:`~graspopt.execution.fracture_watch.FractureWatch` saw the pressure fall from its peak by more than its
     noise-derived threshold, from the SP on, while pushing or holding (the fingers stop where they are;
     exit 1), or ``"insufficient_hold"``: at the change
     point the grasp cannot carry the weight x safety factor (the hold check of
@@ -49,9 +49,17 @@ from graspopt._validate import nonneg, positive
 from graspopt.detection import CP, SP, DetectorConfig, make_detector
 from graspopt.errors import DriverError, SafetyStop
 from graspopt.execution.driver import Driver, Sample
-from graspopt.execution.safety import FractureWatch, StopReason, is_timeout
+from graspopt.execution.fracture_watch import FractureWatch
+from graspopt.execution.safety import StopReason, is_timeout
 
-__all__ = ["FragileState", "FragileGraspParams", "FragileGraspResult", "FragileGrasp", "params_from_plan"]
+__all__ = [
+    "FragileState",
+    "FragileGraspParams",
+    "FragileGraspResult",
+    "FragileGrasp",
+    "params_from_plan",
+    "plan_law",
+]
 
 log = logging.getLogger(__name__)
 
@@ -327,6 +335,13 @@ def params_from_plan(plan: Any, *, start_gap: float | None = None) -> FragileGra
     )
 
 
+def plan_law(plan: Any) -> str:
+    """The contact law the plan was evaluated on (``details["contact_law"]``; plans from before it was
+    recorded: ``"wrap"``), so the simulated object is the one the planner reasoned about."""
+    details = getattr(plan, "details", None) or {}
+    return str(details.get("contact_law", "wrap"))
+
+
 def simulate_fragile_grasp(
     problem: Any,
     plan: Any,
@@ -350,7 +365,10 @@ def simulate_fragile_grasp(
 
     gap = problem.task.start_gap if start_gap is None else start_gap
     plant = FragileObjectPlant(
-        problem.object.to_object(), gap=gap, fingertip=FluidFingertip(radius=problem.gripper.fingertip_radius)
+        problem.object.to_object(),
+        gap=gap,
+        fingertip=FluidFingertip(radius=problem.gripper.fingertip_radius),
+        law=plan_law(plan),
     )
     drv = SimulatedGripper(
         plant,

@@ -184,8 +184,9 @@ def suction_params_from_plan(
 
 def suction_pull_capacity(problem: Any, plan: Any) -> tuple[float, float]:
     """Pull capacity of the planned grasp as ``(F1(0) [N], dF1/dP [N/Pa])``: paper 3 eq. (11) (BOHE) or (16)
-    (SOHE) via :func:`graspopt.mechanics.stu.geometry.f1_max` at the plan's contact angles, which is affine in the
-    vacuum P (the SOCP plans with the exact cones; the closed form is the plant's reference)."""
+    (SOHE) with the suction counted once (:func:`graspopt.mechanics.stu.geometry.f1_max_consistent`; the printed
+    form counts it twice and sits above MuJoCo's pull-off) at the plan's contact angles, affine in the vacuum P
+    (the SOCP plans with the exact cones; the closed form is the plant's reference)."""
     from graspopt.mechanics.stu import geometry as stu
 
     grip, obj = problem.gripper, problem.object
@@ -196,6 +197,6 @@ def suction_pull_capacity(problem: Any, plan: Any) -> tuple[float, float]:
         phi = angles[0 : len(angles) // 2 : 2]  # right finger, one angle per cup set (as the planner)
     else:
         phi = [plan.values["alpha_rad"] / 2]
-    f0 = stu.f1_max(obj.friction, fn, 0.0, cup_area, phi)
-    f1 = stu.f1_max(obj.friction, fn, 1e3, cup_area, phi)
+    f0 = stu.f1_max_consistent(obj.friction, fn, 0.0, cup_area, phi)
+    f1 = stu.f1_max_consistent(obj.friction, fn, 1e3, cup_area, phi)
     return f0, (f1 - f0) / 1e3

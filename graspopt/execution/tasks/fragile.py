@@ -23,6 +23,7 @@ class Fragile(TaskKind):
     fault_onset = 5.0  # pushing
 
     def plant(self, problem: Any, plan: Any, params: Any) -> Any:
+        from graspopt.execution.controllers.fragile import plan_law
         from graspopt.execution.sim import FragileObjectPlant
         from graspopt.mechanics.fluid_fingertip import FluidFingertip
 
@@ -30,6 +31,7 @@ class Fragile(TaskKind):
             problem.object.to_object(),
             gap=problem.task.start_gap,
             fingertip=FluidFingertip(radius=problem.gripper.fingertip_radius),
+            law=plan_law(plan),
         )
 
     def setup(self, problem: Any, plan: Any) -> GraspSetup:

@@ -1,12 +1,12 @@
 """The fragile-object class: documented ranges of the physics keys, seeded members, and paper 1's five objects.
 
 A problem file's ``[object.physics]`` table holds the keys of :data:`PHYSICS` (file units); the simulator
-reads them, the planner never does. The planner's robustness claim is over the **class**: objects whose
-physics lies inside the ranges below *and* whose physical CP comes before fracture with a linear section
-(paper 1, Sec. 2.3: "the grasping should be conducted before the linear behavior stops"): with the
-reference fingertip (11 mm, 3 kPa, K = 13 kPa), ``x_f >= MEMBERSHIP_RATIO x physical CP`` (the paper's
-gelatin: CP 20 mm, first crack 28 mm, ratio 1.4). That filter *selects* objects; it never places a
-fracture.
+reads them, the planner never does. The planner's robustness claim is over the **class**: seeded draws from
+the published ranges below, all kept (:func:`sample_draws`; the planner, the campaigns and the fluid study use
+them). :func:`sample_members` and :func:`is_member` are a named selection, not the class: with the reference
+fingertip (11 mm, 3 kPa, K = 13 kPa) on the wrap law, members whose ``x_f >= MEMBERSHIP_RATIO x physical CP``
+(the paper's gelatin: CP 20 mm, first crack 28 mm, ratio 1.4); the campaigns instead count the draws whose
+fracture comes >= 1.35 x after their CP (issue 22, point 7) without removing the others.
 
 Ranges (``class_lo``/``class_hi`` in ``graspopt schema object fragile --json``) cover the five paper
 objects with a spread around them; log-uniform sampling for moduli, strengths and forces, uniform for
@@ -89,7 +89,8 @@ def sample_members(
         for k in PHYSICS:
             lo, hi = ranges[k.key]
             u = rng.uniform()
-            phys[k.key] = math.exp(math.log(lo) + u * (math.log(hi) - math.log(lo))) if k.log else lo + u * (hi - lo)
+            v = math.exp(math.log(lo) + u * (math.log(hi) - math.log(lo))) if k.log else lo + u * (hi - lo)
+            phys[k.key] = min(max(v, lo), hi)
         o = with_physics(replace(template, name=f"{class_name}#{tries - 1}"), phys)
         if is_member(o, radius):
             out.append(o)
@@ -108,7 +109,8 @@ def sample_draws(template: FragileObject, n: int, *, seed: int = 0, class_name: 
         for k in PHYSICS:
             lo, hi = ranges[k.key]
             u = rng.uniform()
-            phys[k.key] = math.exp(math.log(lo) + u * (math.log(hi) - math.log(lo))) if k.log else lo + u * (hi - lo)
+            v = math.exp(math.log(lo) + u * (math.log(hi) - math.log(lo))) if k.log else lo + u * (hi - lo)
+            phys[k.key] = min(max(v, lo), hi)  # exp(log(hi)) may round past hi, outside the file's range
         out.append(with_physics(replace(template, name=f"{class_name}#{i}"), phys))
     return out
 

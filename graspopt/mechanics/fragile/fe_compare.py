@@ -1,9 +1,10 @@
-"""The lumped fragile-object model against the FE reference's curves (issue 22, points 1-2).
+"""The **wrap law** (:class:`~graspopt.mechanics.fragile.objects.FragilePlantModel`) against the FE reference's curves.
 
-:func:`fe_comparison_rows` maps each shipped FE case (:func:`graspopt.detection.compare.fe_curves`) onto the lumped
-model (:func:`lumped_of_fe_case`) with the bag matched to the FE membrane's free-bag stiffness
-(:data:`FE_BAG_STIFFNESS`) and compares the pressure at given strokes and the CP, as ``graspopt validate --engine
-fe`` rows (``name``, ``quantity``, ``model_value``, ``engine_value``, ``rel_diff``, ``ok``).
+:func:`fe_comparison_rows` maps each FE curve of the detection data (:func:`graspopt.detection.compare.fe_curves`)
+onto the wrap law (:func:`lumped_of_fe_case`) with the bag matched to the FE membrane's free-bag stiffness
+(:data:`FE_BAG_STIFFNESS`) and compares the pressure at given strokes and the CP (10 of 89 rows within 10 %: the
+finding that led to the FE-built block law). ``graspopt validate --engine fe`` reports the block law
+(:func:`graspopt.validation.fe.compare.fe_validation`), not these rows.
 """
 
 from __future__ import annotations

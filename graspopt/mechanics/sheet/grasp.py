@@ -12,8 +12,8 @@ under the grasp force N (both deform: δ_dfm = 2 d), and ``N / k_ax`` the sheet'
 compression (k_ax = E w t / l0, which makes the rigid fingertip well-posed before buckling).
 
 Fingertips (:mod:`graspopt.mechanics.sheet.tips`, re-exported here): rigid (ABS, d ≡ 0), elastic (silicone,
-d = N / k), fluid (the oil bag with the membrane-wrap edge contact), each with a tangential stiffness k_t that
-lets the contact migrate around the rounded tip — the mechanism by which stiffness sets the resistible force.
+d = N / k), fluid (the oil bag with the membrane-wrap edge contact), each with its envelopment γ of the edge
+(FE-measured): how far the edge's sliding limit V/N lies beyond μ.
 
 Sheet laws (:func:`grasp_state`, ``law=``): ``"exact"`` — the pinned–pinned elastica (f_dis = 0,
 conservative); ``"eq9"`` — the paper's eq. (9) with A(δ) from eq. (6) and the dissipative force
@@ -22,8 +22,10 @@ to the post-buckling branch when N reaches f_cr (with f_dis > 0 that is a snap: 
 
 Resistible force (paper Sec. III): the largest load Q at the sheet's centre before an end contact
 leaves its friction cone, with V = Q/2 the tangential and N the normal (grasp-axis) end force, the cone taken
-about the contact normal tilted by the migration β = V / (k_t r) (:func:`~graspopt.mechanics.contact.edge_cone_margin`:
-N sin β + V cos β ≤ μ (N cos β − V sin β); a rigid tip has β = 0 and the grasp-axis cone V ≤ μ N). The loaded sheet is the planar elastica, solved as a boundary-value problem on the half strip
+about the contact normal tilted against the load by the tip's envelopment γ, β = −γ (FE-measured,
+:mod:`graspopt.mechanics.sheet.tips`; :func:`~graspopt.mechanics.contact.edge_cone_margin`:
+N sin β + V cos β ≤ μ (N cos β − V sin β), i.e. V/N ≤ tan(atan μ + γ); a rigid tip has γ = 0 and the grasp-axis
+cone V ≤ μ N). The loaded sheet is the planar elastica, solved as a boundary-value problem on the half strip
 (symmetry) with ``scipy.integrate.solve_bvp``::
 
     dθ/ds = −(N y + Q x / 2) / EI,   dx/ds = cos θ,   dy/ds = sin θ,         s ∈ [0, l0/2]
@@ -38,9 +40,8 @@ Interpretations (documented choices where the paper is silent):
   for placing, paper Fig. 1/16): the paper's Fig. 14 shows the grasp force *dropping* as the load
   grows "because the deflection of the sheet was increased by the external force, and the endpoints
   were displaced toward the centre" — which is this direction.
-- The tip's normal spring acts along the grasp axis; the migration only tilts the friction cone (β is a few
-  degrees: a rigid-body shift of both ends by z does not change the sheet's mechanics, checked against PyElastica
-  with migrating end contacts in ``tests/test_sheet_resistible_pyelastica.py``).
+- The tip's normal spring acts along the grasp axis; the envelopment only tilts the friction cone (the edge's
+  shift in its dent, a fraction of a millimetre in the FE, does not change the sheet's mechanics).
 - Valid regime (:class:`Regime`): strokes 5–25 % of l0 (the paper's 5–25 mm), end rotation ≤ 60° at the limit,
   bending strain ≤ ε_allow.
 - Before buckling the loaded straight sheet is a beam-column (the same BVP, smooth across f_cr).
@@ -223,7 +224,7 @@ class LoadedState:
 
     ``normal_force`` N [N] (grasp force at each end), ``tangential_force`` Q/2 [N];
     ``cone_margin`` the tilted-cone margin μ (N cos β − V sin β) − (N sin β + V cos β) [N] (μ N − Q/2 for a
-    rigid tip); ``tilt`` β [rad] the contact normal's tilt (contact migration); ``end_angle`` θ(0) [rad]; ``deflection`` midspan y [m]; ``curvature`` the largest
+    rigid tip); ``tilt`` β [rad] the contact normal's tilt towards the load (−γ, the tip's envelopment); ``end_angle`` θ(0) [rad]; ``deflection`` midspan y [m]; ``curvature`` the largest
     curvature |κ| (midspan) [1/m]; ``shape`` (s, x, y, θ) of the half strip, each (n,).
     """
 
@@ -268,7 +269,7 @@ class _BVP:
         return n if self.tip.rigid else self.tip.indentation(n * self.fcr) / self.l0
 
     def tilt(self, q: float, d: float) -> float:
-        """The contact normal's tilt β [rad] under the end load V = q f_cr / 2 (contact migration)."""
+        """The contact normal's tilt β [rad] towards the end load V = q f_cr / 2 at sliding (−γ, envelopment)."""
         return self.tip.tilt(0.5 * q * self.fcr, d)
 
     def cone(self, n: float, q: float, d: float) -> float:
@@ -491,11 +492,11 @@ def resistible_force(
 ) -> ResistibleForce:
     """The largest central load Q [N] before the end contacts leave their friction cones.
 
-    The cone is about the contact normal tilted by the contact migration β = V / (k_t r) (module
+    The cone is about the contact normal tilted against the load by the tip's envelopment, β = −γ (module
     :mod:`graspopt.mechanics.sheet.tips`): N sin β + V cos β ≤ μ (N cos β − V sin β), V = Q/2. Solved directly as
     the BVP with Q an extra unknown and the cone's margin = 0 its extra condition, from the unloaded equilibrium,
     with load continuation as a fallback. The margin decreases along the load path (N falls as the load bends
-    the sheet further, β grows with V), so this is the first exit from the cone.
+    the sheet further), so this is the first exit from the cone.
     """
     s = _check_stroke(stroke, sheet)
     if not (math.isfinite(mu) and mu > 0):

@@ -9,36 +9,22 @@ A fingertip pressing a sheet's edge is two things here:
    the *grasp-force range* (paper Figs. 6 and 15): a stiff tip reaches the buckling load f_cr within a fraction of
    a millimetre of stroke, so it cannot hold the sheet with a small force; a soft tip needs ~15 mm.
 
-2. **Contact migration** (:meth:`Fingertip.tilt`), the mechanism by which the tip's stiffness sets the
-   *resistible force*. The tangential (vertical) end load ``V = Q/2`` drags the edge, and the tip's skin that
-   sticks to it, along the tip by ``z = V / k_t`` (``k_t`` the tip's tangential stiffness). The tips are rounded
-   (radius ``r``), so the contact moves off the apex and its normal tilts by ``β = z / r`` *towards the load*:
-   the tip's push then has a component along the load, and the friction cone about the tilted normal,
-   :func:`graspopt.mechanics.contact.edge_cone_margin`,
+2. **Envelopment** (:meth:`Fingertip.envelopment`), how the tip's body changes the edge's friction limit. A soft
+   tip wraps the edge (the paper, Sec. II-A: the fluid tip "envelops" it); dragged across the grasp axis by the
+   sheet's end load V, the edge bears on the wall of its own dent, so the tip's mean contact normal tilts
+   *against* the load by γ and the edge slides only at
 
-       N sin β + V cos β ≤ μ (N cos β − V sin β),
+       V/N = tan(atan μ + γ)        (the friction cone about the normal tilted by β = −γ,
+                                      :func:`graspopt.mechanics.contact.edge_cone_margin`)
 
-   is left at a smaller ``V/N`` than the grasp-axis cone ``V ≤ μ N`` (that is ``tan(atan μ − β)``). This is the
-   effect of the Watanabe/Fujihira experiments the paper cites ([11], [12]: "stiffer fingertips have a higher
-   resistible force (frictional force)"): the same skin (nitrile rubber on every tip, paper Sec. II-A, so one μ)
-   resists less on a softer body because the softer body lets the contact move and turn.
-
-   Tangential stiffness per tip (estimates from the tip's construction; none is fitted to Fig. 15):
-
-   - rigid: ``k_t = ∞``, no migration (``β = 0``), the grasp-axis cone;
-   - elastic: ``k_t = (2/3) k`` — Mindlin's ratio of tangential to normal contact stiffness,
-     ``2(1 − ν)/(2 − ν)``, for an incompressible solid (ν = 0.5);
-   - fluid: the oil carries no shear, the membrane does. Under its tension ``T = p r / 2`` (Laplace, sphere of
-     radius r) the membrane skirt between the contact and the tip's base ring (circumference 2πr, height ≈ r)
-     resists a lateral shift ``z`` with ``T · 2π r · z / r``, so ``k_t = π p r`` and
-     ``β = V / (π r² p)``: the tangential load over the bag pressure times its cross-section. ``p`` is the
-     *current* bag pressure, so pumping p0 up stiffens the tip tangentially as well — why p0 matters for the
-     resistible force at a given stroke.
-
-   Fig. 15's claims follow (tested in ``tests/test_sheet_fig15.py``): the rigid tip's resistible force rises
-   steeply with the initial grasp force (the sheet bends more at a fixed grasp force ≈ f_cr, and no migration
-   eats the cone); the fluid tip's stays small (small grasp forces before buckling, then a tilted cone); at the
-   same stroke rigid > elastic > fluid.
+   This is what the finite-element check of the tip–edge contact shows (issue 24;
+   :mod:`graspopt.validation.fe.sheet_contact`, plane strain, the tips as built, Coulomb friction): the ABS tip
+   slides at V/N = μ (γ ≈ 0), the nitrile ring on oil at larger ratios, its contact normal tilted against the
+   load, the more the deeper the edge sits: γ = c √(d / r), c an FE measurement (:data:`ENVELOPMENT_C` says
+   which case it comes from and which cases check it). The silicone disc tilts its normal against the load
+   too (V/N ≥ 0.69–0.74 in stick), but its runs stall before sliding, so the elastic tip keeps c = 0. A term
+   that tilts the normal *towards* the load (the contact migrating around the rounded tip) is contradicted by the
+   same FE runs and is not in the model.
 
 - :class:`VariableStiffnessFingertip`: the paper's suggestion (Sec. IV, [20]) of a rigid core inside the fluid.
   Soft, it is the fluid tip; locked (:meth:`VariableStiffnessFingertip.locked`), the oil is withdrawn and the
@@ -66,22 +52,41 @@ __all__ = [
     "paper_fingertips",
     "fingertip_named",
     "DEFAULT_ELASTIC_STIFFNESS",
-    "MINDLIN_TANGENTIAL_RATIO",
+    "ENVELOPMENT_C",
+    "envelopment_angle",
     "TIP_KINDS",
 ]
 
 #: Silicone fingertip as a linear spring [N/m] (assumption: 0.4 N/mm puts its buckling stroke,
 #: ≈ 6 mm for the PET sheet, between the rigid and the fluid fingertips as in the paper's Fig. 6).
 DEFAULT_ELASTIC_STIFFNESS = 400.0
-#: k_t / k_n of an elastic contact, 2(1 − ν)/(2 − ν) (Mindlin), ν = 0.5 (silicone is nearly incompressible).
-MINDLIN_TANGENTIAL_RATIO = 2.0 / 3.0
+#: The envelopment law γ = c √(d / r) [rad] (d the edge's indentation, r the tip's radius: γ grows with the
+#: wrap, as the contact's half-width √(2 r d) over r) and its c [rad] per tip, measured by the FE check of the
+#: tip–edge contact (graspopt/validation/fe/data/sheet_edge.json): γ = atan(V/N at sliding) − atan μ, which the
+#: FE's mean contact normal at sliding equals to 0.1°. c comes from the FE case at the 5 mm stroke only; the 15
+#: and 25 mm cases are the check (graspopt validate problems/pet_sheet.toml --engine fe; the √ form was settled
+#: after the 15 mm run's record, so 25 mm is the fully held-out one). Rigid: the ABS disc slides at V/N 0.495
+#: (γ −0.3°, 0 within the FE's accuracy), and d = 0. Elastic: the silicone disc's drags stall before sliding (the
+#: edge bearing on its dent's wall, V/N still rising: ≥ 0.74 at 5 mm, ≥ 0.69 at 15 mm, normal −16° to −18°; 25 mm
+#: stalls at 0.43, at 0.54 with a friction-regularisation continuation; the 5 mm stall moves with the penalty), so
+#: its limit is unmeasured and the tip keeps the grasp-axis cone, c = 0: a choice, below the FE's lower bounds.
+ENVELOPMENT_C = {"rigid": 0.0, "elastic": 0.0, "fluid": 0.1406}
+
+
+def envelopment_angle(c: float, indentation, radius: float):
+    """γ = c √(d / r) [rad] for indentation ``indentation`` d [m] ≥ 0 (a float or a CasADi symbol)."""
+    if isinstance(indentation, (int, float)):
+        return c * math.sqrt(max(float(indentation), 0.0) / radius)
+    return c * (indentation / radius) ** 0.5
+
+
 #: The CLI's tip names.
 TIP_KINDS = ("rigid", "elastic", "fluid")
 
 
 class Fingertip(ABC):
     """A fingertip on a sheet's edge: a spring along the grasp axis (indentation ``d`` [m] ↔ normal force [N])
-    and a tangential stiffness that lets the contact migrate around its rounded surface (module docstring)."""
+    and the envelopment γ that sets the edge's sliding limit (module docstring)."""
 
     name: str = "fingertip"
     rigid: bool = False
@@ -99,26 +104,25 @@ class Fingertip(ABC):
         d = max(float(indentation), h)
         return (self.force(d + h) - self.force(d - h)) / (2 * h)
 
-    @abstractmethod
-    def tangential_stiffness(self, indentation: float) -> float:
-        """k_t [N/m]: tangential load per tangential shift of the contact (``inf``: no migration)."""
+    def envelopment(self, indentation: float) -> float:
+        """γ [rad] ≥ 0: how far the tip's contact normal has tilted *against* the end load when the edge slides,
+        with the edge sunk in by ``indentation`` [m] (module docstring; 0: the grasp-axis cone)."""
+        return 0.0
 
     @property
     def surface_radius(self) -> float:
-        """Radius r [m] of the rounded tip surface the contact migrates on."""
+        """Radius r [m] of the rounded tip surface (the envelopment's scale)."""
         return DEFAULT_RADIUS
 
     def tilt(self, tangential: float, indentation: float) -> float:
-        """β = V / (k_t r) [rad]: the contact normal's tilt towards the load under tangential load ``tangential`` V [N]."""
-        k = self.tangential_stiffness(indentation)
-        if math.isinf(k):
-            return 0.0
-        return abs(float(tangential)) / (k * self.surface_radius)
+        """β [rad], the contact normal's tilt towards the load ``tangential`` V [N] at sliding: −γ (module
+        docstring). The friction cone about it, ``V/N ≤ tan(atan μ − β)``, is the edge's sliding limit."""
+        return -self.envelopment(indentation) if tangential else 0.0
 
 
 @dataclass(frozen=True)
 class RigidFingertip(Fingertip):
-    """A rigid fingertip (ABS in the paper): no indentation, no migration."""
+    """A rigid fingertip (ABS in the paper): no indentation, no envelopment."""
 
     name: str = "rigid"
     rigid: bool = True
@@ -132,13 +136,10 @@ class RigidFingertip(Fingertip):
     def stiffness(self, indentation: float, h: float = 1e-7) -> float:
         return math.inf
 
-    def tangential_stiffness(self, indentation: float) -> float:
-        return math.inf
-
 
 @dataclass(frozen=True)
 class ElasticFingertip(Fingertip):
-    """An elastic (silicone) fingertip: a linear spring of ``k`` [N/m]; tangentially (2/3) k (Mindlin, ν = 0.5),
+    """An elastic (silicone) fingertip: a linear spring of ``k`` [N/m], envelopment c = 0 (unmeasured: ENVELOPMENT_C),
     rounded with ``radius`` [m] (the fluid tip's 11 mm: the paper's tips are of one shape, Fig. 3)."""
 
     k: float = DEFAULT_ELASTIC_STIFFNESS
@@ -157,8 +158,8 @@ class ElasticFingertip(Fingertip):
     def stiffness(self, indentation: float, h: float = 1e-7) -> float:
         return self.k
 
-    def tangential_stiffness(self, indentation: float) -> float:
-        return MINDLIN_TANGENTIAL_RATIO * self.k
+    def envelopment(self, indentation: float) -> float:
+        return envelopment_angle(ENVELOPMENT_C["elastic"], indentation, self.radius)
 
     @property
     def surface_radius(self) -> float:
@@ -171,7 +172,7 @@ class FluidSheetFingertip(Fingertip):
 
     Uses the shared :class:`FluidFingertip` (``tip``: radius, p0, K, V0) with
     :class:`SheetEdgeContact` (membrane wrap): A = c(d) (t + 2 b d), ΔV = ∫ A dd, F = (p0 + K ΔV / V0) A.
-    Tangentially the membrane under tension p r / 2: k_t = π p r (module docstring).
+    The membrane envelops the edge by the FE's γ (module docstring).
     """
 
     tip: FluidFingertip
@@ -210,8 +211,8 @@ class FluidSheetFingertip(Fingertip):
         d = max(float(indentation), 1e-12)
         return float(self.tip.stiffness(d, self._geom))
 
-    def tangential_stiffness(self, indentation: float) -> float:
-        return math.pi * self.pressure(indentation) * self.tip.radius
+    def envelopment(self, indentation: float) -> float:
+        return envelopment_angle(ENVELOPMENT_C["fluid"], indentation, self.tip.radius)
 
     @property
     def surface_radius(self) -> float:

@@ -52,6 +52,7 @@ every state of the winding inside the friction cones).
 
 from __future__ import annotations
 
+import logging
 import math
 from dataclasses import dataclass, field, replace
 from typing import Any
@@ -62,6 +63,8 @@ from graspopt.errors import Infeasible
 from graspopt.mechanics.stu.hold_eval import _evaluator
 from graspopt.mechanics.stu.hold_solve import BlockInverse, BroydenInverse, finger_blocks
 from graspopt.mechanics.stu.statics import FingerStatics
+
+_log = logging.getLogger(__name__)
 
 __all__ = [
     "HoldState",
@@ -192,6 +195,7 @@ def nonlinear_hold(
         f"finger statics: no hold state found at stroke {stroke * 1e3:.4g} mm (Newton residual {norm:.3g} after "
         f"{it} iterations{', a wire slack' if slack.any() else ''})",
         group="hold",
+        cause="no_hold_state",
     )
 
 
@@ -316,13 +320,17 @@ def cone_margin(hold: HoldState, mu: float, vacuum: float, cup_area: float) -> n
 
 
 #: successive linearisation: at most this many re-linearisations, until the stroke changes by <= the tolerance [m]
-RELINEARISE_MAX = 20
+RELINEARISE_MAX = 40
 RELINEARISE_TOL_M = 1e-9
 #: where the choice's stroke is a flat optimum (vacuum given, the most load: the load hardly depends on the
 #: stroke there), the choice fixes the stroke only to its solver's tolerance: the 8 mm SOHE cylinder at 80 kPa
 #: wanders by 10-60 nm about 11.089 mm from the 4th iterate on. After RELINEARISE_FLAT_AFTER iterates a change of
 #: at most RELINEARISE_FLAT_TOL_M (0.1 µm, 1e-5 of the stroke, far below a spool's resolution) is settled too
 RELINEARISE_FLAT_AFTER = 8
+#: the choice can jump where body points come into contact (their stiffness enters the maps only once they touch): a
+#: bracket of the fixed point narrower than this [m] with no fixed point in it ends the iteration at its nearer end
+#: (chosen: 20 µm of wire, 1 % of the soccer ball's stroke; the state is certified at that end's own stroke)
+RELINEARISE_JUMP_M = 2e-5
 RELINEARISE_FLAT_TOL_M = 1e-7
 #: the hold states of the successive linearisation are solved this much tighter than ``nonlinear_hold``'s default,
 #: so that their own error does not move the chosen stroke by more than ``RELINEARISE_TOL_M``
@@ -340,6 +348,9 @@ class LinearisedState:
     vacuum: float
     stroke: float
     iterations: int
+    #: the iteration ended at a jump of the choice (no fixed point): ``stroke`` is then the hold's own and ``vacuum`` the
+    #: choice's at its neighbouring stroke (the caller chooses the vacuum at ``stroke`` again)
+    jump: bool = False
 
 
 def successive_linearisation(
@@ -352,11 +363,13 @@ def successive_linearisation(
     *,
     moment_balance: bool = True,
     ring: bool = False,
+    start_stroke: float | None = None,
 ) -> LinearisedState:
     """Choose the grasp state on statics linearised at the hold state that state produces.
 
     ``choose(maps) -> (vacuum [Pa], stroke [m])`` is the planner's (or a study's) choice on linear maps
-    (:func:`~graspopt.mechanics.stu.statics.statics_maps`). Start at the wrap; then repeat: the nonlinear
+    (:func:`~graspopt.mechanics.stu.statics.statics_maps`). Start at the wrap (or at ``start_stroke`` [m]: the
+    first hold there, e.g. the formed reference's own stroke, where the body's contacts are known); then repeat: the nonlinear
     hold at the chosen stroke, the maps linearised there, a new choice; until the stroke changes by at most
     ``RELINEARISE_TOL_M`` (the vacuum follows). The plain iteration contracts by about two orders of magnitude
     per step on the shipped BOHE files (2-4 steps to 1 nm) but only by about -0.5 on the SOHE pen, so once two
@@ -367,13 +380,22 @@ def successive_linearisation(
     from graspopt.mechanics.stu.statics import statics_maps
 
     kw = dict(moment_balance=moment_balance, ring=ring)
-    maps = statics_maps(st0, directions, gravity, **kw)
-    _, stroke = choose(maps)
+    if start_stroke is None:
+        maps = statics_maps(st0, directions, gravity, **kw)
+        _, stroke = choose(maps)
+        # the first hold from the wrap: its joints at their lower limit first guessed where the wrap's linear
+        # statics push them below it (the active-set passes correct the guess)
+        locked = st0.q + maps.state(stroke, 0.0, None)["dq"] < -1e-9
+    else:  # from the given stroke (the formed reference's own: graspopt.mechanics.stu.formed_state)
+        stroke, locked = float(start_stroke), None
     hold = None
     prev: tuple[float, float] | None = None  # (stroke, its fixed-point residual) of the last iterate
-    # the first hold from the wrap: its joints at their lower limit first guessed where the wrap's linear
-    # statics push them below it (the active-set passes correct the guess)
-    locked = st0.q + maps.state(stroke, 0.0, None)["dq"] < -1e-9
+    # the iterates on each side of the fixed point (g = choose(s) - s > 0 below it, < 0 above): once both exist the
+    # next stroke stays between them (regula falsi, halving where its step would not shrink the bracket), so that a
+    # steep choice (the body's contacts make the wire's tension a steep function of the stroke) cannot cycle
+    lo: tuple | None = None
+    hi: tuple | None = None
+    side = 0  # the bracket's end the last iterates moved: +k (the lower k times in a row), -k (the upper)
     for it in range(1, RELINEARISE_MAX + 1):
         hold = nonlinear_hold(
             model, st0, center, stroke, gravity, start=hold, tol=RELINEARISE_HOLD_TOL, locked=locked, **kw
@@ -382,8 +404,34 @@ def successive_linearisation(
         maps = statics_maps(hold.statics, directions, gravity, **kw)
         v_new, s_new = choose(maps)
         g = s_new - stroke
+        _log.debug("relinearisation %d: stroke %.9g mm -> %.9g mm, %d body points", it, stroke * 1e3, s_new * 1e3,
+                   0 if hold.statics.body is None else hold.statics.body.nb)  # fmt: skip
         if abs(g) <= RELINEARISE_TOL_M or (it >= RELINEARISE_FLAT_AFTER and abs(g) <= RELINEARISE_FLAT_TOL_M):
             return LinearisedState(maps=maps, hold=hold, vacuum=v_new, stroke=s_new, iterations=it)
+        here = (stroke, g, maps, hold, v_new, s_new)
+        if g > 0 and (lo is None or stroke > lo[0]):
+            lo, side = here, (1 if side == 1 else 0) + 1
+        elif g < 0 and (hi is None or stroke < hi[0]):
+            hi, side = here, (-1 if side == -1 else 0) - 1
+        else:
+            side = 0
+        if lo is not None and hi is not None and lo[0] < hi[0]:
+            width = hi[0] - lo[0]
+            if width <= RELINEARISE_JUMP_M:  # a jump in the choice, no fixed point between: the nearer end, at its own
+                best = min((lo, hi), key=lambda x: abs(x[1]))  # stroke (where its maps hold; the vacuum follows)
+                return LinearisedState(maps=best[2], hold=best[3], vacuum=best[4], stroke=best[0], iterations=it,
+                                       jump=True)  # fmt: skip
+            ratio = abs(lo[1]) / abs(hi[1])
+            nxt = lo[0] - lo[1] * width / (hi[1] - lo[1])
+            inside = lo[0] + 0.05 * width < nxt < hi[0] - 0.05 * width
+            # halve where regula falsi would not shrink the bracket from both sides: one side far steeper (a jump),
+            # its step too near an end, or the same end moved twice in a row
+            if not (0.1 < ratio < 10.0 and inside) or abs(side) >= 2:
+                nxt = 0.5 * (lo[0] + hi[0])
+            prev = (stroke, g)
+            stroke = nxt
+            hold = lo[3] if abs(nxt - lo[0]) < abs(nxt - hi[0]) else hi[3]
+            continue
         # secant on g(s) = choose(s) - s: the plain iteration s <- choose(s) contracts only by about -0.5 per
         # step on the SOHE pen (it alternates); a secant step lands on the fixed point in a few steps
         nxt = s_new
@@ -397,6 +445,7 @@ def successive_linearisation(
         f"the grasp state does not settle: after {RELINEARISE_MAX} re-linearisations at the hold state the spool "
         f"stroke still changes by more than {RELINEARISE_TOL_M * 1e9:g} nm",
         group="hold",
+        cause="unsettled",
     )
 
 
@@ -437,6 +486,7 @@ def formation_vacuum(
             f"wrap (net pull up to {max(0.0, -float(first.w[:, 2].min())):.3g} N per cup); one tendon closes every "
             "joint in proportion to its compliance and does not form this shape",
             group="hold",
+            cause="slack_wrap",
         )
     path = winding_path(model, st0, center, stroke, gravity, first=first, **kw)
     need = [float(np.max((np.linalg.norm(h.w[:, :2], axis=1) / mu - h.w[:, 2]) / cup_area)) for h in path]

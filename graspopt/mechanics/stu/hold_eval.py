@@ -7,7 +7,7 @@ One evaluation is one Pinocchio kinematics pass over all cups
 frames ``R_L B``, the lips' deflections (and the ring model's ``log``), the cup wrenches and the finger, object
 and tendon rows. That glue is some forty NumPy calls on arrays of a dozen cups, so its cost is NumPy's per-call
 overhead; the compiled kernel ``graspopt._socp_c._hold.residual`` (hold_kernels.c) does it in one call.
-:meth:`_Evaluator.glue` is the NumPy form: the reference (tests/test_stu_hold_kernels.py compares the two; the
+:meth:`HoldEvaluator.glue` is the NumPy form: the reference (tests/test_stu_hold_kernels.py compares the two; the
 small products BLAS sums in its own order agree to rounding) and the path where the extension is not built.
 """
 
@@ -21,7 +21,9 @@ from typing import Any
 import numpy as np
 
 from graspopt.mechanics.stu.hold_solve import finger_blocks
-from graspopt.mechanics.stu.statics import FingerStatics, _contact_stiffness, _tangent
+from graspopt.mechanics.stu.statics import FingerStatics, _add_body, _contact_stiffness, _tangent
+
+__all__ = ["HoldEvaluator"]
 
 try:
     from graspopt._socp_c import _hold
@@ -76,12 +78,15 @@ def _moment_sum(r: np.ndarray, F: np.ndarray) -> np.ndarray:
 _CROSS_I, _CROSS_J = np.array([5, 6, 1]), np.array([7, 2, 3])  # flat indices of (1, 2), (2, 0), (0, 1); transposed
 
 
-class _Evaluator:
+class HoldEvaluator:
     """Residual and current statics data of the nonlinear model at ``(q, u, λ)`` (all cups at once: one
-    Pinocchio kinematics pass per evaluation, :meth:`~graspopt.kinematics.model.RobotModel.frame_kinematics`)."""
+    Pinocchio kinematics pass per evaluation, :meth:`~graspopt.kinematics.model.RobotModel.frame_kinematics`;
+    the skin's contacts where ``st0.body_model`` is set). Public for callers that differentiate the hold
+    equations (:mod:`graspopt.design.stu.hold_grad`)."""
 
     def __init__(self, model: Any, st0: FingerStatics, center: np.ndarray, moment_balance: bool, ring: bool):
         self.model, self.st0, self.mb, self.ring = model, st0, moment_balance, ring
+        self.body = st0.body_model  # the skin's contact points (None: only the cups touch)
         self.c0 = np.asarray(center, dtype=float)
         self.nw = 6 if ring else 3
         self.kc = _contact_stiffness(st0, self.nw)
@@ -111,7 +116,14 @@ class _Evaluator:
             res, frames, r, w = self.glue(q, u, lam, s, load, p, RL, J)
         else:
             res, frames, r, w = self.compiled(q, u, lam, s, load, p, RL, J)
-        return res, (q, J, frames, r, w, locked), w
+        body = None
+        if self.body is not None:  # the skin's contacts (graspopt.mechanics.stu.body): the cups' form, one component
+            body = self.body.linear(q, self.c0 + u[:3])
+            if body.nb:
+                nq, nu = self.st0.nq, (6 if self.mb else 3)
+                res[:nq] += body.a.T @ body.w_ref
+                res[nq : nq + nu] += body.U[:, :nu].T @ body.w_ref
+        return res, (q, J, frames, r, w, locked, body), w
 
     def compiled(self, q, u, lam, s, load, p, RL, J):
         """:meth:`glue` by the compiled kernel (one call; the same operations, BLAS's sums in plain order)."""
@@ -171,7 +183,8 @@ class _Evaluator:
         :func:`finger_blocks`)."""
         if _hold is None:
             return _tangent(self.statics(data), self.mb, self.ring, blocks, self.kc_all, lock=False)[0]
-        _, J, frames, r, _, _ = data
+        _, J, frames, r = data[:4]
+        body = data[6] if len(data) > 6 else None
         n = self.st0.nq + (6 if self.mb else 3) + 2
         M = np.empty((n, n))
         f64 = np.ascontiguousarray
@@ -179,22 +192,34 @@ class _Evaluator:
         _hold.tangent(
             f64(frames, dtype=float), f64(J, dtype=float), f64(r, dtype=float), self.kc_all, k, D, self.ring, self.mb, M
         )
+        if body is not None and body.nb:
+            _add_body(M, body, self.st0.nq, 6 if self.mb else 3)
         return M
 
     def statics(self, data: tuple) -> FingerStatics:
         """The :class:`FingerStatics` at an evaluated state (``data`` of :meth:`__call__`; cup wrenches as
         ``w_ref``)."""
-        q, J, frames, r, w, locked = data
+        q, J, frames, r, w, locked = data[:6]
+        body = data[6] if len(data) > 6 else None  # (the body's contacts at this state, if any)
         return replace(
-            self.st0, q=np.asarray(q, dtype=float).copy(), J=J, frames=frames, r=r, w_ref=w.copy(), locked=locked
+            self.st0,
+            q=np.asarray(q, dtype=float).copy(),
+            J=J,
+            frames=frames,
+            r=r,
+            w_ref=w.copy(),
+            locked=locked,
+            body=body,
         )
 
 
-_LAST: list[_Evaluator] = []  # the last evaluator built: the winding path solves one wrap a dozen times
+_Evaluator = HoldEvaluator  # the module's own name for it
+
+_LAST: list[HoldEvaluator] = []  # the last evaluator built: the winding path solves one wrap a dozen times
 
 
-def _evaluator(model: Any, st0: FingerStatics, center: Any, moment_balance: bool, ring: bool) -> _Evaluator:
-    """An :class:`_Evaluator` for these arguments: the last one built where it was for the same objects (its
+def _evaluator(model: Any, st0: FingerStatics, center: Any, moment_balance: bool, ring: bool) -> HoldEvaluator:
+    """A :class:`HoldEvaluator` for these arguments: the last one built where it was for the same objects (its
     set-up, one kinematics pass at the wrap, is a tenth of a hold solve on the winding path)."""
     c = np.asarray(center, dtype=float)
     if _LAST:
@@ -206,5 +231,5 @@ def _evaluator(model: Any, st0: FingerStatics, center: Any, moment_balance: bool
             and np.array_equal(ev.c0, c)
         ):
             return ev
-    _LAST[:] = [_Evaluator(model, st0, c, moment_balance, ring)]
+    _LAST[:] = [HoldEvaluator(model, st0, c, moment_balance, ring)]
     return _LAST[0]

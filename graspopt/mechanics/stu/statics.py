@@ -52,18 +52,7 @@ contacts never separate, the cones keep ``f_n + P S >= 0``); sticking contacts (
 where a cone binds); massless fingers (about 5 g per finger against the object's weight); a frictionless
 tendon (equal tension at every joint); linear-elastic PVC and silicone.
 
-Which numbers are measured, which chosen (gripper keys of ``[gripper]``, SI here):
-
-- ``board_modulus`` 3.0 GPa: rigid (unplasticised) PVC, tensile modulus 2.4-4.1 GPa in handbook data
-  (e.g. the Polymer Handbook / MatWeb's uPVC class); taken mid-range.
-- ``board_thickness`` 1.0 mm, ``board_width`` 20 mm: chosen (the paper gives neither; it varies the
-  thickness to tune the joints). ``root_board_thickness`` 0.7 mm over the root bend's joints (the first
-  ``ceil(l_x2 / L)``): chosen, the paper grades the board "so that the finger-root moves prior to the
-  fingertip" without values. The range in which all three shipped STU files plan is about 0.6-0.8 mm (the
-  pen's SOHE needs <= 0.8 mm, the melon's ±y limit >= 0.6 mm); 0.7 mm is its middle, not a fit to a number,
-  and MuJoCo (not used to choose it) holds all three at 0.9 x plan, as it does the pen at 0.4 mm. ``tendon_arm`` 4 mm: chosen (guides a few mm above the board).
-- ``contact_stiffness`` (k_n) 10 N/mm: estimated, silicone E ≈ 1 MPa on a cup lip of about 30 mm²
-  and 3 mm height (E A / h ≈ 10 N/mm); nothing here was tuned to a result.
+The finger's parameters, their sources and the statics at one wrap: :mod:`graspopt.mechanics.stu.finger`.
 """
 
 from __future__ import annotations
@@ -73,8 +62,8 @@ from typing import Any
 
 import numpy as np
 
-from graspopt._validate import positive
 from graspopt.errors import InvalidInput
+from graspopt.mechanics.stu.finger import FingerParameters, FingerStatics, finger_statics, statics_at_wrap
 from graspopt.mechanics.stu.hold_solve import finger_blocks
 
 __all__ = [
@@ -86,185 +75,6 @@ __all__ = [
     "statics_maps",
     "tangent_system",
 ]
-
-SIDES = ("right", "left")
-
-
-@dataclass(frozen=True)
-class FingerParameters:
-    """Material and actuation of the STU finger (SI). See the module docstring for sources."""
-
-    board_modulus: float = 3.0e9
-    board_thickness: float = 1.0e-3
-    board_width: float = 0.020
-    tendon_arm: float = 4.0e-3
-    tension_max: float = 40.0
-    contact_stiffness: float = 1.0e4
-    #: board thickness over the root bend (the first ``root_joints`` joints of each finger); ``None``:
-    #: a uniform board of ``board_thickness``
-    root_board_thickness: float | None = None
-
-    def __post_init__(self) -> None:
-        units = {
-            "board_modulus": "GPa",
-            "board_thickness": "mm",
-            "board_width": "mm",
-            "tendon_arm": "mm",
-            "tension_max": "N",
-            "contact_stiffness": "N_per_mm",
-        }
-        if self.root_board_thickness is not None:
-            units["root_board_thickness"] = "mm"
-        for k, unit in units.items():
-            positive(getattr(self, k), k, unit, owner="FingerParameters")
-
-    @classmethod
-    def from_spec(cls, spec: Any) -> FingerParameters:
-        """From an ``STUHandSpec`` (its ``board_*``, ``tendon_*`` and ``contact_stiffness`` fields)."""
-        return cls(
-            board_modulus=spec.board_modulus,
-            board_thickness=spec.board_thickness,
-            board_width=spec.board_width,
-            tendon_arm=spec.tendon_moment_arm,
-            tension_max=spec.tendon_tension_max,
-            contact_stiffness=spec.contact_stiffness,
-            root_board_thickness=getattr(spec, "root_board_thickness", None),
-        )
-
-    @property
-    def bending_stiffness(self) -> float:
-        """``E I`` [N m²] of the board, ``I = b h³ / 12``."""
-        return self.board_modulus * self.board_width * self.board_thickness**3 / 12.0
-
-    def joint_stiffness(self, segment_length: float, thickness: float | None = None) -> float:
-        """``k = E b h³ / (12 L)`` [N m/rad] of one joint between segments of length ``L`` [m], for a board
-        of ``thickness`` h [m] (default ``board_thickness``)."""
-        h = self.board_thickness if thickness is None else thickness
-        return self.board_modulus * self.board_width * h**3 / 12.0 / segment_length
-
-    def finger_stiffness(self, segments: int, segment_length: float, root_joints: int) -> np.ndarray:
-        """Joint stiffness [N m/rad] of one finger's joints ``j0 .. j{segments-1}``: the first ``root_joints``
-        of ``root_board_thickness`` (if set), the rest of ``board_thickness``."""
-        k = np.full(segments, self.joint_stiffness(segment_length))
-        if self.root_board_thickness is not None:
-            k[: min(root_joints, segments)] = self.joint_stiffness(segment_length, self.root_board_thickness)
-        return k
-
-
-@dataclass(frozen=True, eq=False)  # identity equality: array fields have no truth value, no hash
-class FingerStatics:
-    """The finger-statics data at one wrapped configuration (what :func:`statics_maps` reads). SI.
-
-    ``q`` (nq,) the wrap, ``k`` (nq,) joint stiffness [N m/rad], ``D`` (nq, 2) moment arms [m]
-    (column 0 right finger, 1 left), ``J`` (m, 6, nq) cup Jacobians (rows v, ω; base axes),
-    ``frames`` (m, 3, 3) contact frames (t1, t2, n) in base axes, ``r`` (m, 3) cup positions
-    relative to the object centre [m], ``cup_radius`` [m], ``joint_names`` in ``q`` order.
-    """
-
-    q: np.ndarray
-    k: np.ndarray
-    D: np.ndarray
-    J: np.ndarray
-    frames: np.ndarray
-    r: np.ndarray
-    names: tuple[str, ...]
-    joint_names: tuple[str, ...]
-    cup_radius: float
-    params: FingerParameters
-    #: (m, nw) cup wrenches already acting at ``q`` (a loaded linearisation point,
-    #: :mod:`graspopt.mechanics.stu.hold`); ``None`` = the geometric wrap, where they are zero
-    w_ref: np.ndarray | None = None
-    #: (nq,) joints held at their lower limit ``q = 0`` (the finger cannot bend outward): the limit's
-    #: reaction replaces the joint's equilibrium row, ``δq_j = 0``; ``None``: none
-    locked: np.ndarray | None = None
-
-    @property
-    def m(self) -> int:
-        return len(self.names)
-
-    @property
-    def nq(self) -> int:
-        return self.q.size
-
-
-def finger_statics(
-    model: Any, wrap: Any, params: FingerParameters, cup_radius: float, segment_length: float, root_joints: int = 0
-) -> FingerStatics:
-    """Collect ``FingerStatics`` for a :class:`graspopt.kinematics.wrap.Wrap` on the Pinocchio ``model``.
-
-    Joint ``{side}_j{i}`` gets :meth:`FingerParameters.finger_stiffness`'s ``i``-th stiffness (the first
-    ``root_joints`` joints of each finger are the root bend's).
-
-    The contact frames are the wrap's cup frames (normal into the object, projected on the finger
-    plane as in :func:`graspopt.mechanics.stu.geometry.wrap_contact_set`); Jacobians are Pinocchio's.
-    """
-    from graspopt.mechanics.contact import contact_frame
-
-    nq = model.nq
-    names = model.joint_names
-    iq = {jn: model.joint_index(jn) for jn in names}
-    D = np.zeros((nq, 2))
-    for i, side in enumerate(SIDES):
-        for jn in names:
-            if jn.startswith(f"{side}_j"):
-                D[iq[jn], i] = params.tendon_arm
-    k = np.zeros(nq)
-    n_seg = {side: sum(1 for other in names if other.startswith(f"{side}_j")) for side in SIDES}
-    k_side = {side: params.finger_stiffness(n, segment_length, root_joints) for side, n in n_seg.items() if n}
-    for jn in names:
-        side, _, idx = jn.partition("_j")
-        if side in SIDES and idx.isdigit():
-            k[iq[jn]] = k_side[side][int(idx)]
-    if np.any(k <= 0):
-        raise InvalidInput("finger statics: the model has joints outside the two fingers' chains", key="model")
-    # the cups' Jacobians from one kinematics pass per finger (the same numbers as frame_jacobian cup by cup)
-    J = model.frame_kinematics(wrap.q, [f.name for f in wrap.frames], "local_world_aligned")[2]
-    R, r = [], []
-    for f in wrap.frames:
-        n = np.array([0.0, f.normal[1], f.normal[2]])
-        n /= np.linalg.norm(n)
-        R.append(contact_frame(n, [1.0, 0.0, 0.0]))
-        r.append(np.asarray(f.position) - np.asarray(wrap.center))
-    return FingerStatics(
-        q=np.asarray(wrap.q, dtype=float).copy(),
-        k=k,
-        D=D,
-        J=J,
-        frames=np.array(R),
-        r=np.array(r),
-        names=tuple(f.name for f in wrap.frames),
-        joint_names=tuple(names),
-        cup_radius=float(cup_radius),
-        params=params,
-    )
-
-
-def statics_at_wrap(
-    spec: Any, radius: float, mode: str, model: Any = None, sohe_shape: str = "tendon", exclude: Any = ()
-) -> tuple[Any, FingerStatics]:
-    """The geometric wrap of an ``STUHandSpec`` around ``radius`` [m] in ``mode`` and its finger statics
-    (the gripper's own :class:`FingerParameters`); ``model`` defaults to the hand generated for ``spec``;
-    ``sohe_shape`` as in :func:`graspopt.kinematics.wrap.wrap_sohe`; ``exclude`` cup names left out of the
-    contact set (cups that do not seal)."""
-    from dataclasses import replace
-
-    from graspopt.kinematics.model import stu_model
-    from graspopt.kinematics.wrap import wrap_object
-
-    model = model or stu_model(spec)
-    wrap = wrap_object(spec, radius, mode, model, sohe_shape=sohe_shape)
-    if exclude:
-        keep = [k for k, f in enumerate(wrap.frames) if f.name not in set(exclude)]
-        if not keep:
-            raise InvalidInput("finger statics: no cup left in the contact set", key="cups")
-        wrap = replace(wrap, frames=tuple(wrap.frames[k] for k in keep), angles=wrap.angles[keep])
-    from graspopt.kinematics.urdf import STUGeometry
-
-    geom = STUGeometry.from_spec(spec)
-    st = finger_statics(
-        model, wrap, FingerParameters.from_spec(spec), geom.cup_radius, geom.segment_length, geom.root_joints
-    )
-    return wrap, st
 
 
 @dataclass(frozen=True, eq=False)  # identity equality: array fields have no truth value, no hash
@@ -299,6 +109,11 @@ class StaticsMaps:
     dqs: np.ndarray
     dqt: np.ndarray
     gravity: np.ndarray
+    #: the active body points' forces (nb,) (``statics.body``; :mod:`graspopt.mechanics.stu.body`): ``wb0 + s wbs
+    #: + t wbt[k]``, ``<= 0`` where the object pushes the finger; ``None`` without body contact
+    wb0: np.ndarray | None = None
+    wbs: np.ndarray | None = None
+    wbt: np.ndarray | None = None
 
     @property
     def nw(self) -> int:
@@ -317,6 +132,8 @@ class StaticsMaps:
             out["lam"] = out["lam"] + t * self.lamt[k]
             out["u"] = out["u"] + t * self.ut[k]
             out["dq"] = out["dq"] + t * self.dqt[k]
+        if self.wb0 is not None:
+            out["wb"] = self.wb0 + s * self.wbs + (0.0 if k is None else t * self.wbt[k])
         return out
 
     def residual(self, s: float, t: float, k: int | None) -> dict[str, float]:
@@ -344,6 +161,11 @@ class StaticsMaps:
         if nw == 6:
             rel = np.concatenate([rel, (RT @ (Jdq[:, 3:] - u[3:])[:, :, None])[:, :, 0]], axis=1)
         con = float(np.max(np.abs(w - wref - kc * rel)))
+        if "wb" in x:  # the body points: their force on the finger rows and the object
+            b, wb = st.body, x["wb"]
+            fin += b.a.T @ wb
+            obj += b.U.T @ wb
+            con = max(con, float(np.max(np.abs(wb - b.w_ref - b.k * (b.a @ dq - b.U @ u)), initial=0.0)))
         if k is not None:
             obj[:3] += t * self.directions[k]
         obj[:3] += self.gravity
@@ -406,6 +228,10 @@ def statics_maps(
     rhs[nq : nq + 3, 0] = -g
     rhs[nq : nq + nu, 0] -= Au.T @ wref
     rhs[nq + nu :, 0] = -st.D.T @ st.q
+    body = st.body if st.body is not None and st.body.nb else None
+    if body is not None:  # the body points' forces at the linearisation point
+        rhs[:nq, 0] -= body.a.T @ body.w_ref
+        rhs[nq : nq + nu, 0] -= body.U[:, :nu].T @ body.w_ref
     rhs[nq + nu :, 1] = 1.0
     rhs[nq : nq + 3, 2:] = -dirs.T
     if st.locked is not None:  # a joint at its lower limit stays there: q_j + δq_j = 0 (tangent_system's row)
@@ -428,6 +254,15 @@ def statics_maps(
     w0 = w0 + wref.reshape(m, nw)
     dqs, us, ls, ws = split(Z[:, 1])
     parts = [split(Z[:, 2 + k]) for k in range(K)]
+    if body is not None:  # the body points' forces (<= 0: compressive), affine like the cups'
+
+        def wb(z: np.ndarray) -> np.ndarray:
+            return body.k * (body.a @ z[:nq] - body.U[:, :nu] @ z[nq : nq + nu])  # (tangent stiffness per point)
+
+        body_maps = {"wb0": body.w_ref + wb(Z[:, 0]), "wbs": wb(Z[:, 1]),
+                     "wbt": np.array([wb(Z[:, 2 + k]) for k in range(K)])}  # fmt: skip
+    else:
+        body_maps = {}
     return StaticsMaps(
         statics=st,
         directions=dirs,
@@ -446,6 +281,7 @@ def statics_maps(
         dqs=dqs,
         dqt=np.array([p[0] for p in parts]),
         gravity=g,
+        **body_maps,
     )
 
 
@@ -509,9 +345,40 @@ def _tangent(
     M[:nq, nq + nu :] = -st.D
     M[nq : nq + nu, nq : nq + nu] = -(Au.T @ (kc[:, None] * Au))
     M[nq + nu :, :nq] = st.D.T
+    if st.body is not None and st.body.nb:
+        _add_body(M, st.body, nq, nu)
     if lock:
         _lock_rows(st, M)
     return M, Aq, Au, kc
+
+
+def _add_body(M: np.ndarray, body: Any, nq: int, nu: int) -> None:
+    """In place: the active body points' terms of ``M`` (one-component contacts ``w_b = k_b (a_b δq - U_b u)``, the
+    cups' form: :mod:`graspopt.mechanics.stu.body`). Each point sits on one finger, so the ``q q`` block stays
+    block-diagonal per finger."""
+    nz = body.a != 0.0
+    cols = np.flatnonzero(np.any(nz, axis=0))  # the joints proximal to the points in contact
+    a, U = body.a[:, cols], body.U[:, :nu]
+    ka = body.k[:, None] * a
+    # (einsum, not BLAS: a small product that OpenBLAS's threads, dispatched from inside the hold's iteration, make
+    # 50 times slower.) The q q block per finger (the joints' order: one finger's, then the other's; a point acts on
+    # its own finger's joints only, so the blocks between the fingers are sums of zeros): each block's einsum over
+    # every point, so each entry sums the same terms in the same order as one product over both fingers' joints (the
+    # same numbers, to the bit), in half its work
+    half = nq // 2
+    split = int(np.searchsorted(cols, half))
+    both = np.any(nz[:, :half], axis=1) & np.any(nz[:, half:], axis=1)
+    if 0 < split < cols.size and not np.any(both):
+        for sl in (slice(0, split), slice(split, cols.size)):
+            c = cols[sl]
+            blk = slice(int(c[0]), int(c[-1]) + 1) if c[-1] - c[0] + 1 == c.size else np.ix_(c, c)
+            M[blk if isinstance(blk, tuple) else (blk, blk)] += np.einsum("bi,bj->ij", a[:, sl], ka[:, sl])
+    else:
+        M[np.ix_(cols, cols)] += np.einsum("bi,bj->ij", a, ka)
+    uq = np.einsum("bi,bj->ij", U, ka)
+    M[nq : nq + nu, cols] += uq
+    M[cols, nq : nq + nu] -= uq.T
+    M[nq : nq + nu, nq : nq + nu] -= U.T @ (body.k[:, None] * U)
 
 
 def _lock_rows(st: FingerStatics, M: np.ndarray) -> None:

@@ -24,7 +24,7 @@ import numpy as np
 from graspopt.detection import DetectorConfig
 from graspopt.mechanics.fragile.objects import FragilePlantModel
 
-__all__ = ["wrap_curve", "first_crossing", "slope_cp_index", "sp_index"]
+__all__ = ["wrap_curve", "first_crossing", "slope_cp_index", "sp_index", "sp_indices", "online_cp_indices"]
 
 
 def wrap_curve(model: FragilePlantModel, x_end: float, n: int = 6001) -> dict[str, np.ndarray]:
@@ -65,60 +65,111 @@ def first_crossing(curve: dict[str, np.ndarray], key: str, limit: float) -> floa
 
 def sp_index(t: np.ndarray, p: np.ndarray, cfg: DetectorConfig) -> tuple[int | None, int, float]:
     """``(SP index or None, baseline samples, baseline std)``: eq. (3) as the streaming detectors apply it."""
+    sp, nb, sd = sp_indices(t, np.asarray(p, dtype=float)[None, :], cfg)
+    return (None if sp[0] < 0 else int(sp[0])), nb, float(sd[0])
+
+
+def sp_indices(
+    t: np.ndarray, p: np.ndarray, cfg: DetectorConfig, n_valid: np.ndarray | None = None
+) -> tuple[np.ndarray, int, np.ndarray]:
+    """:func:`sp_index` of every row of ``p`` (``(rows, n)``, one time base ``t``; row ``r`` holds
+    ``n_valid[r]`` samples, default all): ``(SP index per row, -1 for none; baseline samples; baseline std per
+    row)``."""
+    rows, n = p.shape
+    nv = np.full(rows, n) if n_valid is None else np.asarray(n_valid)
     nb = int(np.searchsorted(t, t[0] + cfg.baseline, side="left"))
-    base = p[:nb]
-    sd = float(np.std(base, ddof=1)) if nb > 1 else math.nan
-    thr = float(np.mean(base)) + cfg.beta * (sd if sd == sd else 0.0)
-    after = p[nb:] > thr if nb >= 2 else p[nb:] > (float(np.mean(base)) if nb else -math.inf)
-    if not after.any():
-        return None, nb, sd
-    return nb + int(np.argmax(after)), nb, sd
+    base = p[:, :nb]
+    mean = np.mean(base, axis=1) if nb else np.zeros(rows)
+    sd = np.std(base, axis=1, ddof=1) if nb > 1 else np.full(rows, math.nan)
+    thr = mean + cfg.beta * np.where(np.isnan(sd), 0.0, sd) if nb >= 2 else (mean if nb else np.full(rows, -np.inf))
+    after = (p[:, nb:] > thr[:, None]) & (np.arange(nb, n)[None, :] < nv[:, None])
+    hit = after.any(axis=1)
+    return np.where(hit, nb + np.argmax(after, axis=1), -1), nb, sd
 
 
 def slope_cp_index(t: np.ndarray, p: np.ndarray, cfg: DetectorConfig) -> int | None:
-    """The sample index at which the streaming ``slope`` detector reports its CP on ``(t, p)`` (None: none)."""
-    sp, nb, sd = sp_index(t, p, cfg)
-    if sp is None:
-        return None
-    w = max(5, int(round(cfg.window / max(cfg.baseline / max(nb, 1), 1e-9))))
-    sigma = sd if sd == sd and sd > 0 else 0.5
-    # evaluation at sample count n (n = 1 at the SP) when n >= 2w and n % every == 0; the ring holds
-    # samples sp + n - 2w .. sp + n - 1
-    n_all = len(t) - sp
-    ns = np.arange(2 * w, n_all + 1)
-    ns = ns[ns % cfg.every == 0]
-    if ns.size == 0:
-        return None
-    # windowed least-squares slopes from prefix sums (times and pressures relative to the SP sample, so
-    # the sums stay well conditioned): k = (w Stp - St Sp) / (w Stt - St^2)
-    first, second = ns - 2 * w, ns - w  # window starts, relative to the SP
-    tt, pp = t[sp:] - t[sp], p[sp:] - p[sp]
-    c = [np.concatenate(([0.0], np.cumsum(v))) for v in (tt, pp, tt * pp, tt * tt)]
+    """The sample index at which the streaming ``slope`` (or ``cusum``: ``cfg.method``) detector reports its CP
+    on ``(t, p)`` (None: none)."""
+    k = online_cp_indices(t, np.asarray(p, dtype=float)[None, :], cfg)[0]
+    return None if k < 0 else int(k)
 
-    def slopes(i):
-        st, sp_, stp, stt = (v[i + w] - v[i] for v in c)
+
+def online_cp_indices(
+    t: np.ndarray, p: np.ndarray, cfg: DetectorConfig, n_valid: np.ndarray | None = None
+) -> np.ndarray:
+    """The CP sample index of the streaming ``slope`` or ``cusum`` test (``cfg.method``) of
+    :class:`graspopt.detection.online.OnlineCPDetector` on every row of ``p`` (``(rows, n)`` on the time base
+    ``t``, row ``r`` holding ``n_valid[r]`` samples), all rows at once; -1 where none. The same baseline, SP,
+    windows, evaluation instants, noise gate and decision (the slope test's convex guard and persistence; the
+    CUSUM's recursion ``S = max(0, S + slope_tol + drift - min(z, 1))`` in its closed form ``S_n = C_n -
+    min(0, min_k C_k)``), the slopes by the same formula from prefix sums."""
+    if cfg.method not in ("slope", "cusum"):
+        raise ValueError(f"online_cp_indices: method {cfg.method!r} (slope or cusum)")
+    rows, n = p.shape
+    nv = np.full(rows, n) if n_valid is None else np.asarray(n_valid)
+    out = np.full(rows, -1)
+    sp, nb, sd = sp_indices(t, p, cfg, nv)
+    w = max(5, int(round(cfg.window / max(cfg.baseline / max(nb, 1), 1e-9))))
+    sigma = np.where((sd == sd) & (sd > 0), sd, 0.5)
+    live = sp >= 0
+    if not live.any():
+        return out
+    r_idx = np.flatnonzero(live)
+    spl = sp[live]
+    # evaluation at sample count m (m = 1 at the SP) when m >= 2w and m % every == 0: windows sp + m - 2w ..
+    # sp + m - w - 1 and sp + m - w .. sp + m - 1
+    m_max = int(np.max(nv[live] - spl))
+    ms = np.arange(2 * w, m_max + 1)
+    ms = ms[ms % cfg.every == 0]
+    if ms.size == 0:
+        return out
+    # window sums from prefix sums: the times' shared by every row (relative to the first sample), the pressures'
+    # per row relative to the row's SP sample; slope = (S_tp - S_t S_p / w) / (S_tt - S_t^2 / w)
+    tt = t - t[0]
+    zero = np.zeros(1)
+    c_t, c_tt = np.concatenate((zero, np.cumsum(tt))), np.concatenate((zero, np.cumsum(tt * tt)))
+    pp = p[r_idx] - p[r_idx, spl][:, None]
+    c_p = np.zeros((r_idx.size, n + 1))
+    c_tp = np.zeros((r_idx.size, n + 1))
+    np.cumsum(pp, axis=1, out=c_p[:, 1:])
+    pp *= tt[None, :]
+    np.cumsum(pp, axis=1, out=c_tp[:, 1:])
+    del pp
+    start1 = spl[:, None] + ms[None, :] - 2 * w  # first window's first sample
+    valid = spl[:, None] + ms[None, :] - 1 < nv[r_idx][:, None]
+    start1 = np.where(valid, start1, 0)
+
+    def slopes(a):
+        b = a + w
+        st, stt = c_t[b] - c_t[a], c_tt[b] - c_tt[a]
+        sp_, stp = (np.take_along_axis(c, b, 1) - np.take_along_axis(c, a, 1) for c in (c_p, c_tp))
         den = stt - st * st / w  # sum of (t - mean)^2
         with np.errstate(divide="ignore", invalid="ignore"):
             return np.where(den > 0, (stp - st * sp_ / w) / den, np.nan), den
 
-    k1, _ = slopes(first)
-    k2, den2 = slopes(second)
-    se = sigma / np.sqrt(den2)
+    k1, _ = slopes(start1)
+    k2, den2 = slopes(start1 + w)
+    se = sigma[r_idx][:, None] / np.sqrt(den2)
     with np.errstate(divide="ignore", invalid="ignore"):
         z = np.where(k2 > cfg.slope_sigmas * se, (k2 - k1) / k2, np.inf)
     z = np.where(z < -cfg.slope_tol, np.inf, z)
-    convex = np.maximum.accumulate((z >= cfg.slope_tol) & np.isfinite(z))  # a convex part seen (drift guard)
-    lin = (z < cfg.slope_tol) & convex
-    # first evaluation closing a run of `persist` consecutive linear evaluations
-    run = _run_lengths(lin)
-    hit = np.flatnonzero(run >= cfg.persist)
-    if hit.size == 0:
-        return None
-    return int(sp + ns[hit[0]] - 1)
+    if cfg.method == "cusum":
+        inc = cfg.slope_tol + cfg.cusum_drift - np.minimum(z, 1.0)
+        cs = np.cumsum(np.where(valid, inc, 0.0), axis=1)
+        s_stat = cs - np.minimum(np.minimum.accumulate(cs, axis=1), 0.0)
+        hit = (s_stat > cfg.cusum_h) & valid
+    else:
+        convex = np.maximum.accumulate((z >= cfg.slope_tol) & np.isfinite(z), axis=1)  # the drift guard
+        lin = (z < cfg.slope_tol) & convex & valid
+        hit = (_run_lengths_2d(lin) >= cfg.persist) & valid
+    any_hit = hit.any(axis=1)
+    first = np.argmax(hit, axis=1)
+    out[r_idx[any_hit]] = spl[any_hit] + ms[first[any_hit]] - 1
+    return out
 
 
-def _run_lengths(b: np.ndarray) -> np.ndarray:
-    """Length of the run of True ending at each index (0 where False)."""
-    n = np.arange(1, b.size + 1)
-    last_false = np.maximum.accumulate(np.where(~b, n, 0))
+def _run_lengths_2d(b: np.ndarray) -> np.ndarray:
+    """Length of the run of True ending at each index of each row (0 where False)."""
+    n = np.arange(1, b.shape[1] + 1)[None, :]
+    last_false = np.maximum.accumulate(np.where(~b, n, 0), axis=1)
     return np.where(b, n - last_false, 0)

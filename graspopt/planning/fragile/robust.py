@@ -8,11 +8,17 @@ controller runs; never a threshold chosen per object) on the noise-free curve be
 :data:`NOISE_LEVELS` (seeded noise, 1 Pa quantum) at :data:`PLAN_RATE`. Per (member, p0) it keeps the
 detected stops, the member's physical CP and fracture point, and the contact stress and area at the stop.
 
-Cost (issue 22, point 9): the intact curve of a member is one vectorised call (:func:`~graspopt.planning.
-fragile.fast.wrap_curve`: the plant is explicit in the wrap depth), the fracture point a crossing on it,
-and the ``slope`` detector runs over the whole sampled curve at once (:func:`~graspopt.planning.fragile.
-fast.slope_cp_index`, tested equal to the streaming detector). A new size plans in well under 2 s; tables
-are kept in memory per process, nothing is written to disk.
+The contact law is :data:`PLAN_LAW` (``"fe-block"``: the FE-built block law of :mod:`graspopt.mechanics.
+fragile.block`, the one ``graspopt validate --engine fe`` checks); ``law="wrap"`` keeps the older wrap law as
+an explicit option. The plan records its law (``details["contact_law"]``) and the simulated runs of a plan use
+it.
+
+Cost (issue 22, point 9): on the block law every (member, p0) curve of a geometry is solved at once
+(:mod:`graspopt.planning.fragile.block_eval`: the law on a grid, then exactly at every sample) and the
+``slope`` or ``cusum`` test runs vectorised over all presses (:func:`~graspopt.planning.fragile.fast.
+online_cp_indices`, tested equal to the streaming detector); a new size plans in 0.5-1 s (``graspopt bench``,
+``plan.fragile.new_size``). On the wrap law a member's curve is one vectorised call (:func:`~graspopt.planning.
+fragile.fast.wrap_curve`). Tables are kept in memory per process, nothing is written to disk.
 
 Margin of a member: ``min(x_f - x_stop, x_stop - 0.8 x_cp)`` [m] (the stop must come before fracture and
 not before 0.8 x the physical CP).
@@ -28,12 +34,22 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from graspopt.detection import DetectorConfig, detect
+from graspopt.errors import InvalidInput
 from graspopt.mechanics.fluid_fingertip import FluidFingertip
 from graspopt.mechanics.fragile.classes import physics_of, sample_draws
 from graspopt.mechanics.fragile.objects import FragileObject, FragilePlantModel
 from graspopt.planning.fragile.fast import first_crossing, slope_cp_index, wrap_curve
 
-__all__ = ["PLAN_RATE", "N_MEMBERS", "NOISE_LEVELS", "EARLY_FRACTION", "Table", "member_table", "simulate_member"]
+__all__ = [
+    "PLAN_RATE",
+    "PLAN_LAW",
+    "N_MEMBERS",
+    "NOISE_LEVELS",
+    "EARLY_FRACTION",
+    "Table",
+    "member_table",
+    "simulate_member",
+]
 
 PLAN_RATE = 200.0  # [Hz] planning simulations
 N_MEMBERS = 64  # sampled class members per geometry: 0 failures of 64 bound the class's risk by 4.6 % (95 %)
@@ -42,6 +58,7 @@ EARLY_FRACTION = 0.8  # a stop before 0.8 x the physical CP counts as premature
 SPEED = 2e-3  # [m/s] the simulated press (detection in distance does not depend on the speed)
 X_MAX = 0.06  # [m] the simulated press ends 2 mm past min(fracture, 60 mm)
 SEED = 0
+PLAN_LAW = "fe-block"  # the contact law plans are evaluated on (mechanics.fragile.block.LAWS; "wrap": the older one)
 _MEMO: dict[str, Table] = {}
 
 
@@ -115,8 +132,43 @@ def _pressure(model: FragilePlantModel, cur, x, x_f):
     return np.where(x >= x_f, np.minimum(p, p_post), p)
 
 
-def _evaluate(template: FragileObject, ft: FluidFingertip, p0s, det: DetectorConfig, class_name: str) -> Table:
+def _seed(i: int, j: int, q: int) -> int:
+    """The noise seed of member ``i``, p0 ``j``, noise level ``q``."""
+    return 1000 * i + j + 100000 * q
+
+
+def _evaluate(
+    template: FragileObject, ft: FluidFingertip, p0s, det: DetectorConfig, class_name: str, law: str = "fe-block"
+) -> Table:
     members = sample_draws(template, N_MEMBERS, seed=SEED, class_name=class_name)
+    if law == "fe-block":
+        from graspopt.planning.fragile.block_eval import block_evaluate
+
+        r = block_evaluate(
+            template,
+            ft,
+            members,
+            p0s,
+            det,
+            noise_levels=NOISE_LEVELS,
+            seed_of=_seed,
+            rate=PLAN_RATE,
+            speed=SPEED,
+            x_max=X_MAX,
+        )
+        return Table(
+            tuple(p0s),
+            [physics_of(o) for o in members],
+            np.array([o.shear_strength for o in members]),
+            r["cp"],
+            r["fracture"],
+            r["stop"],
+            r["stress"],
+            r["area"],
+            r["pressure"],
+        )
+    if law != "wrap":
+        raise InvalidInput(f"fragile contact law {law!r}: expected 'fe-block' or 'wrap'", key="contact_law")
     nm, npz, nq = len(members), len(p0s), len(NOISE_LEVELS)
     cp = np.full((nm, npz), np.nan)
     xf = np.full((nm, npz), np.nan)
@@ -133,7 +185,7 @@ def _evaluate(template: FragileObject, ft: FluidFingertip, p0s, det: DetectorCon
             )
             cp[i, j], xf[i, j] = m.physical_cp(), x_f
             for q, noise in enumerate(NOISE_LEVELS):
-                _, x, _, k, cur = simulate_member(m, det, noise, 1000 * i + j + 100000 * q, x_f, probe)
+                _, x, _, k, cur = simulate_member(m, det, noise, _seed(i, j, q), x_f, probe)
                 if k is None:
                     continue
                 xs = float(x[k])
@@ -157,22 +209,32 @@ def _evaluate(template: FragileObject, ft: FluidFingertip, p0s, det: DetectorCon
 
 
 def member_table(
-    template: FragileObject, ft: FluidFingertip, p0s, det: DetectorConfig, class_name: str, *, cache: bool = True
+    template: FragileObject,
+    ft: FluidFingertip,
+    p0s,
+    det: DetectorConfig,
+    class_name: str,
+    *,
+    cache: bool = True,
+    law: str = "fe-block",
 ) -> Table:
-    """The evaluation table for ``template``'s geometry (its physics is ignored), memoised per process."""
-    key = _key(template, ft, p0s, det, class_name)
+    """The evaluation table for ``template``'s geometry (its physics is ignored) on the contact ``law``
+    (``"fe-block"``, the FE-built block law, vectorised over the class: :mod:`.block_eval`; ``"wrap"``, the
+    older wrap law, member by member), memoised per process."""
+    key = _key(template, ft, p0s, det, class_name, law)
     if cache and key in _MEMO:
         return _MEMO[key]
-    t = _evaluate(replace(template), ft, p0s, det, class_name)
+    t = _evaluate(replace(template), ft, p0s, det, class_name, law)
     if cache:
         _MEMO[key] = t
     return t
 
 
-def _key(template: FragileObject, ft: FluidFingertip, p0s, det: DetectorConfig, class_name: str) -> str:
+def _key(template: FragileObject, ft: FluidFingertip, p0s, det: DetectorConfig, class_name: str, law: str) -> str:
     src = json.dumps(
         {
             "class": class_name,
+            "law": law,
             "size": [template.length, template.width, template.height],
             "ft": [ft.radius, ft.bulk_modulus, ft.bag_volume],
             "p0": list(p0s),

@@ -73,7 +73,7 @@ def plan_fragile(problem: Problem, *, cache: bool = True) -> Plan:
     p0s = [task.p0] if task.p0 is not None else p0_grid(g)
     det = system_detector(problem)
     template = template_of(problem)
-    tab = fr.member_table(template, ft, p0s, det, obj.object_class, cache=cache)
+    tab = fr.member_table(template, ft, p0s, det, obj.object_class, cache=cache, law=fr.PLAN_LAW)
     t_solve = time.perf_counter()
     speeds = (
         [task.approach_speed]
@@ -225,6 +225,7 @@ def plan_fragile(problem: Problem, *, cache: bool = True) -> Plan:
         details={
             "binding_member": binding_member,
             "class": obj.object_class,
+            "contact_law": fr.PLAN_LAW,
             "risk": risk,
             "member_margins_mm": [float(x) * 1e3 for x in mm],
             "candidates": [

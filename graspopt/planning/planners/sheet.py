@@ -9,7 +9,7 @@ with the Fig. 16 schedule, each phase evaluated on the same model:
   position, which pushes each edge out of the bag by the indentation it loses) or the rigid core locked inside the
   fluid (``"rigid-core"``, the paper's variable-stiffness tip). The core locks each edge *where the soft phase left
   it*: its face stands at the soft phase's indentation behind the bag's apex (``core_depth_mm``), the sheet keeps
-  its end-shortening and grasp force, and from then on the tip is rigid (no indentation, no migration). In the
+  its end-shortening and grasp force, and from then on the tip is rigid (no indentation, no envelopment). In the
   statics that is the rigid tip at the stroke ``δ_dsp − 2 d_soft`` (the same end distance); ``edge_shift_mm``
   (each edge's move between contact and transfer, from the two phases' statics) is 0 for it;
 - ``place`` — stiff until the sheet touches the table (same as transfer: resist the impulse at touch);

@@ -22,6 +22,11 @@ Steps (paper 3, issue 10):
    with a finite distal stiffness; the default SOHE wrap is the tendon's own shape of the graded board,
    :func:`graspopt.kinematics.wrap.sohe_shape`, which it holds), and every state of the winding from there to the stroke must
    keep the cups in their friction cones, which bounds the vacuum from below (``winding_vacuum_kpa``).
+   The statics' reference is not the wrap itself but the **formed reference**
+   (:mod:`graspopt.mechanics.stu.formed_state`): the closing from the open hand to the wrap's wire length, only its
+   sealed cups in the contact set, and the finger's **skin in contact** with the object
+   (:mod:`graspopt.mechanics.stu.body`: frictionless unilateral points along the skin; the slip analysis releases
+   the points the load lifts off, :mod:`graspopt.planning.stu.slip_plan`).
 4. **State** (:mod:`graspopt.planning.stu.socp`, ``min_vacuum``): the least vacuum, and the stroke,
    with which the hand resists ``safety_factor x required_force_n`` in every direction of the task's
    set, with gravity; or, with ``vacuum_kpa`` given, the stroke that resists the most at that vacuum.
@@ -44,8 +49,8 @@ Plan interface (read by ``graspopt validate``, the runner and the studies; SI un
     ``mode`` ("bohe"/"sohe"), ``vacuum_kpa`` (vacuum magnitude of the state), ``tendon_tension_n`` (the
     wire tension in the hold state, per finger, both alike), ``tendon_stroke_mm`` (locked spool:
     wire shortening Σ d_j q_j), ``moment_balance`` (bool), ``cup_model`` ("ring"/"point"),
-    ``finger_q_rad`` (list, nq = 2 x segments: the wrapped configuration ``q_w``, contacts exactly
-    on the surface, in Pinocchio's joint order = ``details["finger_statics"]["joint_names"]``:
+    ``finger_q_rad`` (list, nq = 2 x segments: the formed reference, where the closing from the open hand leaves
+    the finger at the wrap's wire length (:mod:`graspopt.mechanics.stu.formed_state`), in Pinocchio's joint order = ``details["finger_statics"]["joint_names"]``:
     ``left_j0..left_j{N-1}, right_j0..right_j{N-1}`` for the generated URDF), ``resistible_force_n`` (worst direction),
     ``resistible_force_by_direction_n`` ({direction name: N}, first slip), ``slip_force_by_direction_n``
     ({direction name: N}, at 1 mm of slide), ``worst_direction`` (names),
@@ -62,15 +67,18 @@ Plan interface (read by ``graspopt validate``, the runner and the studies; SI un
     - ``object``: ``kind``, ``center_m`` (hand base frame, on the axis), ``radius_m``, ``mass_kg``, ``friction``.
     - ``cup_radius_m``; ``cup_area_m2`` (one cup: π r²).
     - ``contacts``: one dict per contacting cup, ``name`` (URDF frame), ``position_m`` (base frame, on the
-      cup at ``q_w``), ``normal`` (unit, into the object, in the finger plane), ``normal_force_n``
+      cup at the formed reference), ``normal`` (unit, into the object, in the finger plane), ``normal_force_n``
       ({``"hold"`` and each direction name: the net normal force on the object at that direction's
-      planned force [N]}; the rim compression is this plus P S).
+      certified (first-slip) force [N], in the slip analysis' own state there (its joints held on their limits
+      and skin points released where it settles them: :mod:`graspopt.planning.stu.slip_state`); the rim
+      compression is this plus P S).
     - ``directions``: list of ``{name, direction (unit, base frame), planned_force_n (the force along
       it at which a cup has slid 1 mm at the plan state: :mod:`graspopt.planning.stu.slip`, saturated
       cups sliding on their cones while the others take the load; what ``graspopt validate`` checks),
       first_slip_force_n (the certificate: that direction's own limit with every cup sticking), slip_end
       (what ended the slip analysis: slip, lost, let_go, gross_slip, cap), elastic_displacement_mm (the object centre's
-      elastic motion at the first-slip force, predicted by the compliant model: not slip), tendon_tension_n}``.
+      elastic motion at the first-slip force, predicted by the compliant model: not slip), tendon_tension_n (the
+      larger wire tension there); both in the slip analysis' own state at that force}``.
     - ``finger_statics``: ``joint_names``, ``joint_stiffness_nm_per_rad`` (per joint, spring reference 0
       = straight board), ``tendon_moment_arm_m`` (per joint: a wire tension T closes joint j with T d_j;
       locked spool: Σ_j d_j q_j stays at ``tendon_stroke``), ``contact_stiffness_n_per_m``
@@ -87,7 +95,9 @@ Plan interface (read by ``graspopt validate``, the runner and the studies; SI un
       reach, ...), ``cups_left_out`` (planned cups that did not seal, left out of the certified contact set);
       ``min_body_clearance_mm`` (the skin's clearance from the object in the hold: negative where the body, which
       has no contact in the statics, lies inside it); ``joint_limits_ok``, ``joint_limit_excess_rad``,
-      ``wire_slack_ok``, ``wire_tension_min_n`` (the linear certified states), ``directions[].certificate_method``
+      ``wire_slack_ok``, ``wire_tension_min_n``, ``body_force_max_n`` (every state from the hold to each
+      direction's certificate, read from the slip analysis' own settled path: ``limit_states = "slip_path"``,
+      :mod:`graspopt.planning.stu.slip_state`), ``directions[].certificate_method``
       (``"linear"``, or ``"nonlinear:<what ended it>"`` where the linear state put a joint past its limit).
 
 Assumptions of the certificate are those of :mod:`graspopt.mechanics.stu.statics` (small displacements,
@@ -183,11 +193,15 @@ def plan_stu(problem: Problem) -> Plan:
 
     The grasp is then formed from the open hand (:mod:`graspopt.planning.stu.formed`): a planned cup that does not
     seal is left out and the state chosen again with the sealed cups only, until every certified cup seals."""
+    from graspopt.planning.stu.budget import TimeBudget
+
+    budget = TimeBudget(problem.name)  # every plan ends within the bound (issue 23, point 8): refused past it
     left_out: frozenset[str] = frozenset()
     for _ in range(FORMATION_ROUNDS):
-        plan = _plan_stu(problem, left_out)
+        budget.check("a formation round")
+        plan = _plan_stu(problem, left_out, budget)
         new = frozenset(plan.details["formation"]["cups_unsealed"])
-        if not new:
+        if not new or plan.details["formation"].get("sealed_only"):  # (the formed reference certifies sealed cups)
             plan.details["cups_left_out"] = sorted(left_out)
             return plan
         left_out = left_out | new
@@ -200,13 +214,14 @@ def plan_stu(problem: Problem) -> Plan:
     )
 
 
-def _plan_stu(problem: Problem, left_out: frozenset[str]) -> Plan:
-    """One round of :func:`plan_stu` with the cups ``left_out`` (URDF names) removed from the contact set."""
+def _plan_stu(problem: Problem, left_out: frozenset[str], budget) -> Plan:
+    """One round of :func:`plan_stu` with the cups ``left_out`` (URDF names) removed from the contact set; ``budget``
+    the plan's :class:`~graspopt.planning.stu.budget.TimeBudget`, checked between its steps."""
     from graspopt.kinematics.model import stu_model
     from graspopt.mechanics.stu import geometry as stu
     from graspopt.mechanics.stu.hold import formation_vacuum, successive_linearisation
     from graspopt.mechanics.stu.statics import statics_at_wrap
-    from graspopt.planning.stu.slip import force_at_slip
+    from graspopt.planning.stu.slip_plan import slip_with_body
     from graspopt.planning.stu.socp import StaticsProblem, StaticsSOCP
 
     _check(problem)
@@ -224,6 +239,18 @@ def _plan_stu(problem: Problem, left_out: frozenset[str]) -> Plan:
         if e.key != "radius_mm":
             raise
         raise Infeasible(f"{problem.name}: not a half-enveloping grasp: {e}", group="object_size") from None
+    # the reference state: the closing from the open hand to the wrap's wire length, its sealed cups the contact set
+    # (graspopt.mechanics.stu.formed_state); the geometric wrap stays the closed forms' shape
+    from graspopt.mechanics.stu.formed_state import formed_reference
+
+    ref = formed_reference(grip, model, wrap, st, obj.kind, grip.lip_reach)
+    if ref.st is None:
+        raise Infeasible(
+            f"{problem.name}: the grasp does not form: closing from the open hand to the wrap's wire length "
+            f"({ref.stroke * 1e3:.4g} mm), no cup comes within the lip's reach ({grip.lip_reach * 1e3:g} mm) of the object",
+            group="hold",
+        )
+    geo_wrap, wrap, st = wrap, ref.wrap, ref.st
     cup_area = math.pi * grip.cup_radius**2
     params = st.params
     dirs, names = load_directions(task.load_set, choice.mode)
@@ -238,13 +265,14 @@ def _plan_stu(problem: Problem, left_out: frozenset[str]) -> Plan:
     socps: dict[str, StaticsSOCP] = {}  # one per structure: re-solved with new numbers (StaticsSOCP.update)
 
     def solved(name: str, prob: StaticsProblem):
-        if name in socps:
+        try:
             socps[name].update(prob)
-        else:
+        except (KeyError, InvalidInput):  # a new structure (the body's points in contact change between holds)
             socps[name] = StaticsSOCP.for_problem(prob)
         return socps[name].solve()
 
     def choose(maps) -> tuple[float, float]:
+        budget.check("a choice of the grasp state (successive linearisation)")
         try:
             if task.vacuum is None:
                 state = solved("need", StaticsProblem(maps, objective="min_vacuum", force=sf * req, **common))
@@ -261,13 +289,18 @@ def _plan_stu(problem: Problem, left_out: frozenset[str]) -> Plan:
     # successive linearisation: the state chosen on the statics linearised at the hold state it produces
     kw = dict(moment_balance=task.moment_balance, ring=ring)
     try:
-        fixed = successive_linearisation(model, st, wrap.center, dirs, gravity, choose, **kw)
+        fixed = successive_linearisation(model, st, wrap.center, dirs, gravity, choose, start_stroke=ref.stroke, **kw)
     except Infeasible as e:
         if e.group != "hold" or str(e).startswith(problem.name):
             raise
         raise Infeasible(f"{problem.name}: {e}", group="hold") from None
     maps, nl, vacuum, stroke, relin = fixed.maps, fixed.hold, fixed.vacuum, fixed.stroke, fixed.iterations
+    if task.vacuum is None and fixed.jump:  # the fixed point ended at a jump of the choice: the state is certified at
+        # its hold's own stroke, with the least vacuum there
+        vacuum = min(grip.vacuum_max, solved("need_at", StaticsProblem(maps, objective="min_vacuum", force=sf * req,
+                                                                       stroke=stroke, fix_stroke=True, **common)).vacuum)  # fmt: skip
     # forming the grasp: vacuum on at the wrap, the spool winds to the stroke; every state on the way must hold
+    budget.check("the winding's friction check")
     try:
         p_path, s_path = formation_vacuum(
             model, st, wrap.center, stroke, gravity, mu, cup_area, mode=choice.mode, locked=nl.statics.locked, **kw
@@ -292,6 +325,7 @@ def _plan_stu(problem: Problem, left_out: frozenset[str]) -> Plan:
             group="hold",
         )
     for _ in range(VACUUM_RAISES + 1):  # the certificate with the joints' limits kept, more vacuum where it falls short
+        budget.check(f"the certificate at {vacuum / 1e3:.4g} kPa")
         cert = StaticsSOCP.for_problem(StaticsProblem(maps, vacuum=vacuum, stroke=stroke, **common)).solve()
         if task.vacuum is not None and cert.t < sf * req * (1 - 1e-6):
             raise Infeasible(
@@ -307,15 +341,15 @@ def _plan_stu(problem: Problem, left_out: frozenset[str]) -> Plan:
         # a direction whose linear certificate puts a joint past its limit (the maps keep the hold's free joints free) is
         # certified by the nonlinear statics instead, the limits and wires as active sets (graspopt.planning.stu.formed)
         per_dir, cert_method = _limit_aware(model, st, wrap, maps, nl, stroke, gravity, dirs, per_dir, vacuum, mu,
-                                            cup_area, params.tension_max, kw)  # fmt: skip
+                                            cup_area, params.tension_max, kw, check=budget.check)  # fmt: skip
         # beyond the first slip: the load the grasp carries until a cup has slid SLIP_M (saturated cups sliding on
         # their cones); the first-slip force per_dir[k] stays the certificate (with the hold's joints at their limits
         # kept there); the same event-driven analysis, which releases a joint the load lifts off its limit, must
         # reach the required force before its own first slip too
-        slip = [
-            force_at_slip(maps, stroke, vacuum, mu, cup_area, k, slip=SLIP_M, cap=5.0 * max(per_dir[k], 1.0))
-            for k in range(len(names))
-        ]
+        slip = []
+        for k in range(len(names)):
+            budget.check(f"the slip analysis along {names[k]}")
+            slip.append(slip_with_body(maps, stroke, vacuum, mu, cup_area, k, 5.0 * max(per_dir[k], 1.0), slip=SLIP_M))
         first = [min(slip[k].first_slip, slip[k].force) for k in range(len(names))]
         # the certificate: no state past a joint limit (the nonlinear statics above) and none that needs a limit to pull
         # (the event-driven analysis releases such a joint): the smaller of the two per direction
@@ -342,11 +376,18 @@ def _plan_stu(problem: Problem, left_out: frozenset[str]) -> Plan:
             group="required_force",
         )
     printed, consistent, (f1s, f2s), shape = paper_references(
-        wrap, hand, choice.mode, mu, task.normal_force, vacuum, cup_area, grip.vacuum_max
+        geo_wrap, hand, choice.mode, mu, task.normal_force, vacuum, cup_area, grip.vacuum_max
     )
     solve_s = time.perf_counter() - t_solve
 
-    hold = maps.state(stroke, 0.0, None)
+    def certified(k: int, t: float) -> dict:
+        """The state the certificate follows along direction ``k`` at the load ``t`` [N]: the slip analysis' own
+        (joints held on their limits and skin points released where it settles them, graspopt.planning.stu.
+        slip_state), the bilateral linear maps' only where the analysis solved nothing"""
+        path = slip[k].path
+        return maps.state(stroke, t, k) if path is None else path.state_at(t)
+
+    hold = certified(0, 0.0)
     # what limits the certificate: per worst direction, its linear SOCP's binding constraints, the nonlinear statics'
     # end event, or the event-driven first slip (a joint released from its limit)
     label = {f"load{k}": nm for k, nm in enumerate(names)}
@@ -370,7 +411,7 @@ def _plan_stu(problem: Problem, left_out: frozenset[str]) -> Plan:
     for c, fr in enumerate(wrap.frames):
         nf = {"hold": float(hold["w"][c, 2])}
         for k, nm in enumerate(names):
-            nf[nm] = float(maps.state(stroke, per_dir[k], k)["w"][c, 2])
+            nf[nm] = float(certified(k, per_dir[k])["w"][c, 2])
         contacts.append(
             {
                 "name": fr.name,
@@ -395,7 +436,7 @@ def _plan_stu(problem: Problem, left_out: frozenset[str]) -> Plan:
         )
     directions = []
     for k, nm in enumerate(names):
-        x = maps.state(stroke, per_dir[k], k)
+        x = certified(k, per_dir[k])
         directions.append(
             {
                 "name": nm,
@@ -405,6 +446,9 @@ def _plan_stu(problem: Problem, left_out: frozenset[str]) -> Plan:
                 "certificate_method": cert_method[k],
                 "first_slip_with_limit_release_n": first[k],
                 "slip_end": slip[k].reason,
+                # the skin's contacts in the analysis: "released" (a point the load lifts off leaves the system,
+                # the body points' and joint limits' complementarity solved at each of their events), "none"
+                "body_contacts": slip[k].body,
                 # simultaneous cone events whose rate problem had several, no or mechanism solutions (stu_slip)
                 "slip_notes": list(slip[k].notes),
                 "elastic_displacement_mm": float(np.linalg.norm(x["u"][:3] - hold["u"][:3]) * 1e3),
@@ -417,7 +461,7 @@ def _plan_stu(problem: Problem, left_out: frozenset[str]) -> Plan:
     # the linear model's largest joint motion from its linearisation point, in the hold and every load state
     dq_max = max(
         [float(np.max(np.abs(hold["dq"])))]
-        + [float(np.max(np.abs(maps.state(stroke, per_dir[k], k)["dq"]))) for k in range(len(names))]
+        + [float(np.max(np.abs(certified(k, per_dir[k])["dq"]))) for k in range(len(names))]
     )
     if dq_max > SMALL_DISPLACEMENT_RAD:
         log.warning(
@@ -427,12 +471,18 @@ def _plan_stu(problem: Problem, left_out: frozenset[str]) -> Plan:
             dq_max,
             SMALL_DISPLACEMENT_RAD,
         )
-    from graspopt.planning.stu.formed import formation_details, hold_clearance, limit_check
+    from graspopt.planning.stu.formed import certified_limit_check, formation_details, hold_clearance, limit_check
 
-    formed = formation_details(grip, obj, wrap.center, stroke, [f.name for f in wrap.frames])
+    budget.check("the formation's report")
+    formed = formation_details(grip, obj, wrap.center, ref.stroke, [f.name for f in geo_wrap.frames], ref.formation)
     clearance = hold_clearance(grip, obj, model, q_hold, wrap.center + (nl.u + hold["u"])[:3])
-    lin_k = {k: t for k, t in enumerate(per_dir) if cert_method[k] == "linear"}  # (the others: nonlinear states)
-    limits = limit_check(maps, stroke, lin_k, model.upper_limits())
+    # the joints' limits, the wires and the skin's contacts in the certified states: each direction's slip analysis
+    # (the joint limits and skin points settled at their events) at every load from the hold to its certificate
+    if all(slip[k].path is not None for k in range(len(names))):
+        limits = certified_limit_check(lin.q, model.upper_limits(), {k: (slip[k].path, per_dir[k])
+                                                                     for k in range(len(names))})  # fmt: skip
+    else:  # pragma: no cover - an analysis that solved nothing (its hold outside a cone: no certificate)
+        limits = limit_check(maps, stroke, dict(enumerate(per_dir)), model.upper_limits())
     q_hold = q_hold.tolist()
     values = {
         "mode": choice.mode,
@@ -464,7 +514,7 @@ def _plan_stu(problem: Problem, left_out: frozenset[str]) -> Plan:
     }
     res = maps.residual(stroke, cert.t, cert.worst[0])
     residuals = {f"statics_{k}": v for k, v in res.items()}
-    residuals["wrap_gap_m"] = wrap.gap
+    residuals["wrap_gap_m"] = geo_wrap.gap
     log.info(
         "STU plan %s: %s at %.3g kPa, tension %.3g N, worst %.3g N",
         problem.name,
@@ -510,7 +560,7 @@ def _plan_stu(problem: Problem, left_out: frozenset[str]) -> Plan:
                 "tendon_tension_max_n": params.tension_max,
             },
             "binding_contacts": [],
-            "contact_angles_rad": wrap.angles.tolist(),
+            "contact_angles_rad": geo_wrap.angles.tolist(),
             "r_min_bohe_mm": choice.r_min_bohe * 1e3,
             "r_max_bohe_mm": choice.r_max_bohe * 1e3,
             "r_min_sohe_mm": None if choice.r_min_sohe is None else choice.r_min_sohe * 1e3,

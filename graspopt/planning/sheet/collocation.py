@@ -20,6 +20,7 @@ import numpy as np
 from graspopt.mechanics.contact import edge_cone_margin
 from graspopt.mechanics.fluid_fingertip import DEFAULT_EDGE_WRAP, FluidFingertip
 from graspopt.mechanics.sheet.strip import SheetProperties
+from graspopt.mechanics.sheet.tips import ENVELOPMENT_C, envelopment_angle
 
 __all__ = ["BufferedFunction", "SheetCollocation", "collocate", "edge_force", "edge_pressure", "Q_IMPERFECTION"]
 
@@ -174,9 +175,9 @@ def collocate(
     L = state("L", qv)
     U = state("U", Q_IMPERFECTION)
     kappa = pi2 * (L["n"] * L["X"][2, M] + 0.5 * qv * L["X"][1, M]) / l0  # [1/m]
-    # the tilted friction cone of the migrating edge contact (mechanics.sheet_tips): β = V / (π r² p)
-    p_bag = edge_pressure(L["d"], p0k * 1e3, tip, t)
-    tilt = 0.5 * qv * fcr / (math.pi * r**2 * p_bag)
+    # the friction cone about the normal tilted against the load by the fluid tip's envelopment γ (FE-measured,
+    # mechanics.sheet.tips): V/N ≤ tan(atan μ + γ), γ = c √(d / r)
+    tilt = -envelopment_angle(ENVELOPMENT_C["fluid"], L["d"], r)
     add(-edge_cone_margin(L["n"], 0.5 * qv, tilt, mu_p), -ca.inf, 0.0, "friction_cone")
     add(L["X"][0, 0] / end_angle_max, -1.0, 1.0, "end_angle")
     add((t * kappa / 2) / eps_p - 1.0, -ca.inf, 0.0, "bending_strain")

@@ -13,8 +13,9 @@ valid regime of the edge-contact model and without creasing the sheet. In the no
          x̃(0) = ỹ(0) = 0, θ(½) = 0, 2 x̃(½) = 1 − (δ_dsp − 2 d − n f_cr / k_ax) / l0      (both states)
          n f_cr = F_tip(d, p0)   the fluid fingertip on the sheet edge (p = p0 + K ΔV/V0, F = p A)
          δ_dsp = l0 − gap(q_joint)           gap from Pinocchio FK of the two contact frames (CasADi bridge)
-         n sin β + (q/2) cos β ≤ μ (n cos β − (q/2) sin β),  β = (q f_cr / 2) / (π r² p)
-                                              the tilted cone of the migrating contact (mechanics.sheet_tips)
+         n sin β + (q/2) cos β ≤ μ (n cos β − (q/2) sin β),  β = −c √(d / r)
+                                              the cone about the normal tilted against the load by the fluid
+                                              tip's envelopment (FE-measured, mechanics.sheet.tips)
          |θ_L(0)| ≤ 60°                       end rotation of the loaded sheet (valid regime)
          0.05 l0 ≤ δ_dsp ≤ 0.25 l0            the paper's tested strokes, 5–25 mm (valid regime)
          t κ_max / 2 ≤ ε_allow                κ_max = π² (n ỹ + q x̃/2)|_{s̃=½} / l0 (midspan, state L)
@@ -25,8 +26,9 @@ Choices and interpretations:
 
 - The unloaded state U carries a tiny imperfection load q_imp = 1e-4 (as the PyElastica check
   does), which makes it smooth through buckling; it only enters the grasp-force limit.
-- The optimum is unique: a stiffer bag tilts the contact less (β ∝ 1/p), so p0 has a positive multiplier
-  wherever it reaches its bound, and no tie-break is needed (``binding`` names ``p0_max`` then).
+- The optimum is unique: a stiffer bag presses the edge harder at the same stroke (the normal law), so p0 has a
+  positive multiplier wherever it reaches its bound, and no tie-break is needed (``binding`` names ``p0_max``
+  then).
 """
 
 from __future__ import annotations

@@ -24,6 +24,7 @@ __all__ = [
     "unsealed_cups",
     "hold_clearance",
     "limit_check",
+    "certified_limit_check",
     "nonlinear_first_slip",
     "limit_aware_certificate",
 ]
@@ -32,7 +33,9 @@ __all__ = [
 LIMIT_TOL_RAD = 1e-6
 
 
-def formation_details(grip: Any, obj: Any, center: np.ndarray, stroke: float, planned: list[str]) -> dict[str, Any]:
+def formation_details(
+    grip: Any, obj: Any, center: np.ndarray, stroke: float, planned: list[str], f: Any = None
+) -> dict[str, Any]:
     """The formation's report for a plan at ``stroke`` [m] with the object centre ``center`` (3,) [m] and the planned
     cups' URDF names ``planned`` (module docstring). Keys: ``cups_planned``, ``cups_sealed`` ({side: names}),
     ``cups_unsealed``, ``first_touch_stroke_mm`` (``None``: nothing touches), ``lip_reach_mm``,
@@ -41,7 +44,9 @@ def formation_details(grip: Any, obj: Any, center: np.ndarray, stroke: float, pl
     from graspopt.mechanics.stu.formation import formation
 
     sphere = obj.kind == "sphere"
-    f = formation(grip, obj.radius, float(center[2]), stroke, sphere=sphere, lip_reach=grip.lip_reach)
+    given = f is not None
+    if f is None:
+        f = formation(grip, obj.radius, float(center[2]), stroke, sphere=sphere, lip_reach=grip.lip_reach)
     sealed = f.sealed(tuple(planned))
     gap = {
         f"{side}_cup_{n}": float(g) * 1e3
@@ -65,6 +70,10 @@ def formation_details(grip: Any, obj: Any, center: np.ndarray, stroke: float, pl
         "cup_gap_final_mm": {n: fin[n] for n in planned},
         "formed_body_clearance_mm": f.body_clearance * 1e3,
         "converged": f.converged,
+        # the closing's stroke at which the contact set is taken (the formed reference, graspopt.mechanics.stu.
+        # formed_state): only its sealed cups are certified
+        "reference_stroke_mm": f.stroke * 1e3,
+        "sealed_only": given,
     }
 
 
@@ -91,6 +100,7 @@ def limit_check(maps: Any, stroke: float, loads: dict[int, float], upper: np.nda
     ``wire_tension_min_n``."""
     q0 = maps.statics.q
     worst, where, lam_min = 0.0, None, np.inf
+    body_max, body_hold = -np.inf, 0.0  # the body points' largest force (> 0: a linearised contact pulling)
     for k in [None, *loads]:
         x = maps.state(stroke, 0.0 if k is None else loads[k], k)
         q = q0 + x["dq"]
@@ -98,13 +108,55 @@ def limit_check(maps: Any, stroke: float, loads: dict[int, float], upper: np.nda
         if exc > worst:
             worst, where = exc, "hold" if k is None else k
         lam_min = min(lam_min, float(np.min(x["lam"])))
+        if "wb" in x and x["wb"].size:
+            body_max = max(body_max, float(np.max(x["wb"])))
+            if k is None:
+                body_hold = float(-np.sum(x["wb"]))
+    return _limit_report(worst, where, lam_min, body_hold, body_max)
+
+
+def _limit_report(worst: float, where: Any, lam_min: float, body_hold: float, body_max: float) -> dict[str, Any]:
+    """The limit report of :func:`limit_check` and :func:`certified_limit_check` from the extremes over the states."""
     return {
         "joint_limits_ok": worst <= LIMIT_TOL_RAD,
         "joint_limit_excess_rad": worst,
         "joint_limit_state": where,
         "wire_slack_ok": lam_min >= -1e-9,
         "wire_tension_min_n": lam_min,
+        # the finger body's contacts (graspopt.mechanics.stu.body): the object's push on the skin in the hold [N], and
+        # whether every body contact stays compressive in the hold and the certified load states
+        "body_force_hold_n": body_hold,
+        "body_contact_ok": bool(body_max <= 1e-6),
+        "body_force_max_n": None if not np.isfinite(body_max) else body_max,
     }
+
+
+def certified_limit_check(q0: np.ndarray, upper: np.ndarray, paths: dict[Any, tuple[Any, float]]) -> dict[str, Any]:
+    """:func:`limit_check`'s report on the states the certificate follows: each direction's slip analysis' own path
+    (``paths``: direction index -> (:class:`~graspopt.planning.stu.slip_state.SlipPath`, certified load [N])) at
+    every load from 0 (the hold) to its certified load, its joints about ``q0`` (nq,), the statics' linearisation
+    point, against ``[0, upper]`` [rad]. The path is piecewise affine in the load, so its pieces' ends are where
+    each quantity has its extremes (:meth:`~graspopt.planning.stu.slip_state.SlipPath.points`).
+    ``joint_limit_state`` is ``"hold"`` (load 0) or the direction index; ``body_force_max_n`` the largest force of a
+    skin point in contact (> 0: a linearised contact pulling; ``None`` without skin contacts)."""
+    worst, where, lam_min = 0.0, None, np.inf
+    body_max, body_hold = -np.inf, 0.0
+    for k, (path, t) in paths.items():
+        for x, s in path.points(t):
+            q = q0 + s["dq"]
+            exc = float(max(np.max(-q), np.max(q - upper), 0.0))
+            if exc > worst:
+                worst, where = exc, "hold" if x == 0.0 else k
+            lam_min = min(lam_min, float(np.min(s["lam"])))
+            if s.get("wb") is not None and s["wb"].size:
+                on = np.ones(s["wb"].size, dtype=bool)
+                on[list(s["released"])] = False
+                if np.any(on):
+                    body_max = max(body_max, float(np.max(s["wb"][on])))
+                if x == 0.0:
+                    body_hold = float(-np.sum(s["wb"]))
+    # what these are read from (issue 23, point 5): the slip analysis' settled states, not the bilateral maps
+    return {**_limit_report(worst, where, lam_min, body_hold, body_max), "limit_states": "slip_path"}
 
 
 #: bisection steps of :func:`nonlinear_first_slip` (the bracket halves per step)
@@ -125,12 +177,14 @@ def nonlinear_first_slip(
     cup_area: float,
     tension_max: float,
     start: Any = None,
+    check: Any = None,
     **kw: Any,
 ) -> tuple[float, str]:
     """The largest load [N] along ``direction`` (3,) up to ``t_hi`` that the **nonlinear** statics hold at ``stroke``
     with every cup sticking inside its cone, each wire within ``[0, tension_max]`` and each joint within its limits
     (:func:`graspopt.mechanics.stu.hold.nonlinear_hold`: the joints' lower limits and the one-sided wires as its
-    active sets), by bisection from the hold ``start``; and what ends it (``"friction_cone"``, ``"tendon_max"``,
+    active sets), by bisection from the hold ``start`` (``check(where)`` before each hold: the plan's time bound,
+    :class:`graspopt.planning.stu.budget.TimeBudget`); and what ends it (``"friction_cone"``, ``"tendon_max"``,
     ``"no_state"`` where the statics have no solution, ``"cap"`` at ``t_hi``).
 
     For a direction whose linear certificate puts a joint past its limit: the linear maps keep the hold's free joints
@@ -142,6 +196,8 @@ def nonlinear_first_slip(
     state = {"h": start}
 
     def holds(t: float) -> str | None:
+        if check is not None:
+            check(f"the nonlinear statics at {t:.4g} N")
         try:
             h = nonlinear_hold(model, st0, center, stroke, gravity, load=t * d, start=state["h"], **kw)
         except Infeasible:
@@ -167,10 +223,11 @@ def nonlinear_first_slip(
     return lo, why
 
 
-def limit_aware_certificate(model, st, wrap, maps, nl, stroke, gravity, dirs, per_dir, vacuum, mu, cup_area, t_max, kw):
+def limit_aware_certificate(model, st, wrap, maps, nl, stroke, gravity, dirs, per_dir, vacuum, mu, cup_area, t_max, kw,
+                            check=None):  # fmt: skip
     """Per direction the certificate with the joints' limits kept: the linear one where its state keeps every joint
     within ``[0, q_max]``, else :func:`graspopt.planning.stu.formed.nonlinear_first_slip` (up to the linear value
-    x 1.5). Returns ``(per_dir, method per direction)``."""
+    x 1.5; ``check`` the plan's time bound, before each nonlinear hold). Returns ``(per_dir, method per direction)``."""
     upper = model.upper_limits()
     out, how = list(per_dir), []
     done: dict[tuple, tuple[float, str]] = {}  # mirror twins (y -> -y: the hand is symmetric) solved once
@@ -184,7 +241,8 @@ def limit_aware_certificate(model, st, wrap, maps, nl, stroke, gravity, dirs, pe
             how.append(f"nonlinear:{why}")
             continue
         t_nl, why = nonlinear_first_slip(model, st, wrap.center, stroke, gravity, dirs[k], 3.0 * max(t, 0.1), mu=mu,
-                                         vacuum=vacuum, cup_area=cup_area, tension_max=t_max, start=nl, **kw)  # fmt: skip
+                                         vacuum=vacuum, cup_area=cup_area, tension_max=t_max, start=nl,
+                                         check=check, **kw)  # fmt: skip
         out[k] = t_nl
         done[key] = (t_nl, why)
         how.append(f"nonlinear:{why}")

@@ -17,7 +17,9 @@ translations ``e_t1, e_t2`` and the twist ``e_τ / r``), so each stage is a squa
 state is affine in the load between events. Events: a sticking cup reaches its cone (it starts sliding);
 a wire's tension reaches 0 (it goes slack: λ = 0 from there on, the spool stays locked);
 a joint resting on its lower limit (``statics.locked``: the finger cannot bend outward) would need the limit
-to pull (it is released), or a free joint reaches ``q = 0`` (it is locked there);
+to pull (it is released), or a free joint reaches ``q = 0`` (it is locked there); with ``body_release`` a skin
+point's push reaches 0 (it leaves the system) or a released one's gap closes (it comes back), and at each of these
+body and limit events every point and limit at its bound is settled together (:mod:`graspopt.planning.stu.settle`);
 a cup's translational slide ``σ_c ‖(e_t1, e_t2)‖`` reaches ``slip`` (the end: this is the resistible force
 at that slip); the object's centre has moved ``lost`` from the hold (the engine's
 definition of a lost object, 10 mm; lateral loads on large objects end here, the fingers being compliant);
@@ -44,10 +46,10 @@ pair staying exactly on its cones): every one is followed to the end and the lea
 branches of that force, a symmetric set), reported in ``notes``; the pen's F1 is such a bifurcation: one
 cup's stiffness off by 1e-6 lands within 2e-9 of that force, by 1e-4 on the all-four branch near the
 mechanism, 0.7 % higher. None: all tied modes slide, reported in
-``notes`` and logged. Other simultaneous events (a wire going slack, a joint released or locked) stay one
-at a time: none of them ties on the shipped problems (checked at every stage of the nine directions, with and
-without limit releases); only the end events of mirror twins do (1 mm of slide reached together), which ends
-the analysis either way.
+``notes`` and logged. Other simultaneous events (a wire going slack; a joint released or locked without
+``body_release``) stay one at a time: none of them ties on the shipped problems (checked at every stage of the
+nine directions, with and without limit releases); only the end events of mirror twins do (1 mm of slide reached
+together), which ends the analysis either way.
 """
 
 from __future__ import annotations
@@ -55,17 +57,18 @@ from __future__ import annotations
 import logging
 import math
 import weakref
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
 
-from graspopt._units import G0
 from graspopt.mechanics.stu.statics import StaticsMaps, tangent_system
 from graspopt.planning.stu.crossings import cone_exit_row, cup_events, rise, rise_min
+from graspopt.planning.stu.settle import SETTLE_CANDIDATES_MAX, Complementarity
+from graspopt.planning.stu.slip_state import SlipPath, SlipStage
 from graspopt.planning.stu.ties import COND_MAX, RATE_REL, mechanism_note, names, tie_sets  # noqa: F401 (the constants: documented above)
 
-__all__ = ["SlipResult", "force_at_slip", "plan_slip_forces"]
+__all__ = ["SlipResult", "force_at_slip"]  # (a plan's analysis: graspopt.planning.stu.slip_plan)
 
 log = logging.getLogger(__name__)
 
@@ -88,8 +91,9 @@ STAGES_MAX = 2000
 @dataclass(frozen=True)
 class SlipResult:
     """``force`` [N] where the analysis ended, ``reason`` (``"slip"``, ``"lost"``, ``"gross_slip"``,
-    ``"let_go"``, ``"cap"``, ``"limit_cycle"``: a joint limit chattering at one load, :data:`LIMIT_FLIPS_MAX`; ``"stage_cap"``:
-    :data:`STAGES_MAX`),
+    ``"let_go"``, ``"cap"``, ``"limit_cycle"``: a joint limit chattering at one load, :data:`LIMIT_FLIPS_MAX`, or
+    the body points' and limits' complementarity without a solution among the settle step's candidates;
+    ``"stage_cap"``: :data:`STAGES_MAX`),
     ``first_slip`` [N] (the first cone saturation: the sticking certificate's own limit),
     ``sliding`` (cups sliding at the end, by index), ``stages``, ``notes`` (tied cone events whose rate problem
     had several, no or mechanism solutions: module docstring)."""
@@ -100,6 +104,15 @@ class SlipResult:
     sliding: tuple[int, ...]
     stages: int
     notes: tuple[str, ...] = ()
+    #: how the finger body's contacts entered (the planner's, :func:`~graspopt.planning.stu.slip_plan.slip_with_body`:
+    #: ``"released"``, ``"none"``; ``""`` a direct call)
+    body: str = ""
+    #: the largest force [N] of a body point in contact in the analysed states up to the first slip (> 0: a linearised
+    #: skin contact pulls; ``-inf`` without body contact)
+    body_force_max: float = -math.inf
+    #: the analysis' own state along its sticking path, up to the first slip (or its end before it): the plan's
+    #: certified states are read from it (:mod:`graspopt.planning.stu.slip_state`); ``None`` where nothing was solved
+    path: SlipPath | None = field(default=None, compare=False)  # (not in ==: two analyses agree on their results)
 
 
 def _friction_components(nw: int) -> list[int]:
@@ -118,6 +131,7 @@ def force_at_slip(
     lost: float = 10e-3,
     cap: float = 100.0,
     limits: bool = True,
+    body_release: bool = False,
     _choices: tuple[int, ...] = (),
     _bases: dict | None = None,
     _memo: dict | None = None,
@@ -129,7 +143,8 @@ def force_at_slip(
     affine conditions' crossings, the cones' from a quadratic), so events are located exactly and none
     inside a stage is missed. ``limits=False`` keeps the joints that rest on their lower limits in the hold
     (``statics.locked``) there and the others free, as the statics SOCP's certificate does (no release or lock
-    events). Cones reached together are resolved by their rates (module docstring); ``_choices`` (which
+    events). ``body_release``: a body point in contact (:mod:`graspopt.mechanics.stu.body`) whose push the load takes to
+    0 leaves the system (and comes back where its gap closes again); else the linearised body contacts are kept. Cones reached together are resolved by their rates (module docstring); ``_choices`` (which
     solution each ambiguous tie follows), ``_bases`` (the sticking systems' inverses) and ``_memo`` (the ties'
     solutions) are the branches' own.
     """
@@ -156,6 +171,10 @@ def force_at_slip(
     rhs0[:nq] = -st.k * st.q - Aq.T @ wref
     rhs0[nq : nq + 3] = -maps.gravity
     rhs0[nq : nq + nu] -= Au.T @ wref
+    body = st.body if st.body is not None and st.body.nb else None
+    if body is not None:  # the body's contacts at the hold (graspopt.mechanics.stu.body)
+        rhs0[:nq] -= body.a.T @ body.w_ref
+        rhs0[nq : nq + nu] -= body.U[:, :nu].T @ body.w_ref
     rhs0[nq + nu :] = stroke - st.D.T @ st.q
     rhs1 = np.zeros(n0)
     rhs1[nq : nq + 3] = -d
@@ -167,8 +186,10 @@ def force_at_slip(
     slack: set[int] = set()  # fingers whose wire went slack (a wire cannot push)
     # joints resting on their lower limit (the finger cannot bend outward): those of the hold state; one is
     # released where the limit would have to pull it, a free one locked where it reaches q = 0
-    locked = np.zeros(nq, dtype=bool) if st.locked is None else np.asarray(st.locked, dtype=bool).copy()
-    joints = [np.flatnonzero(locked), np.flatnonzero(~locked)]  # (locked, free) joint indices
+    # the finger body's points in contact (graspopt.mechanics.stu.body) that the load lifts off the object (their force
+    # stays 0 until their gap closes again): both in one state with their conditions (graspopt.planning.stu.settle)
+    cs = Complementarity(st, body, Aq, nu, limits)
+    locked, released, joints = cs.locked, cs.released, cs.joints  # (the same objects, changed in place by cs.flip)
 
     # the sticking systems' inverses by slack wires and locked joints (shared with the runs of a tie's branches)
     bases: dict[tuple, tuple[np.ndarray, np.ndarray]] = {} if _bases is None else _bases
@@ -181,21 +202,27 @@ def force_at_slip(
         updates that inverse by Sherman-Morrison instead of inverting again (the releases of a straight root
         come one joint at a time); the inverses taken directly are shared with the other load directions of
         ``maps`` (:func:`_shared_system`: the same matrices, so the same numbers)."""
-        key = (tuple(sorted(slack)), tuple(joints[0].tolist()))
+        key = (tuple(sorted(slack)), tuple(joints[0].tolist()), tuple(sorted(released)))
         if key not in bases:
             unit = {nq + nu + f for f in key[0]} | set(key[1])  # the rows that are e_r
             b = np.stack([rhs0, rhs1], axis=1)
+            if key[2]:  # body points off the object: their stiffness and their hold force leave the system
+                off = body.subset(key[2])
+                b[:nq, 0] += off.a.T @ off.w_ref
+                b[nq : nq + nu, 0] += off.U[:, :nu].T @ off.w_ref
             b[[nq + nu + f for f in key[0]]] = 0.0  # both columns
             j = np.asarray(key[1], dtype=int)
             if j.size:
                 b[j, 0], b[j, 1] = -st.q[j], 0.0
             Minv = None
-            if last:
-                unit_prev, inv_prev = last
+            if last and last[2] == key[2]:  # (the same body points in contact: the matrices differ in unit rows)
+                unit_prev, inv_prev, _ = last
                 rows = unit ^ unit_prev
                 if len(rows) == 1:  # M = M_prev + e_r vᵀ: row r turns from M0's row into e_r or back
                     (r,) = rows
                     v = -M0[r]
+                    if key[2]:  # the row without the released body points' terms (the matrix's own row, not M0's)
+                        v += body.subset(key[2]).matrix(n0, nq, nu)[r]
                     v[r] += 1.0
                     if r not in unit:
                         v = -v
@@ -209,11 +236,13 @@ def force_at_slip(
                 Minv = inverses[key]
             if Minv is None:
                 M = M0.copy()
+                if key[2]:
+                    M -= body.subset(key[2]).matrix(n0, nq, nu)
                 idx = sorted(unit)
                 M[idx, :] = 0.0
                 M[idx, idx] = 1.0
                 Minv = inverses[key] = np.linalg.inv(M)
-            last[:] = [unit, Minv]
+            last[:] = [unit, Minv, key[2]]
             bases[key] = (Minv, Minv @ b)
         return bases[key]
 
@@ -301,9 +330,7 @@ def force_at_slip(
         if limits:
             lk, fr = joints[0], joints[1]
             qt = st.q + X[:nq, 0]  # the joints at t = 0 of the stage's affine state
-            # every joint's finger-row residual (both columns at once), read at the locked ones
-            DX, WA = st.D @ X[nq + nu : nq + nu + 2], W @ Aq
-            R0, R1 = st.k * qt - DX[:, 0] + WA[0], st.k * X[:nq, 1] - DX[:, 1] + WA[1]
+            R0, R1 = cs.reactions(X, W)  # every joint's finger-row residual, read at the locked ones
             for idx, (t_j, i), kind in (
                 (lk, rise_min(R0, R1, 1e-9, t0, True, lk), "release"),
                 (fr, rise_min(qt, X[:nq, 1], 1e-12, t0, True, fr), "lock"),
@@ -312,6 +339,14 @@ def force_at_slip(
                     found.append((t_j, 1, "cone", (int(idx[i]), kind)))
         # a cup lets go (its net compression f_n + P S falls below 0); a sticking cup reaches its cone:
         # ||scaled components|| > coef (f_n + P S) + 1e-12
+        if body is not None and body_release:  # a body point leaves the object (its push falls to 0), or comes back
+            off = cs.off()
+            WB = cs.body_forces(X)  # the force of a point in contact; k times the linear gap of one off the object
+            W0, W1 = np.ascontiguousarray(WB[:, 0]), np.ascontiguousarray(WB[:, 1])
+            for idx, neg, kind in ((np.flatnonzero(~off), False, "body_off"), (np.flatnonzero(off), True, "body_on")):
+                t_b, i_b = rise_min(W0, W1, 1e-9, t0, neg, idx)
+                if i_b >= 0:
+                    found.append((t_b, 1, "cone", (int(idx[i_b]), kind)))
         t_let, c_let, t_cone, i_cone, cones = cup_events(W, PS, nw, t0, mode_spec, slides["skip"])
         if c_let >= 0:
             found.append((t_let, 2, "let_go", (c_let, "normal")))
@@ -359,7 +394,8 @@ def force_at_slip(
         return good, mechanism_note(t, tied, mech)
 
     notes: list[str] = []
-    flips: dict[int, tuple[float, int]] = {}  # joint -> (load of its last release/lock, flips at that load)
+    # joint (or ("body", point)) -> (load of its last flip, flips at that load)
+    flips: dict[Any, tuple[float, int]] = {}
     branch = 0  # the ambiguous ties met (their choices: _choices)
     first, stages, t = math.nan, 0, 0.0
     try:
@@ -367,14 +403,45 @@ def force_at_slip(
     except np.linalg.LinAlgError:  # pragma: no cover - a singular sticking system: broken geometry
         return SlipResult(0.0, "gross_slip", 0.0, (), 0)
     u_hold3 = X[nq : nq + 3, 0].copy()
+    pieces = [SlipStage.from_stage(0.0, X, W, nq, nu, m, nw, cs)]  # the sticking path (slip_state), to the first slip
+
+    def path(t_end: float) -> SlipPath:
+        return SlipPath(tuple(pieces), float(t_end if not math.isfinite(first) else min(first, t_end)))
+
+    body_max = [-math.inf]  # the largest force of a body point in contact up to the first slip (> 0: it pulls)
     while True:
         t_ev, ev, key, cones = next_event(t, X, W)
+        if body is not None and not math.isfinite(first):  # the stage's body forces, affine in the load: its ends
+            on = ~cs.off()
+            if np.any(on):
+                WB = cs.body_forces(X)[on]
+                te = min(t_ev, cap)
+                body_max[0] = max(body_max[0], float(np.max(WB[:, 0] + t * WB[:, 1])),
+                                  float(np.max(WB[:, 0] + te * WB[:, 1])))  # fmt: skip
         if stages == 0 and t_ev <= 0.0:  # the hold state itself is outside a cone: no load is resisted
             return SlipResult(0.0, ev, 0.0, (), 0)
         if t_ev >= cap:
-            return SlipResult(cap, "cap", first if math.isfinite(first) else cap, _cups(sliding), stages, tuple(notes))
+            return SlipResult(
+                cap,
+                "cap",
+                first if math.isfinite(first) else cap,
+                _cups(sliding),
+                stages,
+                tuple(notes),
+                body_force_max=body_max[0],
+                path=path(min(t_ev, cap)),
+            )
         if ev != "cone":
-            return SlipResult(t_ev, ev, first if math.isfinite(first) else t_ev, _cups(sliding), stages, tuple(notes))
+            return SlipResult(
+                t_ev,
+                ev,
+                first if math.isfinite(first) else t_ev,
+                _cups(sliding),
+                stages,
+                tuple(notes),
+                body_force_max=body_max[0],
+                path=path(min(t_ev, cap)),
+            )
         if not math.isfinite(first) and key[1] in modes:
             first = t_ev
         t = t_ev
@@ -383,10 +450,41 @@ def force_at_slip(
             notes.append(f"more than {STAGES_MAX} stages by {t:.6g} N")
             log.warning("slip analysis: %s: the analysis ends there", notes[-1])
             return SlipResult(t, "stage_cap", first if math.isfinite(first) else t, _cups(sliding), stages,
-                              tuple(notes))  # fmt: skip
+                              tuple(notes), body_force_max=body_max[0], path=path(t))  # fmt: skip
         log.debug("slip analysis: stage %d at %.12g N: %s", stages, t, key)
+        if key[1] in ("body_off", "body_on", "release", "lock") and body is not None and body_release:
+            # the body points' and the joint limits' complementarity at this load, solved together (module docstring:
+            # one at a time a skin point and its joint's limit chatter)
+            t_prev, n_prev = flips.get("settle", (-math.inf, 0))
+            n_flip = n_prev + 1 if t - t_prev <= TIE_REL * max(t, 1e-6) else 1
+            flips["settle"] = (t, n_flip)
+            done = cs.settle(t, key, X, W, stage_solution, TIE_REL) if n_flip <= LIMIT_FLIPS_MAX else None
+            if done is None:  # no set of flips is consistent past this load (or it is met again): the analysis ends
+                why = (f"has no solution among {SETTLE_CANDIDATES_MAX} candidates" if n_flip <= LIMIT_FLIPS_MAX
+                       else f"recurs {n_flip} times at this load")  # fmt: skip
+                notes.append(f"at {t:.6g} N the body points' and joint limits' complementarity {why}")
+                log.warning("slip analysis: %s: the analysis ends there", notes[-1])
+                return SlipResult(t, "limit_cycle", first if math.isfinite(first) else t, _cups(sliding), stages,
+                                  tuple(notes), body_force_max=body_max[0], path=path(t))  # fmt: skip
+            X, W = done
+            if not math.isfinite(first):
+                pieces.append(SlipStage.from_stage(t, X, W, nq, nu, m, nw, cs))
+            continue
         if key[1] == "slack":
             slack.add(key[0])
+        elif key[1] in ("body_off", "body_on"):
+            t_prev, n_prev = flips.get(("body", key[0]), (-math.inf, 0))
+            n_flip = n_prev + 1 if t - t_prev <= TIE_REL * max(t, 1e-6) else 1
+            flips[("body", key[0])] = (t, n_flip)
+            if n_flip > LIMIT_FLIPS_MAX:  # off and on again at this load: no one-at-a-time answer
+                notes.append(f"at {t:.6g} N body point {key[0]} chatters (off the object and on again)")
+                log.warning("slip analysis: %s: the analysis ends there", notes[-1])
+                return SlipResult(t, "limit_cycle", first if math.isfinite(first) else t, _cups(sliding), stages,
+                                  tuple(notes), body_force_max=body_max[0], path=path(t))  # fmt: skip
+            if key[1] == "body_off":
+                released.add(key[0])
+            else:
+                released.discard(key[0])
         elif key[1] in ("release", "lock"):
             t_prev, n_prev = flips.get(key[0], (-math.inf, 0))
             n_flip = n_prev + 1 if t - t_prev <= TIE_REL * max(t, 1e-6) else 1
@@ -395,7 +493,7 @@ def force_at_slip(
                 notes.append(f"at {t:.6g} N joint {key[0]}'s lower limit chatters (released and locked again)")
                 log.warning("slip analysis: %s: the analysis ends there", notes[-1])
                 return SlipResult(t, "limit_cycle", first if math.isfinite(first) else t, _cups(sliding), stages,
-                                  tuple(notes))  # fmt: skip
+                                  tuple(notes), body_force_max=body_max[0], path=path(t))  # fmt: skip
             locked[key[0]] = key[1] == "lock"
             joints[:] = [np.flatnonzero(locked), np.flatnonzero(~locked)]
         else:
@@ -437,6 +535,7 @@ def force_at_slip(
                                     lost=lost,
                                     cap=cap,
                                     limits=limits,
+                                    body_release=body_release,
                                     _choices=_choices[:branch] + (j,),
                                     _bases=bases,
                                     _memo=memo,
@@ -459,7 +558,10 @@ def force_at_slip(
         try:
             X, W = stage_solution()
         except np.linalg.LinAlgError:  # the stage's matrix is singular (every cup slides): gross slip
-            return SlipResult(t, "gross_slip", first, _cups(sliding), stages, tuple(notes))
+            return SlipResult(t, "gross_slip", first, _cups(sliding), stages, tuple(notes), body_force_max=body_max[0],
+                              path=path(t))  # fmt: skip
+        if not math.isfinite(first):
+            pieces.append(SlipStage.from_stage(t, X, W, nq, nu, m, nw, cs))
 
 
 #: the last maps' tangent system and sticking systems' inverses (by slack wires and locked joints): the planner
@@ -496,43 +598,3 @@ def _least(results: list[SlipResult], note: str) -> SlipResult:
 
 def _cups(sliding: list[tuple[int, str]]) -> tuple[int, ...]:
     return tuple(sorted({c for c, kind in sliding if kind == "friction"}))
-
-
-def plan_slip_forces(problem: Any, plan: Any, *, slip: float = 1e-3, limits: bool = True) -> dict[str, SlipResult]:
-    """:func:`force_at_slip` along each direction of an STU ``plan`` of ``problem`` (name -> result).
-
-    The statics are rebuilt at the plan's state: the wrap, the nonlinear hold at the plan's stroke
-    (:func:`graspopt.mechanics.stu.hold.nonlinear_hold`, to the planner's tolerance) and the maps linearised
-    there, as the planner does.
-    """
-    from graspopt.kinematics.model import stu_model
-    from graspopt.mechanics.stu.hold import RELINEARISE_HOLD_TOL, nonlinear_hold
-    from graspopt.mechanics.stu.statics import statics_at_wrap, statics_maps
-
-    g, obj, task = problem.gripper, problem.object, problem.task
-    det, val, si = plan.details, plan.values, plan.si
-    model = stu_model(g)
-    wrap, st = statics_at_wrap(g, obj.radius, val["mode"], model)
-    gravity = np.array([0.0, 0.0, obj.mass * G0 if task.gravity else 0.0])
-    ring = val.get("cup_model") == "ring"
-    mb = bool(val.get("moment_balance", True))
-    dirs = np.array([d["direction"] for d in det["directions"]], dtype=float)
-    hold = nonlinear_hold(
-        model, st, wrap.center, si["tendon_stroke"], gravity, moment_balance=mb, ring=ring, tol=RELINEARISE_HOLD_TOL
-    )
-    maps = statics_maps(hold.statics, dirs, gravity, moment_balance=mb, ring=ring)
-    out = {}
-    for k, d in enumerate(det["directions"]):
-        cap = 5.0 * max(float(d["planned_force_n"]), 1.0)
-        out[d["name"]] = force_at_slip(
-            maps,
-            si["tendon_stroke"],
-            si["vacuum_pa"],
-            obj.friction,
-            det["cup_area_m2"],
-            k,
-            slip=slip,
-            cap=cap,
-            limits=limits,
-        )
-    return out

@@ -8,6 +8,8 @@ The hand's cup wrenches are affine in the stroke ``s`` and the load ``t`` (finge
       friction   ‖(f_t1, f_t2[, τ_n / r])‖ <= μ (f_n + P S)        (exact cone; rim compression f_n + P S)
       rim        ‖(τ_t1, τ_t2)‖ <= (r / 2) (f_n + P S)             (ring model only: the rim stays sealed)
       tendon     0 <= λ_f <= T_max                                   (the wire pulls, the motor's limit)
+      body       w_b <= 0 per body point in contact                  (``body_compressive`` only: the skin is
+                                                                     pushed, never pulled)
     0 <= s,  0 <= p <= 1
 
 - ``"max_load"``: max t at a fixed (P, s): the plan's certificate (the worst direction of the set).
@@ -61,6 +63,12 @@ class StaticsProblem:
     stroke: float | None = 0.0
     force: float = 0.0
     states: tuple[int, ...] | None = None
+    #: keep every body point in contact compressive in every state (``w_b <= 0``): a certificate that ends where the
+    #: first lifts off; off (the default), the linearised body contacts are bilateral here and the event-driven slip
+    #: analysis (:mod:`graspopt.planning.stu.slip`) releases a point that lifts off
+    body_compressive: bool = False
+    #: ``min_vacuum`` at the given ``stroke`` (else the stroke is chosen too)
+    fix_stroke: bool = False
 
     def __post_init__(self) -> None:
         if self.objective not in OBJECTIVES:
@@ -107,6 +115,13 @@ class StaticsSolution:
         return float(np.max(self.state(None)["lam"]))
 
 
+def _body_points(prob: StaticsProblem) -> int:
+    """The finger body's contact points constrained to stay compressive (``prob.body_compressive``; the maps' points
+    in contact, :mod:`graspopt.mechanics.stu.body`; 0 without)."""
+    maps = prob.maps
+    return 0 if not prob.body_compressive or maps.wb0 is None else int(maps.wb0.size)
+
+
 class StaticsSOCP:
     """Build once per size (cups m, states K, objective, ring), re-solve with new numbers. ``solver``: the
     back-end of :mod:`graspopt.planning.conic` (default the compiled IPM, Clarabel as fallback/reference)."""
@@ -118,18 +133,21 @@ class StaticsSOCP:
         *,
         ring: bool,
         objective: str,
-        free_stroke: bool = False,
+        free_stroke: bool | None = None,
         settings: dict | None = None,
         solver: str | None = None,
+        nb: int = 0,
     ) -> None:
         self.solver = solver
         self.m, self.K, self.ring, self.objective = int(m), int(K), bool(ring), objective
-        self.free_stroke = bool(free_stroke) or objective == "min_vacuum"
+        self.nb = int(nb)  # the finger body's contact points in the maps (each stays compressive in every state)
+        # (default: chosen with min_vacuum, fixed with max_load)
+        self.free_stroke = objective == "min_vacuum" if free_stroke is None else bool(free_stroke)
         self.nf = 4 if ring else 3
         self._settings = dict(settings or {})
         S = K + 1  # hold + loads
         self.n_zero = 1 if self.free_stroke else 2
-        self.n_nn = 4 * S + 3  # tensions lo/hi per finger and state, s >= 0, p in [0, 1]
+        self.n_nn = 4 * S + 3 + S * self.nb  # tensions lo/hi per finger and state, s >= 0, p in [0, 1], body contacts
         self.n_soc = S * m * self.nf + (S * m * 3 if ring else 0)
         self.n_rows = self.n_zero + self.n_nn + self.n_soc
         self._A = np.zeros((self.n_rows, 3))
@@ -141,8 +159,11 @@ class StaticsSOCP:
 
     @classmethod
     def for_problem(cls, prob: StaticsProblem, **kw: Any) -> StaticsSOCP:
-        free = prob.objective == "max_load" and prob.stroke is None
-        out = cls(prob.maps.statics.m, prob.K, ring=prob.maps.ring, objective=prob.objective, free_stroke=free, **kw)
+        free = (prob.objective == "max_load" and prob.stroke is None) or (
+            prob.objective == "min_vacuum" and not prob.fix_stroke
+        )
+        out = cls(prob.maps.statics.m, prob.K, ring=prob.maps.ring, objective=prob.objective, free_stroke=free,
+                  nb=_body_points(prob), **kw)  # fmt: skip
         out.update(prob)
         return out
 
@@ -163,6 +184,9 @@ class StaticsSOCP:
         else:
             A[0, 0], b[0] = 1.0, prob.force
             row = 1
+            if not self.free_stroke:
+                A[1, 2], b[1] = 1.0, prob.stroke
+                row = 2
         St = self.K + 1  # hold, then the selected loads
         sel = list(prob.states)
         lt = np.zeros((St, 2))
@@ -180,6 +204,12 @@ class StaticsSOCP:
         A[row + 1, 1] = -1.0  # p >= 0
         A[row + 2, 1], b[row + 2] = 1.0, 1.0  # p <= 1
         row += 3
+        if self.nb:  # the body's contacts stay compressive: -(wb0 + s wbs + t wbt) >= 0
+            bw = A[row : row + St * self.nb].reshape(St, self.nb, 3)
+            bw[1:, :, 0] = mp.wbt[sel]
+            bw[:, :, 2] = mp.wbs[None, :]
+            b[row : row + St * self.nb] = np.tile(-mp.wb0, St)
+            row += St * self.nb
         mu, S = prob.mu, prob.cup_area
         nf = self.nf
         fr = A[row : row + St * m * nf].reshape(St, m, nf, 3)
@@ -225,16 +255,18 @@ class StaticsSOCP:
 
     def update(self, prob: StaticsProblem) -> None:
         """Load the numbers of ``prob`` (same sizes); builds the solver on first use."""
-        free = prob.stroke is None or prob.objective == "min_vacuum"
-        if (prob.maps.statics.m, prob.K, prob.maps.ring, prob.objective, free) != (
+        free = prob.stroke is None if prob.objective == "max_load" else not prob.fix_stroke
+        if (prob.maps.statics.m, prob.K, prob.maps.ring, prob.objective, free, _body_points(prob)) != (
             self.m,
             self.K,
             self.ring,
             self.objective,
             self.free_stroke,
+            self.nb,
         ):
             raise InvalidInput(
-                f"StaticsSOCP built for m={self.m}, K={self.K}, ring={self.ring}, {self.objective}: build a new one",
+                f"StaticsSOCP built for m={self.m}, K={self.K}, ring={self.ring}, {self.objective}, {self.nb} body "
+                "points: build a new one",
                 key="problem",
             )
         self._fill(prob)
@@ -271,6 +303,7 @@ class StaticsSOCP:
                 f"the grasp state (vacuum {prob.vacuum / 1e3:g} kPa, stroke {stroke}) does not hold the object "
                 "(a friction cone or the tendon limit fails in the hold state)",
                 group="hold",
+                cause="no_grasp_state",
             )
         if status not in ("Solved", "AlmostSolved"):
             raise SolverFailed(f"{sol.solver} stopped with status {status}", status=status)
@@ -319,6 +352,9 @@ class StaticsSOCP:
         nn = self.n_zero + 4 * (self.K + 1)
         if z[nn + 2] > tol:
             out.append("vacuum_max")
+        if self.nb:
+            zb = z[nn + 3 : nn + 3 + (self.K + 1) * self.nb].reshape(self.K + 1, self.nb)
+            out += [f"body_contact:{names[j]}" for j in range(self.K + 1) if zb[j].max() > tol]
         return tuple(out)
 
     def cups(self, sol: StaticsSolution, k: int | None) -> dict[str, np.ndarray]:

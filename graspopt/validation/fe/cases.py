@@ -9,7 +9,9 @@ Ranges (Young's modulus of soft foods in compression, sizes of paper 1's objects
   class spans 15-60 kPa (:mod:`graspopt.mechanics.fragile.ranges`).
 
 So the set spans 5-300 kPa at 30 x 30 mm (the modulus sweep) and 20-60 mm in width and height at 15 and 50 kPa
-(the size sweep), plus a stiff thin gel and a large soft tofu: 14 cases. Geometry of the FE block
+(the size sweep), plus a stiff thin gel and a large soft tofu: 14 cases; four more (a 25 mm stiff gel cube, a tofu block, a silken
+tofu slab, a stiff gelatin slab) and the 50 kPa block at p0 1 and 6 kPa were added to check the lumped law on
+cases it was not fitted on: 20 cases. Geometry of the FE block
 (:mod:`graspopt.validation.fe.fingertip`): an axisymmetric cylinder of diameter ``width`` and height ``height`` on
 a frictionless floor, i.e. half of an object of length ``2 height`` squeezed by two fingertips. ``p0`` 3 kPa,
 strokes 0.5-15 mm in 0.5 mm steps (to 22 mm for E <= 15 kPa, which reach the CP later; those curves stop where
@@ -56,7 +58,7 @@ __all__ = [
 ]
 
 #: relative agreement of the lumped model with the FE asked by :func:`fe_validation` (pressure and CP)
-TOLERANCE = 0.25
+TOLERANCE = 0.10
 
 log = logging.getLogger(__name__)
 
@@ -131,6 +133,14 @@ CASES: tuple[FECase, ...] = (
     # corners
     _c("E300_40x20", "stiff thin gel", 300, 40, 20),
     _c("E5_60x40", "large silken tofu", 5, 60, 40),
+    # held out from the lumped law's fit (mechanics.fragile.contact.HELD_OUT_CASES lists all held-out ones)
+    _c("E100_25x25", "stiff gel cube", 100, 25, 25),
+    _c("E30_50x35", "tofu block", 30, 50, 35),
+    _c("E8_40x30", "silken tofu slab", 8, 40, 30),
+    _c("E200_50x30", "stiff gelatin slab", 200, 50, 30),
+    # the initial pressure the planner chooses (1-6 kPa): the law was fitted at 3 kPa only
+    FECase("E50_30x30_p1", "food gel, p0 1 kPa", 50e3, 0.03, 0.03, p0=1e3),
+    FECase("E50_30x30_p6", "food gel, p0 6 kPa", 50e3, 0.03, 0.03, p0=6e3),
 )
 
 

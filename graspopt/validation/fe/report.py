@@ -7,7 +7,7 @@ model (:mod:`.fingertip`) never does.
 Mapping of a case onto the lumped model: the FE block is a cylinder of diameter ``width`` on a frictionless
 floor, i.e. half of an object of length ``2 height`` squeezed by two fingertips, so the lumped object has
 ``length = 2 height`` and a square face of the cylinder's area (side ``width sqrt(pi) / 2``), the same ``E``,
-``nu``; the fingertip is the lumped default (11 mm, K 13 kPa) at the case's ``p0``; fracture is switched off
+``nu``; the fingertip is the lumped default (11 mm) at the case's ``p0``; fracture is switched off
 (stress and force criteria infinite, strain 1) so the intact curve is compared.
 """
 
@@ -23,13 +23,14 @@ __all__ = ["lumped_curve", "comparison_rows", "markdown_table"]
 
 def _lumped_classes():
     from graspopt.mechanics.fluid_fingertip import FluidFingertip
-    from graspopt.mechanics.fragile.objects import FragileObject, FragilePlantModel
+    from graspopt.mechanics.fragile.block import BlockPlantModel
+    from graspopt.mechanics.fragile.objects import FragileObject
 
-    return FragileObject, FragilePlantModel, FluidFingertip
+    return FragileObject, BlockPlantModel, FluidFingertip
 
 
 def lumped_model(case: Any):
-    """The lumped :class:`FragilePlantModel` of an :class:`~graspopt.validation.fe.cases.FECase`."""
+    """The lumped plant (the FE-built block law, :class:`~graspopt.mechanics.fragile.block.BlockPlantModel`) of an :class:`~graspopt.validation.fe.cases.FECase`."""
     FragileObject, FragilePlantModel, FluidFingertip = _lumped_classes()
     side = case.width * math.sqrt(math.pi) / 2.0
     obj = FragileObject(
@@ -46,24 +47,36 @@ def lumped_model(case: Any):
     return FragilePlantModel(obj, FluidFingertip(p0=case.p0))
 
 
-def lumped_curve(case: Any, strokes_m: Any) -> tuple[np.ndarray, float]:
-    """(pressure [Pa] at ``strokes_m``, physical CP [m]) of the lumped model for ``case``."""
+def lumped_curve(case: Any, strokes_m: Any, cp_strokes_m: Any = None) -> tuple[np.ndarray, float]:
+    """(pressure [Pa] at ``strokes_m``, CP [m]) of the lumped model for ``case``. The CP is the knee of the lumped
+    curve over ``cp_strokes_m`` (the FE curve's own strokes, so both knees see the same window; the most
+    nearly linear point where there is no knee), or the model's physical CP when ``cp_strokes_m`` is None."""
+    from graspopt.mechanics.fragile.block import flattest_of, knee_of
+
     m = lumped_model(case)
     st = m.intact_state(np.asarray(strokes_m, dtype=float))
-    return np.asarray(st.pressure, dtype=float), float(m.physical_cp())
+    if cp_strokes_m is None:
+        return np.asarray(st.pressure, dtype=float), float(m.physical_cp())
+    s = np.asarray(cp_strokes_m, dtype=float)
+    pc = m.intact_state(s).pressure
+    cp = knee_of(s, pc)
+    if not math.isfinite(cp):
+        cp = flattest_of(s, pc)
+    return np.asarray(st.pressure, dtype=float), float(cp)
 
 
 def comparison_rows(
     table: dict | None = None, strokes_mm: tuple[float, ...] = (2.0, 5.0, 8.0, 11.0, 14.0)
 ) -> list[dict]:
-    """Per case: FE and lumped pressure [kPa] at ``strokes_mm``, FE CPs (knee, slope90) and the lumped CP [mm]."""
+    """Per case: FE and lumped pressure [kPa] at ``strokes_mm``, FE CPs (knee, slope90) and the lumped CP [mm] (its
+    knee over the FE curve's strokes)."""
     from graspopt.validation.fe.cases import table_curves
 
     rows = []
     for name, (case, curve) in table_curves(table).items():
         q = np.asarray(strokes_mm) * 1e-3
         p_fe = curve.pressure_at(q) * 1e-3
-        p_lm, cp_lm = lumped_curve(case, q)
+        p_lm, cp_lm = lumped_curve(case, q, curve.strokes[curve.valid])
         rows.append(
             {
                 "name": name,
@@ -203,7 +216,13 @@ def build_report(table: dict | None = None, sensitivity: dict | None = None) -> 
         out.append(
             f"| {name} | " + " | ".join("-" if not math.isfinite(kw[w]) else f"{kw[w]:.2f}" for w in wins) + " |"
         )
-    out += ["", "## FE vs lumped pressure at the same strokes", "", markdown_table(comparison_rows(table)), ""]
+    out += [
+        "",
+        "## FE vs lumped (the FE-built block law, mechanics/fragile/contact.py) at the same strokes",
+        "",
+        markdown_table(comparison_rows(table)),
+        "",
+    ]
     if sensitivity:
         out += [
             "## Sensitivity (against the same case's default curve, strokes 0.5-15 mm)",

@@ -9,19 +9,21 @@ load at which an end contact leaves its friction cone. Two parts decide it:
   (:func:`graspopt.mechanics.sheet.grasp.resistible_force`), which the PyElastica and the independent solve_bvp
   checks of issue 24 already confirm; the sheet's bending is therefore *coupled*, not in the FE;
 - the *local* contact: how large a tangential end load V the edge can take per unit normal push N before it
-  slides on the tip. The planner's model says ``V/N ≤ tan(atan μ − β)`` with a migration tilt β = V/(k_t r)
-  (:mod:`graspopt.mechanics.sheet.tips`); the FE (:mod:`graspopt.validation.fe.sheet_contact`, plane strain,
+  slides on the tip. The planner's model says ``V/N ≤ tan(atan μ + γ)`` with the tip's envelopment
+  γ = c √(d / r) (:mod:`graspopt.mechanics.sheet.tips`, c from this table's 5 mm cases); the FE (:mod:`graspopt.validation.fe.sheet_contact`, plane strain,
   the tips as built: ABS disc, silicone disc, nitrile ring on pressurised oil; Coulomb friction μ) measures it:
-  the edge pushed into the tip to the depth d and at the end angle θ of the planner's limit state (the normal
-  law that sets d is the planner's: calibrated on the paper's buckling strokes, Fig. 6), then dragged across the
-  axis at that normal force until it slides; the largest V'/N' is the contact's limit ratio r_FE, and the
-  record gives the contact normal's tilt and the contact centroid's migration.
+  the edge pushed into the tip to the depth d and at the end angle θ of the elastica's limit state under the
+  plain grasp-axis cone V/N = μ (independent of the contact model under test; the normal law that sets d is the
+  planner's, calibrated on the paper's buckling strokes, Fig. 6), then dragged across the axis with the push
+  held until it slides (the drag stops once V'/N' has passed its peak); the largest V'/N' is the contact's limit
+  ratio r_FE, and the record gives the contact normal's tilt and the contact centroid's shift.
 
 The engine's resistible force is the elastica's load at which V/N = r_FE (the same elastica and normal law, the
 FE's contact limit in place of the planner's cone): the comparison isolates the contact model.
 
-**Shipped table** (``data/sheet_edge.json``): the FE runs of :func:`run_cases` (``make slow`` reruns them,
-``tests/test_fe_sheet.py``); :func:`shipped_cases` recomputes the model and engine values from it with today's
+**Shipped table** (``data/sheet_edge.json``): the FE runs of :func:`run_cases` (``make slow`` recomputes one
+soft case from scratch, ``tests/test_fe_sheet.py``); a run that stalls before sliding is kept with
+``fe_sliding: false`` (its V/N a lower bound) and never counted as agreeing; :func:`shipped_cases` recomputes the model and engine values from it with today's
 model, so the default suite compares without re-running the FE.
 """
 
@@ -46,6 +48,8 @@ __all__ = [
     "CASE_STROKES",
     "TOLERANCE",
     "TABLE",
+    "FIT_STROKE",
+    "fit_envelopment",
     "FEContactLimit",
     "run_case",
     "run_cases",
@@ -62,6 +66,8 @@ CASE_STROKES = (5e-3, 15e-3, 25e-3)
 #: the issue's agreement: the engine's resistible force within 10 % of the model's
 TOLERANCE = 0.10
 TABLE = Path(__file__).with_name("data") / "sheet_edge.json"
+#: the stroke whose FE cases give the planner's envelopment constants (the other strokes are held out)
+FIT_STROKE = 5e-3
 #: the sheet and friction the table was computed for (the paper's, problems/pet_sheet.toml)
 TABLE_SHEET = SheetProperties(0.100, 0.070, 0.41e-3, 3e9)
 TABLE_MU = 0.5
@@ -80,7 +86,7 @@ def _planner_tip(name: str, sheet: SheetProperties) -> Fingertip:
 @dataclass(frozen=True)
 class FEContactLimit(Fingertip):
     """The planner's tip along the grasp axis (its normal law), with the FE's contact limit ``V/N ≤ ratio`` and no
-    migration tilt: the elastica's input for the engine value. ``resistible_force(..., mu=ratio)`` on this tip
+    envelopment: the elastica's input for the engine value. ``resistible_force(..., mu=ratio)`` on this tip
     is the load at which V/N reaches the FE's limit ratio."""
 
     base: Fingertip
@@ -100,8 +106,8 @@ class FEContactLimit(Fingertip):
     def stiffness(self, indentation: float, h: float = 1e-7) -> float:
         return self.base.stiffness(indentation, h)
 
-    def tangential_stiffness(self, indentation: float) -> float:
-        return math.inf
+    def envelopment(self, indentation: float) -> float:
+        return 0.0
 
 
 def _limit_state(sheet: SheetProperties, tip: Fingertip, stroke: float, mu: float) -> dict[str, float]:
@@ -120,14 +126,26 @@ def _limit_state(sheet: SheetProperties, tip: Fingertip, stroke: float, mu: floa
 
 
 def run_case(
-    tip_name: str, stroke: float, *, sheet: SheetProperties = TABLE_SHEET, mu: float = TABLE_MU, h_contact: float = 0.04
+    tip_name: str,
+    stroke: float,
+    *,
+    sheet: SheetProperties = TABLE_SHEET,
+    mu: float = TABLE_MU,
+    h_contact: float = 0.04,
+    **fe_kw: Any,
 ) -> dict[str, Any]:
     """One FE case: the planner's limit state at ``stroke`` [m] for ``tip_name``, then the FE contact at its
-    indentation, end angle (and bag pressure) dragged to sliding. Returns the table row (module docstring)."""
+    indentation, end angle (and bag pressure) dragged to sliding; ``fe_kw`` go to
+    :func:`~graspopt.validation.fe.sheet_contact.simulate_contact` (numerics studies; recorded in the row's
+    ``fe_options``). Returns the table row (module docstring)."""
     from graspopt.validation.fe.sheet_contact import FE_KERNEL_VERSION, ContactCase, simulate_contact
 
     tip = _planner_tip(tip_name, sheet)
-    lim = _limit_state(sheet, tip, stroke, mu)
+    # the FE's input state: the elastica at the plain grasp-axis cone's limit (V/N = μ), independent of the
+    # planner's contact model under test (its normal law, calibrated on the paper's Fig. 6, sets d and θ)
+    lim = _limit_state(sheet, FEContactLimit(tip, mu), stroke, mu)
+    if isinstance(tip, FluidSheetFingertip):
+        lim["pressure_kpa"] = tip.pressure(lim["indentation_mm"] * 1e-3) / 1e3
     fe_tip = CASE_TIPS[tip_name]
     # the rigid tip has no indentation: press the ABS disc by 10 µm (its limit ratio does not depend on it)
     depth = max(lim["indentation_mm"], 0.01) * 1e-3
@@ -143,7 +161,7 @@ def run_case(
         steps=50,
     )
     t0, c0 = time.perf_counter(), time.process_time()
-    curve = simulate_contact(case, h_contact=h_contact)
+    curve = simulate_contact(case, h_contact=h_contact, **fe_kw)
     at = curve.at_limit()
     return {
         "tip": tip_name,
@@ -168,11 +186,21 @@ def run_case(
         "cpu_s": time.process_time() - c0,
         "wall_s": time.perf_counter() - t0,
         "kernel": FE_KERNEL_VERSION,
+        "fe_options": {k: list(v) if isinstance(v, tuple) else v for k, v in fe_kw.items()},
         "curve": {
             "drag_mm": [x * 1e3 for x in curve.drag],
             "ratio": [float(r) for r in curve.ratio()],
             "tilt_deg": [math.degrees(x) for x in curve.tilt],
+            "slip_mm": [x * 1e3 for x in curve.slip],
+            "jmin": list(curve.jmin),
+            "penetration_um": [x * 1e6 for x in curve.penetration],
+            "damping_n_per_m": list(curve.damping_force),
+            "face_share": list(curve.face_share),
+            "stretch_min": list(curve.stretch_min),
+            "slip_share": list(curve.slip_share),
         },
+        "fe_stall": curve.stall or None,
+        "fe_inverted_at_mm": None if curve.inverted_at is None else curve.inverted_at * 1e3,
     }
 
 
@@ -186,6 +214,22 @@ def write_table(rows: list[dict[str, Any]], path: Path = TABLE) -> None:
     path.write_text(json.dumps({"sheet": "PET 100 x 70 x 0.41 mm, E 3 GPa", "mu": TABLE_MU, "cases": rows}, indent=1))
 
 
+def fit_envelopment(rows: list[dict[str, Any]], stroke: float = FIT_STROKE) -> dict[str, float]:
+    """The envelopment constant c [rad] of γ = c √(d / r) per planner tip kind (``elastic``, ``fluid``) from the
+    FE rows at ``stroke``: γ = atan(V/N at sliding) − atan μ at the row's indentation d (the planner's tip radius r,
+    the FE's). The planner's :data:`~graspopt.mechanics.sheet.tips.ENVELOPMENT_C` holds these numbers."""
+    out = {}
+    for row in rows:
+        if not math.isclose(row["stroke_mm"], stroke * 1e3) or row["tip"] == "rigid" or not row["fe_sliding"]:
+            continue  # (a run that stalled before sliding measures no limit)
+        gamma = math.atan(row["fe_ratio"]) - math.atan(row["mu"])
+        radius = _planner_tip(row["tip"], TABLE_SHEET).surface_radius
+        out["fluid" if row["tip"].startswith("fluid") else row["tip"]] = gamma / math.sqrt(
+            row["depth_mm"] * 1e-3 / radius
+        )
+    return out
+
+
 def _engine(row: dict[str, Any], sheet: SheetProperties, mu: float) -> tuple[float, float]:
     """(model_value, engine_value) [N] for a table row with today's model."""
     tip = _planner_tip(row["tip"], sheet)
@@ -193,6 +237,12 @@ def _engine(row: dict[str, Any], sheet: SheetProperties, mu: float) -> tuple[flo
     model = resistible_force(sheet, tip, stroke, mu=mu).force
     engine = resistible_force(sheet, FEContactLimit(tip, row["fe_ratio"]), stroke, mu=row["fe_ratio"]).force
     return model, engine
+
+
+def _model_tilt(row: dict[str, Any]) -> float:
+    """The planner's contact tilt β [rad] at its own limit state for a table row (−γ, envelopment)."""
+    tip = _planner_tip(row["tip"], TABLE_SHEET)
+    return resistible_force(TABLE_SHEET, tip, row["stroke_mm"] * 1e-3, mu=row["mu"]).state.tilt
 
 
 def shipped_cases(path: Path = TABLE) -> list[dict[str, Any]]:
@@ -216,10 +266,42 @@ def shipped_cases(path: Path = TABLE) -> list[dict[str, Any]]:
                         "engine_value": None,
                         "rel_diff": None,
                         "ok": False,
-                        "note": "no FE result in the shipped table (the run did not reach sliding)",
+                        "role": "fit" if math.isclose(s, FIT_STROKE) and tip != "rigid" else "held out",
+                        "note": "no FE result in the shipped table (the run stalled before a record)",
                     }
                 )
     for row in data["cases"]:
+        role = (
+            "check"
+            if row["tip"] == "rigid"
+            else ("fit" if math.isclose(row["stroke_mm"], FIT_STROKE * 1e3) else "held out")
+        )
+        if not row["fe_sliding"]:  # the run stalled in its stick phase: a lower bound on the limit, never passed
+            model = resistible_force(
+                TABLE_SHEET, _planner_tip(row["tip"], TABLE_SHEET), row["stroke_mm"] * 1e-3, mu=data["mu"]
+            ).force
+            out.append(
+                {
+                    "name": f"{row['tip']} {row['stroke_mm']:g} mm",
+                    "tip": row["tip"],
+                    "stroke_mm": row["stroke_mm"],
+                    "quantity": "resistible force",
+                    "unit": "N",
+                    "model_value": model,
+                    "engine_value": None,
+                    "rel_diff": None,
+                    "ok": False,
+                    "role": role,
+                    "fe_ratio": row["fe_ratio"],
+                    "fe_tilt_deg": row["fe_tilt_deg"],
+                    "fe_migration_mm": row["fe_migration_mm"],
+                    # the elastica at the stalled run's V/N: the FE's resistible force is at least this
+                    "engine_lower_bound": _engine(row, TABLE_SHEET, data["mu"])[1],
+                    "note": f"the FE stalled in the stick phase at V/N {row['fe_ratio']:.3f} (contact normal "
+                    f"{row['fe_tilt_deg']:+.1f} deg, still sticking): its sliding limit is above that, unmeasured",
+                }
+            )
+            continue
         model, engine = _engine(row, TABLE_SHEET, data["mu"])
         out.append(
             {
@@ -232,14 +314,17 @@ def shipped_cases(path: Path = TABLE) -> list[dict[str, Any]]:
                 "engine_value": engine,
                 "rel_diff": (model - engine) / engine,
                 "ok": abs(model - engine) <= TOLERANCE * engine,
+                "role": role,
                 "fe_ratio": row["fe_ratio"],
                 "fe_tilt_deg": row["fe_tilt_deg"],
+                "model_tilt_deg": math.degrees(_model_tilt(row)),
                 "fe_migration_mm": row["fe_migration_mm"],
                 "depth_mm": row["depth_mm"],
                 "end_angle_deg": row["end_angle_deg"],
             }
         )
-    return out
+    order = {(t, s * 1e3): i for i, (t, s) in enumerate((t, s) for t in CASE_TIPS for s in CASE_STROKES)}
+    return sorted(out, key=lambda c: order.get((c["tip"], c["stroke_mm"]), len(order)))
 
 
 def validate_sheet_fe(problem: Any) -> dict[str, Any]:

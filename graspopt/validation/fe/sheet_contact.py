@@ -22,15 +22,22 @@ fingertip's apex, per unit depth along the edge. Nothing here imports the planne
 - **Contact**: penalty on the analytic gap (``k_n`` scaled with the tip's modulus: ≈ 1 µm of penetration at
   the contact's pressures) and regularised incremental Coulomb friction, μ the skin's (nitrile on PET, every
   tip covered alike), traction ``−μ t_n s / √(s² + ε²)`` on the slip increment ``s`` of the step relative to the
-  obstacle (ε 0.1 µm; 2 µm on silicone, see the code).
+  obstacle (ε 0.1 µm; on silicone 0.1 of the load step, at least 1 µm: see the code).
 - **Mesh**: P2 on curved geometry; elements of ``h_contact`` (default 0.04 mm, 5 per edge radius) on the front
   arc within ``fine_arc`` of the apex, graded to 0.5 mm elsewhere on the front and coarser behind.
-- **Loading and record**: push to ``depth`` from first touch (after inflation), then drag in steps at constant
-  normal force. Per drag step: V', N' (the obstacle's reaction, per unit depth), the contact's slip (traction-
-  weighted mean slip increment, summed), the traction-weighted mean contact normal's tilt from the grasp axis
-  (positive towards the load: the migration's tilt), and the contact centroid's position across the axis
-  (the migration's shift). The run stops when the contact slides (slip per step ≥ 95 % of the drag step for
-  ``slide_steps`` steps) or at ``drag``.
+- **Loading and record**: push to ``depth`` from first touch (after inflation), then drag in steps with the push
+  held (displacement control). Each load step starts from a secant predictor (the last step's increment,
+  scaled), Newton is damped by backtracking on the residual and a stagnating one cuts the step (halved up to 5
+  times); a step that goes through at once doubles the next. Per drag step: V', N' (the obstacle's reaction,
+  per unit depth), the contact's slip (traction-weighted mean slip increment, summed), the traction-weighted
+  mean contact normal's tilt from the grasp axis (positive towards the load; negative: the tip envelops the
+  edge), and the contact centroid's position across the axis. The run stops once the stick has failed
+  (V'/N' more than 1 % below its peak for 3 steps, or slip per step ≥ 95 % of the drag step for
+  ``slide_steps`` steps), at ``drag``, or when a step stalls at every cut (``sliding`` false: the record's
+  largest V'/N' is then only a lower bound on the limit). Each drag step also records the tip's min det F and
+  smallest principal stretch, the edge's penetration and the shares of N' on the sheet's face and sliding; a
+  stall records its Newton trace and where det F and the stretch are smallest (why a silicone drag stalls: the
+  surface ahead of the sticking edge is crushed, docs/models/sheet.md).
 
 Units: mm, kPa inside; a force per unit depth is kPa·mm = N/m. Results are SI.
 """
@@ -39,162 +46,22 @@ from __future__ import annotations
 
 import logging
 import math
-from dataclasses import asdict, dataclass, field
-from typing import Any
 
 import numpy as np
 
 from graspopt.errors import InvalidInput, SolverFailed
+from graspopt.validation.fe.sheet_edge_case import (
+    FE_KERNEL_VERSION,
+    MEMBRANE,
+    TIP_MATERIALS,
+    ContactCase,
+    ContactCurve,
+    contact_mesh,
+)
 
 __all__ = ["ContactCase", "ContactCurve", "simulate_contact", "TIP_MATERIALS", "MEMBRANE", "FE_KERNEL_VERSION"]
 
 log = logging.getLogger(__name__)
-
-#: bumped whenever the physics or the numerics change (part of the shipped table's provenance)
-FE_KERNEL_VERSION = "sheet-edge-ps-1"
-#: (E [kPa], ν) of the solid tips (ABS: a handbook value; silicone: Shore ~20-30 A, E only scales the forces)
-TIP_MATERIALS = {"silicone": (1000.0, 0.45), "abs": (2.3e6, 0.35)}
-#: nitrile membrane of the fluid tip: E [kPa], ν, thickness [mm] (the fluid-fingertip FE's FEFingertip defaults)
-MEMBRANE = (2000.0, 0.45, 0.5)
-
-
-@dataclass(frozen=True)
-class ContactCase:
-    """One local contact run (SI inputs). ``depth`` the indentation of the edge from first touch [m];
-    ``angle`` the sheet end's rotation [rad] (the sheet rising towards +x, +y the load's side); ``pressure`` the
-    fluid tip's gauge pressure [Pa] (fluid only); ``mu`` skin friction; ``drag`` the largest drag across the axis
-    [m] (the run stops earlier once the contact slides)."""
-
-    tip: str
-    depth: float
-    angle: float = 0.0
-    pressure: float = 3e3
-    mu: float = 0.5
-    drag: float = 3e-3
-    thickness: float = 0.41e-3
-    radius: float = 11e-3
-    steps: int = 60
-
-    def __post_init__(self) -> None:
-        if self.tip not in ("silicone", "abs", "fluid"):
-            raise InvalidInput(f"tip = {self.tip!r}: expected silicone, abs or fluid", key="tip", value=self.tip)
-        if not (0 < self.depth < 0.6 * self.radius):
-            raise InvalidInput(
-                f"depth = {self.depth * 1e3:g} mm: expected in (0, {0.6 * self.radius * 1e3:g}) mm",
-                key="depth",
-                value=self.depth,
-            )
-        if not (0 <= self.angle < math.radians(80)):
-            raise InvalidInput(f"angle = {math.degrees(self.angle):g} deg: expected in [0, 80)", key="angle")
-        if not (0 < self.mu < 3):
-            raise InvalidInput(f"mu = {self.mu!r}: expected in (0, 3)", key="mu", value=self.mu)
-
-
-@dataclass
-class ContactCurve:
-    """The run's record (SI; line forces per unit depth [N/m]): ``normal_depth``/``normal_force`` of the push;
-    then per drag step ``drag`` U_y [m], ``tangential`` V' [N/m], ``normal`` N' [N/m], ``slip`` the accumulated
-    contact slip [m], ``tilt`` the mean contact normal's angle from the grasp axis towards the load [rad],
-    ``centroid`` the contact centroid's y in the tip's reference frame [m]; ``centroid0``/``tilt0`` before the
-    drag; ``newton`` iterations in all."""
-
-    case: ContactCase
-    normal_depth: list[float] = field(default_factory=list)
-    normal_force: list[float] = field(default_factory=list)
-    drag: list[float] = field(default_factory=list)
-    tangential: list[float] = field(default_factory=list)
-    normal: list[float] = field(default_factory=list)
-    slip: list[float] = field(default_factory=list)
-    tilt: list[float] = field(default_factory=list)
-    centroid: list[float] = field(default_factory=list)
-    centroid0: float = 0.0
-    tilt0: float = 0.0
-    sliding: bool = False
-    newton: int = 0
-    dofs: int = 0
-
-    def ratio(self) -> np.ndarray:
-        return np.asarray(self.tangential) / np.asarray(self.normal)
-
-    def limit_ratio(self) -> float:
-        """The largest V'/N' of the drag: the contact's friction limit (gross sliding)."""
-        return float(np.max(self.ratio()))
-
-    def at_limit(self) -> dict[str, float]:
-        """The record where V'/N' is largest: ratio, tilt [rad], migration (centroid shift since the push) [m],
-        drag [m], slip [m]."""
-        i = int(np.argmax(self.ratio()))
-        return {
-            "ratio": float(self.ratio()[i]),
-            "tilt": float(self.tilt[i]),
-            "migration": float(self.centroid[i] - self.centroid0),
-            "drag": float(self.drag[i]),
-            "slip": float(self.slip[i]),
-            "normal_per_m": float(self.normal[i]),
-        }
-
-    def to_dict(self) -> dict[str, Any]:
-        d = {k: v for k, v in asdict(self).items() if k != "case"}
-        d["case"] = asdict(self.case)
-        return d
-
-
-def _arc(geo, r: float, a0: float, a1: float, bc: str, left: int, right: int, h: float, pts: dict) -> None:
-    """Circle arc of radius r from angle a0 to a1 (< 90° each piece) as netgen spline3 segments."""
-    n = max(1, math.ceil(abs(a1 - a0) / (math.pi / 2 - 1e-9)))
-    angs = np.linspace(a0, a1, n + 1)
-
-    def pt(x: float, y: float) -> int:
-        key = (round(x, 9), round(y, 9))
-        if key not in pts:
-            pts[key] = geo.AppendPoint(x, y)
-        return pts[key]
-
-    for b0, b1 in zip(angs[:-1], angs[1:], strict=True):
-        mid = 0.5 * (b0 + b1)
-        rc = r / math.cos(0.5 * (b1 - b0))
-        p0 = pt(r * math.cos(b0), r * math.sin(b0))
-        pc = geo.AppendPoint(rc * math.cos(mid), rc * math.sin(mid))
-        p1 = pt(r * math.cos(b1), r * math.sin(b1))
-        geo.Append(["spline3", p0, pc, p1], bc=bc, leftdomain=left, rightdomain=right, maxh=h)
-
-
-def _mesh(case: ContactCase, h_contact: float, fine_arc: float, contact_arc: float):
-    import ngsolve as ng
-    from netgen.geom2d import SplineGeometry
-
-    R = case.radius * 1e3
-    geo = SplineGeometry()
-    fluid = case.tip == "fluid"
-    t_m = MEMBRANE[2]
-    pi = math.pi
-    # the fine arc about the apex, where the edge's rounded end (radius t/2) bears: from -fine_arc to +1.6 fine_arc
-    # [mm of arc] (more on the load's side, where the contact goes when dragged); then a medium band over the
-    # contact's half-width (the sheet's face may bear there); coarser beyond
-    a_lo, a_hi = -fine_arc / R, 1.6 * fine_arc / R
-    m_lo, m_hi = min(-contact_arc / R, a_lo - 0.05), max(1.6 * contact_arc / R, a_hi + 0.05)
-    m_lo, m_hi = max(m_lo, -pi / 2 + 0.1), min(m_hi, pi / 2 - 0.1)
-    h_mid = min(0.15, 4 * h_contact)
-    for r, (front, back), (left, right) in (
-        (R, ("front", "back"), (1, 0)),
-        *(((R - t_m, ("inner", "inner_back"), (0, 1)),) if fluid else ()),
-    ):
-        pts: dict = {}
-        # counter-clockwise from the bottom of the front half, then the back half
-        pieces = [
-            (-pi / 2, m_lo, front, 0.4),
-            (m_lo, a_lo, front, h_mid),
-            (a_lo, a_hi, front, h_contact),
-            (a_hi, m_hi, front, h_mid),
-            (m_hi, pi / 2, front, 0.4),
-            (pi / 2, 3 * pi / 2, back, 1.0 if not fluid else 0.5),
-        ]
-        for b0, b1, bc, h in pieces:
-            _arc(geo, r, b0, b1, bc, left, right, h, pts)
-    geo.SetMaterial(1, "tip")
-    mesh = ng.Mesh(geo.GenerateMesh(maxh=1.5 if not fluid else 0.5, grading=0.25))
-    mesh.Curve(3)
-    return mesh
 
 
 def simulate_contact(
@@ -205,12 +72,41 @@ def simulate_contact(
     order: int = 2,
     slide_steps: int = 6,
     drag_control: str = "displacement",
+    drag_spring: float = 0.0,
+    damping: float = 0.0,
+    peak_drop: float = 0.01,
+    peak_steps: int = 3,
+    friction_eps: float | None = None,
+    friction_rate: float | None = None,
+    penalty_smoothing: float | None = None,
+    penalty_scale: float = 1.0,
+    max_cuts: int = 5,
+    eps_continuation: tuple[float, ...] = (),
+    edge_blend: float = 0.0,
 ) -> ContactCurve:
     """Run the push and the drag of ``case`` (module docstring); ``h_contact`` [mm] the element size on the
-    ``fine_arc`` [mm] about the apex. Raises :class:`SolverFailed` if Newton stalls in the push even at 1/32 of
-    a step; a stalled drag ends the record there."""
+    ``fine_arc`` [mm] about the apex. The drag stops at gross sliding or once the limit is passed: V'/N' has
+    stayed more than ``peak_drop`` (relative) below its largest value for ``peak_steps`` steps (the stick has
+    failed; driving far into sliding adds nothing to the limit and costs most of the run). ``friction_eps`` [mm]
+    the friction's regularisation (``friction_rate``: as a fraction of the load step), ``penalty_smoothing`` [mm] the normal penalty's (defaults per tip, see the
+    code); ``penalty_scale`` multiplies the silicone penalty (100 E). ``max_cuts`` the halvings of a drag step
+    before it counts as stalled; ``eps_continuation`` (factors > 1, decreasing, e.g. (30, 10, 3)) retries a failed
+    step through a sequence of smoother friction laws (ε × each factor, then ε). ``drag_spring`` [Pa = N/m per m]
+    (force control only): the push behind a spring, N' = N'_push + k (U_x − U_x,push) (the sheet's own normal
+    compliance in place of a held force). ``damping`` (≥ 0, a fraction of E / R²): the drag's viscous
+    stabilisation, a body force c (u − u_prev) on the tip (recorded in ``damping_force``). ``edge_blend`` [mm]
+    smooths the gap's kink where the edge's round end meets its flat face (the segment's end clamp replaced by
+    (λ + √(λ² + δ²)) / 2: the surface moves by ≤ δ² / (8 · t/2), 0.24 µm at δ 0.02 mm). Defaults: the shipped table's
+    numerics. Raises :class:`SolverFailed` if Newton stalls in the push even at 1/32 of a step; a stalled drag ends
+    the record there."""
     if drag_control not in ("displacement", "force"):
         raise InvalidInput(f"drag_control = {drag_control!r}: expected displacement or force", key="drag_control")
+    if not (math.isfinite(damping) and damping >= 0):
+        raise InvalidInput(f"damping = {damping!r}: expected >= 0 (a fraction of E / R^2)", key="damping")
+    if not (math.isfinite(edge_blend) and edge_blend >= 0):
+        raise InvalidInput(f"edge_blend = {edge_blend!r} mm: expected >= 0", key="edge_blend")
+    if not (math.isfinite(drag_spring) and drag_spring >= 0):
+        raise InvalidInput(f"drag_spring = {drag_spring!r} Pa: expected >= 0", key="drag_spring")
     try:
         import ngsolve as ng
     except ImportError:  # pragma: no cover - the extra is missing
@@ -218,7 +114,7 @@ def simulate_contact(
     ng.SetNumThreads(1)
     fluid = case.tip == "fluid"
     contact_arc = 1.2 * math.sqrt(2 * case.radius * 1e3 * case.depth * 1e3)  # ≈ the contact's half-width [mm]
-    mesh = _mesh(case, h_contact, fine_arc, contact_arc)
+    mesh = contact_mesh(case, h_contact, fine_arc, contact_arc)
     R = case.radius * 1e3
     t = case.thickness * 1e3
     if fluid:
@@ -233,7 +129,8 @@ def simulate_contact(
     gf = ng.GridFunction(X)
     gu, gux = gf.components
     prev = ng.GridFunction(V)
-    par = {k: ng.Parameter(0.0) for k in ("Uy", "Uy_prev", "Ux_prev", "Uxt", "N", "mode", "p")}
+    par = {k: ng.Parameter(0.0) for k in ("Uy", "Uy_prev", "Ux_prev", "Uxt", "N", "mode", "p", "Ux0")}
+    k_spring = ng.Parameter(drag_spring * 1e-3)  # [kPa]: N' per unit depth [kPa mm] per mm of the edge's x
     area = ng.Integrate(ng.CF(1.0), mesh)
 
     Id = ng.Id(2)
@@ -254,29 +151,55 @@ def simulate_contact(
     th = case.angle
     e = ng.CF((math.cos(th), math.sin(th)))
     Lseg = 40.0
-    # penalty: ~1 µm penetration at a contact pressure of the order of the tip's modulus / 50 (fluid: 10 p)
-    kn = 2.0e4 if fluid else max(2.0e4, 20.0 * E)
-    # the friction's regularisation [mm of slip per step]: 0.1 µm on ABS (its stick phase is microns long); on
-    # silicone, whose edge pressure reaches ~E, 2 µm keeps the sticking contact's tangential stiffness
-    # (μ t_n / ε) within ~10² of the normal penalty, which Newton needs (1e-4 stalled the first drag step)
-    eps = 2e-3 if case.tip == "silicone" else 1e-4
+    # penalty: ~1 µm penetration at a contact pressure of the order of the tip's modulus / 50 (fluid: 10 p); on
+    # silicone, whose edge pressure reaches ~E, 100 E: at 20 E the edge sank ~50 µm into the disc (5 % of N' at
+    # 0.64 mm) and Newton stalled in the drag (V/N 0.38) and the push (1.4 mm)
+    if fluid:
+        kn = 2.0e4
+    elif case.tip == "silicone":
+        kn = 100.0 * E * penalty_scale
+    else:
+        kn = max(2.0e4, 20.0 * E)
+    # the friction's regularisation [mm of slip per step]: 0.1 µm on ABS and the ring (their stick phases end
+    # at slip increments ≫ ε). On silicone, whose edge bears on its dent's wall (tilts past 20°), a fixed ε makes
+    # the sticking traction depend on the step (μ t_n s/ε with s ≤ the step): a halved step could not carry the
+    # load and Newton stalled at V/N 0.33 for any cut (ε 2 and 10 µm). There ε is a fraction ``friction_rate``
+    # (0.1) of the current load step, at least 1 µm (smaller stalled the first drag steps): a slip-rate
+    # regularisation, independent of step cuts; at sliding (slip ≥ 0.95 of the step) the traction is within
+    # 0.6 % of μ t_n
+    rate = friction_rate if friction_rate is not None else (0.1 if case.tip == "silicone" else 0.0)
+    eps0 = friction_eps if friction_eps is not None else (1e-3 if case.tip == "silicone" else 1e-4)
+    par["eps"] = ng.Parameter(eps0)
+
+    def set_eps(step_len: float) -> None:
+        par["eps"].Set(max(eps0, rate * abs(step_len)) if rate > 0 else eps0)
+
     mu = case.mu
+    # the penalty's optional smoothing [mm] (none by default; it leaves kn w² / (4 g) at an open gap g)
+    w_pen = penalty_smoothing if penalty_smoothing is not None else 0.0
 
     def contact(uu, uxx):
         """traction on the tip (from the obstacle), t_n, slip increment, normal, for trial or evaluated fields"""
         P = ng.CF((R + t / 2 + uxx, par["Uy"]))
         xd = ng.CF((ng.x, ng.y)) + uu
         lam = ng.InnerProduct(xd - P, e)
-        lam_c = ng.IfPos(lam, ng.IfPos(lam - Lseg, Lseg, lam), 0.0)
+        if edge_blend > 0:  # the end's clamp smoothed: (λ + √(λ² + δ²)) / 2, C∞ where the round end meets the face
+            lam_c = ng.IfPos(lam - Lseg, Lseg, 0.5 * (lam + ng.sqrt(lam * lam + edge_blend * edge_blend)))
+        else:
+            lam_c = ng.IfPos(lam, ng.IfPos(lam - Lseg, Lseg, lam), 0.0)
         dvec = xd - (P + lam_c * e)
         dist = ng.sqrt(ng.InnerProduct(dvec, dvec) + 1e-14)
         nvec = dvec / dist  # from the obstacle to the tip's point
         gap = dist - t / 2
-        tn = kn * ng.IfPos(-gap, -gap, 0.0)
+        if w_pen > 0:  # a C∞ penalty: kn (−g + √(g² + w²)) / 2 (Newton cycles on the kink of max(−g, 0))
+            tn = 0.5 * kn * (ng.sqrt(gap * gap + w_pen * w_pen) - gap)
+        else:
+            tn = kn * ng.IfPos(-gap, -gap, 0.0)
         tau = ng.CF((-nvec[1], nvec[0]))
         dU = ng.CF((uxx - par["Ux_prev"], par["Uy"] - par["Uy_prev"]))
         s_inc = ng.InnerProduct(uu - prev - dU, tau)
-        tt = -mu * tn * s_inc / ng.sqrt(s_inc * s_inc + eps * eps)
+        tt = -mu * tn * s_inc / ng.sqrt(s_inc * s_inc + par["eps"] * par["eps"])
+        contact.on_face = ng.IfPos(lam, 1.0, 0.0)  # the point bears on the sheet's flat face, not its rounded end
         return tn * nvec + tt * tau, tn, s_inc, nvec
 
     dsf = ng.ds("front", bonus_intorder=8)
@@ -284,8 +207,16 @@ def simulate_contact(
     a += -ng.InnerProduct(trac, v) * dsf  # the obstacle's traction on the tip: an external load
     # the obstacle's x: pinned to Uxt (mode 1) or in equilibrium with the sheet's push N (mode 0)
     a += (1 - par["mode"]) * trac[0] * vx * dsf
-    a += ((1 - par["mode"]) * par["N"] + par["mode"] * 1e4 * (ux - par["Uxt"])) / area * vx * ng.dx
+    push = par["N"] + k_spring * (ux - par["Ux0"])  # force control: the push held (k 0) or behind a spring
+    a += ((1 - par["mode"]) * push + par["mode"] * 1e4 * (ux - par["Uxt"])) / area * vx * ng.dx
+    # viscous stabilisation of the drag (pseudo-time damping, as Abaqus' *STABILIZE): a body force c (u - u_prev)
+    # against each step's motion of the tip, c = damping E / R^2 [kPa/mm]; it resists only change, so a state that
+    # stays put (stick, or the tip's steady field under a sliding edge) carries none; it lets the drag pass a fold
+    # of the quasi-static path (a snap) as a resolved transient; its resultant is recorded against V'
+    c_damp = ng.Parameter(0.0)
+    a += c_damp * ng.InnerProduct(u - prev, v) * ng.dx
     trac_g, tn_g, s_g, n_g = contact(gu, gux)
+    face_g = contact.on_face
     y_def = ng.y + gu[1]
 
     def forces() -> tuple[float, float]:
@@ -307,7 +238,35 @@ def simulate_contact(
         yc = ng.Integrate(tn_g * y_def * dsf, mesh) / w
         return s, tilt, yc
 
+    ir = ng.IntegrationRule(ng.TRIG, 2 * order + 2)
+    pts_all = mesh.MapToAllElements(ir, ng.VOL)
+    J_g = ng.Det(Id + ng.Grad(gu))
+    C_g = (Id + ng.Grad(gu)).trans * (Id + ng.Grad(gu))
+
+    def stretch_min(where: bool = False):
+        """the smallest principal stretch at the tip's integration points (and where, in the reference [mm])"""
+        c = np.asarray(C_g(pts_all)).reshape(-1, 4)
+        tr, det = c[:, 0] + c[:, 3], c[:, 0] * c[:, 3] - c[:, 1] * c[:, 2]
+        lam2 = 0.5 * tr - np.sqrt(np.maximum(0.25 * tr * tr - det, 0.0))
+        k = int(np.argmin(lam2))
+        lam = float(np.sqrt(max(lam2[k], 0.0)))
+        return (lam, float(xy_all[k, 0]), float(xy_all[k, 1])) if where else lam
+
+    xy_all = np.hstack([np.asarray(ng.x(pts_all)), np.asarray(ng.y(pts_all))])
+
+    ir_b = ng.IntegrationRule(ng.SEGM, 2 * order + 8)
+    pts_b = mesh.MapToAllElements(ir_b, mesh.Boundaries("front"))
+
+    def penetration() -> float:
+        return float(np.max(np.asarray(tn_g(pts_b)))) / kn if w_pen == 0 else math.nan
+
+    def jmin(where: bool = False):
+        j = np.asarray(J_g(pts_all)).ravel()
+        k = int(np.argmin(j))
+        return (float(j[k]), float(xy_all[k, 0]), float(xy_all[k, 1])) if where else float(j[k])
+
     counter = {"it": 0}
+    last_trace: list = []
 
     def newton(maxit: int = 25) -> bool:
         res = gf.vec.CreateVector()
@@ -322,6 +281,7 @@ def simulate_contact(
 
         a.Apply(gf.vec, res)
         r0 = norm(res)
+        trace: list[tuple[float, float, float]] = []
         for _it in range(maxit):
             counter["it"] += 1
             a.AssembleLinearization(gf.vec)
@@ -344,8 +304,13 @@ def simulate_contact(
                     break
                 alpha /= 2
             r0 = r1
+            trace.append((err, r1, alpha))
             if err < 1e-8 or r1 < 1e-9:
                 return True
+            if len(trace) >= 8 and r1 > 0.1 * trace[0][1]:  # stagnating (damped steps): cut the load step
+                break
+        log.debug("Newton failed: (err, residual, alpha) %s", [(f"{e:.2e}", f"{r:.2e}", a) for e, r, a in trace])
+        last_trace[:] = [*trace, ("jmin of the failed iterate", jmin())]
         return False
 
     def step(update: dict[str, float]) -> bool:
@@ -354,6 +319,18 @@ def simulate_contact(
         for k, val in update.items():
             par[k].Set(val)
         ok = newton()
+        if not ok and eps_continuation:
+            # a continuation in the friction's regularisation: the step solved with a smoother friction law
+            # (eps × each factor, decreasing), each solution the next one's start, ending at the step's own eps
+            eps_t = par["eps"].Get()
+            gf.vec.data = save
+            ok = True
+            for fac in (*eps_continuation, 1.0):
+                par["eps"].Set(eps_t * fac)
+                if not newton(40):
+                    ok = False
+                    break
+            par["eps"].Set(eps_t)
         if not ok:
             gf.vec.data = save
         return ok
@@ -384,6 +361,7 @@ def simulate_contact(
         for _ in range(6):
             gu.vec.data = prev.vec + (h_k / max(h_last, 1e-9)) * (prev.vec - older) if pushed > 0 else prev.vec
             gux.Set(target - h_k)
+            set_eps(h_k)
             if step({"Uxt": target - h_k}):
                 ok = True
                 break
@@ -409,25 +387,45 @@ def simulate_contact(
     # drag: the obstacle's x held where the push left it (displacement control, as the grasp's fixed stroke;
     # N' falls or rises with the drag and is recorded), or at the push's normal force (force control)
     par["N"].Set(n_hold)
+    par["Ux0"].Set(float(gux.vec[0]))
     par["mode"].Set(1.0 if drag_control == "displacement" else 0.0)
+    c_damp.Set(damping * E / R**2)
     drag = case.drag * 1e3
     uy = 0.0
     h_max = drag / case.steps
     h = min(0.002, h_max)  # the first steps small: a stiff tip's stick phase is microns long
     acc = 0.0
     sliding_run = 0
+    h_last_drag = 0.0
     while uy < drag - 1e-12:
         par["Uy_prev"].Set(uy)
         par["Ux_prev"].Set(float(gux.vec[0]))
         ok = False
         hh = h
-        for _ in range(5):
+        first_try = True
+        for _ in range(max_cuts + 1):
+            # warm start: the previous drag step's increment, scaled to this step (a secant predictor)
+            if h_last_drag > 0:
+                gu.vec.data = prev.vec + (hh / h_last_drag) * (prev.vec - older)
+            set_eps(hh)
             if step({"Uy": uy + hh}):
                 ok = True
                 break
+            gu.vec.data = prev.vec
+            first_try = False
             hh /= 2
         if not ok:
             log.info("FE sheet contact: drag stalled at U_y %.3g mm", uy)
+            out.stall = {
+                "drag_mm": uy,
+                "step_mm": hh,
+                "jmin_x_y_mm": jmin(True),
+                "stretch_min_x_y_mm": stretch_min(True),
+                "newton": [list(t) for t in last_trace],
+            }
+            # past the peak and in gross slip when it stalled: the limit is passed (the record holds it)
+            rat = np.asarray(out.tangential) / np.asarray(out.normal) if out.tangential else np.zeros(1)
+            out.sliding = bool(sliding_run >= 1 and rat[-1] < (1 - 0.5 * peak_drop) * rat.max())
             break
         uy += hh
         s_inc, tilt, yc = contact_stats()
@@ -439,11 +437,43 @@ def simulate_contact(
         out.slip.append(acc * 1e-3)
         out.tilt.append(tilt)
         out.centroid.append(yc * 1e-3)
-        log.debug("drag %.4g mm: V'/N' %.4f, slip inc %.3g mm, tilt %.3g deg", uy, v_f / n_f, s_inc, math.degrees(tilt))
+        out.jmin.append(jmin())
+        if out.jmin[-1] <= 0 and out.inverted_at is None:
+            out.inverted_at = uy * 1e-3
+            log.warning("FE sheet contact: an element inverted at U_y %.4g mm (min det F %.3g)", uy, out.jmin[-1])
+        out.stretch_min.append(stretch_min())
+        out.penetration.append(penetration() * 1e-3)
+        w_n = ng.Integrate(tn_g * dsf, mesh)
+        sl = ng.IfPos(s_g * s_g - 9 * par["eps"] * par["eps"], 1.0, 0.0)  # |s| > 3 ε: traction ≥ 0.95 μ t_n
+        out.face_share.append(float(ng.Integrate(tn_g * face_g * dsf, mesh) / w_n) if w_n > 0 else 0.0)
+        out.slip_share.append(float(ng.Integrate(tn_g * sl * dsf, mesh) / w_n) if w_n > 0 else 0.0)
+        out.damping_force.append(float(c_damp.Get() * ng.Integrate((gu[1] - prev[1]) * ng.dx, mesh)))
+        log.debug(
+            "drag %.4g mm: V'/N' %.4f, slip inc %.3g mm, tilt %.3g deg, jmin %.3g, stretch %.3g, pen %.3g um, damping %.3g N/m, face %.3f, sliding %.3f",
+            uy,
+            v_f / n_f,
+            s_inc,
+            math.degrees(tilt),
+            out.jmin[-1],
+            out.stretch_min[-1],
+            out.penetration[-1] * 1e6,
+            out.damping_force[-1],
+            out.face_share[-1],
+            out.slip_share[-1],
+        )
+        older.data = prev.vec
         prev.vec.data = gu.vec
+        h_last_drag = hh
         sliding_run = sliding_run + 1 if s_inc >= 0.95 * hh else 0
-        h = min(h_max, 2.0 * hh)
-        if sliding_run >= slide_steps:
+        h = min(h_max, 2.0 * hh) if first_try else hh  # grow only after a step that went through at once
+        rat = np.asarray(out.tangential) / np.asarray(out.normal)
+        below = 0
+        for r_k in rat[::-1]:
+            if r_k < (1 - peak_drop) * rat.max():
+                below += 1
+            else:
+                break
+        if sliding_run >= slide_steps or (below >= peak_steps and rat.max() > 0):
             out.sliding = True
             break
     out.newton = counter["it"]

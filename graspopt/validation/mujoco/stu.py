@@ -114,7 +114,7 @@ def _settle(scene: Scene, wind_s: float, hold_s: float) -> dict[str, Any]:
     out["formation"] = {"cups_planned": len(st.cups), "cups_sealed": len(sealed), "sealed": sealed}
     obj = m.geom("object").id
     g1, g2, dist = d.contact.geom1, d.contact.geom2, d.contact.dist
-    cupset = set(scene.cup_geoms)
+    cupset = set(scene.cup_geoms) | set(scene.reach_geoms)
     body = [
         float(dist[i]) for i in range(d.ncon) if obj in (g1[i], g2[i]) and g1[i] not in cupset and g2[i] not in cupset
     ]
@@ -129,6 +129,7 @@ def sealed_cups(scene: Scene) -> list[str]:
     obj = m.geom("object").id
     reach = lip_reach(st) if st.extra.get("start", "hold") == "open" else 0.0
     cup_of = dict(zip(scene.cup_geoms, scene.cup_of_geom, strict=True))
+    cup_of.update({r: cup_of[g] for r, g in scene.reach_geoms.items()})  # a twin carries its cup's reach
     out = set()
     g1, g2, dist = d.contact.geom1, d.contact.geom2, d.contact.dist
     for i in range(d.ncon):
@@ -200,16 +201,17 @@ def simulate_directions(
     # the sealed cups' contact points: the slip measures follow these only (a cup that never sealed moves
     # with its finger, which is no slip)
     active = [g for g, c in zip(scene.cup_geoms, scene.cup_of_geom, strict=True) if state.cups[c] in sealed]
-    active_set = set(active)
+    active_set = set(active) | {r for r, g in scene.reach_geoms.items() if g in active}
     reach = lip_reach(state) if state.extra.get("start", "hold") == "open" else 0.0
 
     def rel_cups() -> np.ndarray:
         R = d.xmat[ob].reshape(3, 3)
         return (d.geom_xpos[active] - d.xpos[ob]) @ R
 
-    def touching() -> int:
+    def touching() -> int:  # the sealed cup geoms within the reach (a reach twin stands for its cup sphere)
         g1, g2, dist = d.contact.geom1, d.contact.geom2, d.contact.dist
-        return sum(1 for i in range(d.ncon) if dist[i] < reach and (g1[i] in active_set or g2[i] in active_set))
+        near = {int(g) for i in range(d.ncon) if dist[i] < reach for g in (g1[i], g2[i]) if g in active_set}
+        return len({scene.reach_geoms.get(g, g) for g in near})
 
     mujoco.mj_copyData(d, m, snap)
     rel0, c0 = rel_cups(), d.xpos[ob].copy()

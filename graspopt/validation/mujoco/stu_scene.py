@@ -42,8 +42,9 @@ Start (``extra["start"]``, ``graspopt validate --start``):
   open (``q = 0``, straight boards), the object rests on a support (a weld) at the plan's centre, and the
   cups' lips sit on the skin surface (the cup frames are on the board's mid-plane: half the board plus the
   1.5 mm skin). Vacuum is on from the start; a cup seals when its lip comes within the lip's reach of the
-  object (:func:`lip_reach`: ``P S / k_n``, MuJoCo's adhesion acting on contacts within the geom margin,
-  ``margin = gap = reach``). The board (the URDF's box) and the skin (a box on the board's inner side)
+  object (:func:`lip_reach`: ``P S / k_n``, MuJoCo's adhesion acting on contacts within the geom margin: the
+  margin is on a frictionless twin of each cup sphere, :data:`REACH_MODE`, so the sphere pushes only where it
+  touches). The board (the URDF's box) and the skin (a box on the board's inner side)
   collide with the object, with the object's friction. The spool winds from the open length to the plan's
   stroke over ``OPEN_WIND_S``, stalling where the wire reaches the motor's limit (``tendon_tension_max_n``;
   the spool then holds: a locked length, as the hardware's worm gear), the support is removed, the grasp
@@ -89,9 +90,18 @@ RIM_POINTS = 8
 #: is removed and the grasp holds as long again before the shortfall windings); chosen, the settled state is
 #: static (massless fingers), so only the transient depends on it
 OPEN_WIND_S = 1.0
+#: ``--start open``: how the reach enters MuJoCo. ``"margin"``: the cup sphere's own ``margin = gap = reach``. MuJoCo
+#: 4.2.0 ignores ``gap`` (``includemargin`` = margin; measured: a 10 mm sphere with margin = gap = 1 mm rests 0.63 mm
+#: above a plane), so that sphere is repelled from ``reach`` away: the cup's face stands proud by up to the reach.
+#: ``"ghost"``: the sphere has no margin (it pushes only when it touches) and a frictionless twin (``condim`` 1,
+#: ``solimp`` 1e-4, ``margin = reach``, name + ``REACH_SUFFIX``) carries the detection within the reach, through
+#: which the adhesion acts.
+REACH_MODES = ("margin", "ghost")
+REACH_MODE = "ghost"
+REACH_SUFFIX = "_reach"
 #: ``--start open``: the lip's reach, the gap across which a cup seals, its compliance closing it. MuJoCo's
-#: adhesion acts on contacts within the geom margin, so the cup spheres get ``margin = gap = reach`` (detected
-#: within the reach, no repulsion before they touch). The reach is the lip's deflection under its own seal
+#: adhesion acts on contacts within the geom margin, so each cup's reach twin gets ``margin = reach`` (detected
+#: within the reach; the pushing sphere has no margin, :data:`REACH_MODE`). The reach is the lip's deflection under its own seal
 #: force, ``P S / k_n`` (0.63 mm at 80 kPa on a 5 mm cup with the default 10 N/mm lip; 0.40 mm at the soccer
 #: ball's 51 kPa): a modelling rule from the plan's own lip, vacuum and cup, not a measurement
 #: (``extra["lip_reach"]`` [m] overrides it)
@@ -141,6 +151,8 @@ class Scene:
     settled: dict[str, Any] = field(default_factory=dict)
     #: the cup (index in ``state.cups``) of each of ``cup_geoms`` (a ring cup has several rim points)
     cup_of_geom: list[int] = field(default_factory=list)
+    #: ``reach_mode = "ghost"``: each reach twin geom id -> its cup sphere's geom id (empty otherwise)
+    reach_geoms: dict[int, int] = field(default_factory=dict)
 
 
 def _urdf_tree(urdf: str) -> ET.Element:
@@ -202,7 +214,12 @@ def _compose(state: HandState, offsets: dict[str, float]) -> str:
         contact = dict(condim="3", friction=f"{_f(mu)} 0 0", **GEOM_DEFAULT)
     open_start = state.extra.get("start", "hold") == "open"
     reach = lip_reach(state) if open_start else 0.0
-    body_contact = open_start and bool(state.extra.get("body_contact", True))
+    reach_mode = str(state.extra.get("reach_mode", REACH_MODE))
+    if reach_mode not in REACH_MODES:
+        raise InvalidInput(f"reach_mode {reach_mode!r}: expected one of {', '.join(REACH_MODES)}", key="reach_mode")
+    # the board and skin collide in both starts (the planner's statics have the skin in contact too,
+    # graspopt.mechanics.stu.body)
+    body_contact = bool(state.extra.get("body_contact", True))
     thickness: dict[str, float] = {}  # each cup's board thickness (its segment's box)
     for g in wb.iter("geom"):
         g.set("contype", "0")
@@ -261,7 +278,8 @@ def _compose(state: HandState, offsets: dict[str, float]) -> str:
                     z = thickness.get(name, 0.0) / 2 + SKIN - _CUP_SPHERE
                 else:  # touching the object at the plan's wrap
                     z = -_CUP_SPHERE + offsets.get(gname, 0.0)
-                reach_kw = {"margin": _f(reach), "gap": _f(reach)} if reach > 0 else {}
+                ghost = reach > 0 and reach_mode == "ghost"
+                reach_kw = {"margin": _f(reach), "gap": _f(reach)} if reach > 0 and not ghost else {}
                 holder = lip
                 if rim_springs:  # its normal spring (k_n / n): n of them bend the rim by k_n r² / 2, as the plan
                     holder = ET.SubElement(lip, "body", name=f"{gname}_b", pos=f"{_f(x)} {_f(y)} 0", gravcomp="1")
@@ -282,6 +300,10 @@ def _compose(state: HandState, offsets: dict[str, float]) -> str:
                     **contact,
                     **reach_kw,
                 )
+                if ghost:  # the reach on a frictionless twin that detects within it and barely pushes (REACH_MODES)
+                    ET.SubElement(holder, "geom", name=f"{gname}{REACH_SUFFIX}", type="sphere", size=_f(_CUP_SPHERE),
+                                  pos=f"{_f(x)} {_f(y)} {_f(z)}", mass="1e-6", contype="1", conaffinity="0",
+                                  condim="1", priority="1", solimp="0.0001 0.0001 0.001", margin=_f(reach))  # fmt: skip
     missing = cups - found
     if missing:
         raise InvalidInput(f"plan names cups the hand URDF lacks: {', '.join(sorted(missing))}", key="contacts")
@@ -395,4 +417,9 @@ def build_scene(state: HandState) -> Scene:
         tendons=[m.tendon(f"{s}_wire").id for s in SIDES],
         qpos_init=d.qpos.copy(),
         settled={"cup_shift_max_m": gap, **facts},
+        reach_geoms={
+            m.geom(g + REACH_SUFFIX).id: m.geom(g).id
+            for _, g in names
+            if mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, g + REACH_SUFFIX) >= 0
+        },
     )

@@ -1,0 +1,292 @@
+"""CasADi + IPOPT design optimisation of the STU hand on the full statics (``method = "statics"``).
+
+Problem (the cup-set count ``n`` fixed, the start's)::
+
+    maximise    log R_max^BOHE(x) - log R^SOHE(x, beta)                        (size ratio, eqs. 2, 5)
+    over        x = (s, theta, l, l_end, l_x2, r_cup, pitch) within the study's [parameters] bounds,
+                beta (eq. 4), per case k (BOHE at R_max, BOHE at R_min, SOHE at R^SOHE): a stroke s_k, a force t_k
+    subject to  eq. (4), the feasibility checks of :mod:`graspopt.design.stu.geometry` (as the closed-form NLP of
+                :mod:`graspopt.design.stu.optimize`), and per case
+                g_k(x, s_k, t_k) >= 0:  the statics SOCP's cones at the hold state of stroke s_k hold t_k
+                                         along F1 and F2 (:meth:`graspopt.design.stu.hold_grad.CaseHold.constraints`)
+                t_k >= H  (the holding force to keep)
+
+The epigraph form (the SOCP's cones as constraints, ``t_k`` and ``s_k`` variables) keeps the problem smooth:
+``max_s`` of the SOCP's force has a kink at its optimum stroke, the cones themselves do not (each written
+``σ_0 + ε >= sqrt(‖σ_r‖² + ε²)``, ε = 1e-9 N). ``g_k`` and its Jacobian reach IPOPT through a :class:`casadi.Callback` (one per
+case) whose Jacobian is the implicit differentiation of the hold equations
+(:meth:`~graspopt.design.stu.hold_grad.CaseHold.jacobian`); IPOPT approximates the Hessian (limited memory).
+The hold states are those of the study's model: from the formed reference with the skin in contact
+(:meth:`~graspopt.design.stu.hold_grad.CaseHold.setup`). The friction is the least of the study's objects (a larger cone only enlarges the feasible set).
+
+Every optimised design is re-scored by :class:`~graspopt.design.stu.statics.StaticsHolding` (the study's model: its
+own successive linearisation for the stroke and the formation check) at the radii of
+:func:`~graspopt.design.stu.hold_grad.case_radius`; the report keeps a solve only if the re-scored design is
+feasible, holds ``>= H`` and beats its start.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import time
+from typing import Any
+
+import numpy as np
+
+from graspopt.design.stu.geometry import feasibility_rows
+from graspopt.design.stu.hold_grad import DESIGN_ORDER, CaseHold, case_radius
+from graspopt.errors import GraspOptError
+
+__all__ = ["optimise_statics", "start_stroke", "rescore", "CASES", "MAX_ITER"]
+
+log = logging.getLogger(__name__)
+
+CASES = ("bohe_rmax", "bohe_rmin", "sohe")
+#: IPOPT iterations at most (each evaluates the three cases' Jacobians: about 5 s on the reference host with six
+#: free parameters; there IPOPT converged in 87 iterations, 469 s, the size ratio from 40.2 to 79.2, verified)
+MAX_ITER = 100
+#: the NLP asks for ``t_k >= H (1 + HOLD_MARGIN)``: the re-score's stroke (the successive linearisation's fixed
+#: point) is not the NLP's (the best stroke at its own hold state); they differed by 1.7e-4 of the force on a
+#: BOHE R_max case (0.34850 against 0.34856 N)
+HOLD_MARGIN = 1e-3
+_MODES = {"bohe_rmax": "bohe", "bohe_rmin": "bohe", "sohe": "sohe"}
+
+
+def start_stroke(ch: CaseHold, x: dict[str, float]) -> float:
+    """[m] the stroke the study's model chooses for ``x`` (the successive linearisation's fixed point)."""
+    from graspopt.mechanics.stu.hold import successive_linearisation
+    from graspopt.planning.stu.socp import StaticsProblem, StaticsSOCP
+
+    su = ch.setup(x)
+    st = ch.settings
+
+    def choose(maps: Any) -> tuple[float, float]:
+        prob = StaticsProblem(maps, ch.mu, su.area, ch.vmax, vacuum=st.vacuum, stroke=None)
+        return st.vacuum, max(StaticsSOCP.for_problem(prob).solve().stroke, 0.0)
+
+    fixed = successive_linearisation(
+        su.ev.model, su.st0, su.center, ch.dirs, ch.g, choose, ring=su.ring, start_stroke=su.stroke0
+    )
+    return float(fixed.stroke)
+
+
+def rescore(settings: Any, mus: list[float], x: dict[str, float], n: int) -> dict[str, float]:
+    """The study's model on design ``x``: per case the holding force of :class:`StaticsHolding` [N], and the least."""
+    from graspopt.design.stu.hold_grad import _spec
+    from graspopt.design.stu.statics import StaticsHolding
+    from graspopt.kinematics.model import stu_model
+
+    h = StaticsHolding(settings, mus)
+    spec = _spec(x, n)
+    model = stu_model(spec)
+    out = {c: h.hold(spec, case_radius(x, n, c, settings), _MODES[c], model) for c in CASES}
+    out["holding_force_n"] = min(out.values())
+    return out
+
+
+def _callbacks(cases: list[CaseHold], free: tuple[str, ...]) -> list[Any]:
+    import casadi as ca
+
+    class Jac(ca.Callback):
+        def __init__(self, name: str, ch: CaseHold, nrow: int, cache: dict) -> None:
+            ca.Callback.__init__(self)
+            self.ch, self.nrow, self.cache = ch, nrow, cache
+            self.construct(name, {})
+
+        def get_n_in(self) -> int:
+            return 2
+
+        def get_n_out(self) -> int:
+            return 1
+
+        def get_sparsity_in(self, i: int) -> Any:
+            return ca.Sparsity.dense(9, 1) if i == 0 else ca.Sparsity.dense(self.nrow, 1)
+
+        def get_sparsity_out(self, i: int) -> Any:
+            return ca.Sparsity.dense(self.nrow, 9)
+
+        def eval(self, arg: Any) -> list[Any]:
+            return [_eval(self.ch, np.array(arg[0]).ravel(), self.cache, free, jac=True)[1]]
+
+    class Cons(ca.Callback):
+        def __init__(self, name: str, ch: CaseHold, nrow: int) -> None:
+            ca.Callback.__init__(self)
+            self.ch, self.nrow, self.cache = ch, nrow, {}
+            self.construct(name, {"enable_fd": False})
+
+        def get_n_in(self) -> int:
+            return 1
+
+        def get_n_out(self) -> int:
+            return 1
+
+        def get_sparsity_in(self, i: int) -> Any:
+            return ca.Sparsity.dense(9, 1)
+
+        def get_sparsity_out(self, i: int) -> Any:
+            return ca.Sparsity.dense(self.nrow, 1)
+
+        def eval(self, arg: Any) -> list[Any]:
+            return [_eval(self.ch, np.array(arg[0]).ravel(), self.cache, free, jac=False)[0]]
+
+        def has_jacobian(self) -> bool:
+            return True
+
+        def get_jacobian(self, name: str, inames: Any, onames: Any, opts: Any) -> Any:
+            self.jac = Jac(name, self.ch, self.nrow, self.cache)  # kept alive with its parent
+            return self.jac
+
+    return [Cons(f"hold_{ch.case}", ch, ch._nrow) for ch in cases]
+
+
+def _eval(ch: CaseHold, v: np.ndarray, cache: dict, free: tuple[str, ...], *, jac: bool) -> tuple[Any, Any]:
+    """``(g, J)`` at ``v = (x (7), s, t)`` SI, cached per point; a design without hold state: g = -1 (infeasible)."""
+    key = tuple(np.round(v, 15).tolist())
+    hit = cache.get(key)
+    if hit is not None and (hit[1] is not None or not jac):
+        return hit
+    x = {k: float(v[i]) for i, k in enumerate(DESIGN_ORDER)}
+    try:
+        if jac:
+            g, J = ch.jacobian(x, float(v[7]), float(v[8]), free)
+        else:
+            g, J = ch.constraints(x, float(v[7]), float(v[8])), None
+        if g.size != ch._nrow:
+            raise GraspOptError(f"the contact set changed ({g.size} rows, expected {ch._nrow})")
+    except GraspOptError as e:
+        log.debug("statics NLP %s: %s", ch.case, e)
+        g, J = -np.ones(ch._nrow), np.zeros((ch._nrow, 9))
+    cache.clear()
+    cache[key] = (g, J)
+    return g, J
+
+
+def optimise_statics(
+    settings: Any,
+    mus: list[float],
+    start: dict[str, float],
+    n: int,
+    bounds: dict[str, tuple[float, float]],
+    hold_min: float,
+    *,
+    max_iter: int = MAX_ITER,
+    ipopt_options: dict[str, Any] | None = None,
+) -> dict[str, Any]:
+    """Optimise from ``start`` (SI fields) with ``n`` cup sets inside ``bounds`` (SI, per field) keeping
+    ``hold_min`` [N]; returns the run's report (SI params; ``verified`` as in the module docstring).
+    ``ipopt_options``: IPOPT options over the defaults (``{"mu_strategy": "adaptive"}`` ...)."""
+    import casadi as ca
+
+    from graspopt.design.stu.geometry import closed_forms
+    from graspopt.design.stu.params import file_params
+
+    t0 = time.perf_counter()
+    mu = float(min(mus))
+    free = tuple(k for k in DESIGN_ORDER if bounds[k][1] > bounds[k][0])
+    chs = [CaseHold(settings, mu, c, n) for c in CASES]
+    s0 = [start_stroke(ch, start) for ch in chs]
+    t_start = [ch.value(start, s) for ch, s in zip(chs, s0, strict=True)]
+    for ch, s, tt in zip(chs, s0, t_start, strict=True):
+        ch._nrow = ch.constraints(start, s, tt).size
+    cbs = _callbacks(chs, free)
+
+    scale = np.array([1e-3, 1.0, 1e-3, 1e-3, 1e-3, 1e-3, 1e-3])  # mm / rad decision variables
+    X = ca.MX.sym("x", 7)
+    beta = ca.MX.sym("beta")
+    S = ca.MX.sym("s", 3)  # [mm]
+    T = ca.MX.sym("t", 3)  # [N]
+    v = {k: X[i] * scale[i] for i, k in enumerate(DESIGN_ORDER)}
+    s_, theta, length, l_end = v["s"], v["theta"], v["length"], v["l_end"]
+    lx2, rc, pitch = v["root_bend_length"], v["cup_radius"], v["cup_pitch"]
+    h = theta / 2
+    r_max = (s_ / (2 * ca.sin(h)) + length - l_end) * ca.tan(h)
+    r_min = (s_ + 2 * length * ca.sin(h)) / (2 * ca.cos(h) + theta * ca.sin(h))
+    rr = 2 * lx2 / (theta + beta)
+    g4 = s_ / 2 - rr * ca.cos(h) + rr * ca.cos(beta / 2) - (length - lx2) * ca.sin(beta / 2)
+    r_sohe = l_end * ca.tan(beta / 2)
+    g = [g4 * 1e3]
+    lbg, ubg = [0.0], [0.0]
+    feas = feasibility_rows(settings, rc, l_end, pitch, length, n, lx2, r_min, h, r_sohe)
+    g += feas
+    lbg += [0.0] * len(feas)
+    ubg += [ca.inf] * len(feas)
+    xs = ca.vertcat(*[X[i] * scale[i] for i in range(7)])
+    for k, cb in enumerate(cbs):
+        gk = cb(ca.vertcat(xs, S[k] * 1e-3, T[k]))
+        g.append(gk)
+        lbg += [0.0] * chs[k]._nrow
+        ubg += [ca.inf] * chs[k]._nrow
+    z = ca.vertcat(X, beta, S, T)
+    nlp = {"x": z, "f": -(ca.log(r_max) - ca.log(r_sohe)), "g": ca.vertcat(*g)}
+    opts = {
+        "ipopt.print_level": 0,
+        "print_time": False,
+        "ipopt.sb": "yes",
+        "ipopt.hessian_approximation": "limited-memory",
+        "ipopt.max_iter": int(max_iter),
+        "ipopt.tol": 1e-6,
+        "ipopt.constr_viol_tol": 1e-8,
+        "ipopt.bound_relax_factor": 0.0,  # the parameters stay inside the study's bounds
+    }
+    opts.update({f"ipopt.{k}": v for k, v in (ipopt_options or {}).items()})
+    solver = ca.nlpsol("stu_design_statics", "ipopt", nlp, opts)
+    d0 = closed_forms(
+        {**{k: np.array([val]) for k, val in start.items()}, "cup_sets": np.array([float(n)])},
+        [mu],
+        vacuum=settings.vacuum,
+        fn_max=settings.fn_max,
+        fn_max_sohe=settings.fn_max_sohe,
+    )
+    x0 = [start[k] / scale[i] for i, k in enumerate(DESIGN_ORDER)] + [float(d0.beta[0])]
+    x0 += [s * 1e3 for s in s0] + list(t_start)
+    lbx = [bounds[k][0] / scale[i] for i, k in enumerate(DESIGN_ORDER)] + [1e-6, 0.0, 0.0, 0.0]
+    lbx += [hold_min * (1 + HOLD_MARGIN)] * 3
+    ubx = [bounds[k][1] / scale[i] for i, k in enumerate(DESIGN_ORDER)] + [math.pi - 1e-6] + [ca.inf] * 6
+    ts = time.perf_counter()
+    sol = solver(x0=x0, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
+    stats = solver.stats()
+    xo = np.array(sol["x"]).ravel()
+    si = {k: float(xo[i]) * scale[i] for i, k in enumerate(DESIGN_ORDER)}
+    d = closed_forms(
+        {**{k: np.array([val]) for k, val in si.items()}, "cup_sets": np.array([float(n)])},
+        [mu],
+        vacuum=settings.vacuum,
+        fn_max=settings.fn_max,
+        fn_max_sohe=settings.fn_max_sohe,
+        k_end=settings.k_end,
+        k_pitch=settings.k_pitch,
+        k_seal=settings.k_seal,
+    )
+    d_start = closed_forms(
+        {**{k: np.array([val]) for k, val in start.items()}, "cup_sets": np.array([float(n)])},
+        [mu],
+        vacuum=settings.vacuum,
+        fn_max=settings.fn_max,
+        fn_max_sohe=settings.fn_max_sohe,
+    )
+    got = rescore(settings, mus, si, n)
+    at_nlp = {c: ch.value(si, float(sk) * 1e-3) for c, ch, sk in zip(CASES, chs, xo[8:11], strict=True)}
+    ratio, start_ratio = float(d.size_ratio[0]), float(d_start.size_ratio[0])
+    good = bool(d.feasible[0]) and got["holding_force_n"] >= hold_min and ratio >= start_ratio * (1 - 1e-9)
+    return {
+        "cup_sets": n,
+        "ipopt_status": stats.get("return_status"),
+        "ipopt_success": bool(stats.get("success")),
+        "iterations": int(stats.get("iter_count", -1)),
+        "solve_s": time.perf_counter() - ts,
+        "seconds": time.perf_counter() - t0,
+        "nlp_size_ratio": float(math.exp(-float(sol["f"]))),
+        "nlp_strokes_mm": [float(v) for v in xo[8:11]],
+        "nlp_forces_n": [float(v) for v in xo[11:14]],
+        "params": file_params({**si, "cup_sets": float(n)}),
+        "size_ratio": ratio,
+        "start_size_ratio": start_ratio,
+        "start_strokes_mm": [s * 1e3 for s in s0],
+        "start_holding_n": dict(zip(CASES, t_start, strict=True)),
+        "rescored_holding_n": got,
+        "holding_at_nlp_strokes_n": at_nlp,
+        "hold_min_n": hold_min,
+        "free": list(free),
+        "verified": good,
+    }
