@@ -11,6 +11,8 @@ STAMP  := $(VENV)/.installed
 LOCK   := requirements/lock.txt
 UV_VERSION := 0.13.15
 LATEST := .venv-latest
+# Two workers (pytest-xdist) for the two cores; a module's tests stay on one worker, so its cached fixtures run once.
+XDIST  := -n 2 --dist loadfile
 
 .PHONY: demo test bench lint slow lock test-latest clean
 
@@ -25,10 +27,10 @@ demo: $(STAMP)
 	$(VENV)/bin/graspopt demo --out demo-output
 
 test: $(STAMP)
-	$(PY) -m pytest -q
+	$(PY) -m pytest -q $(XDIST)
 
 slow: $(STAMP)
-	$(PY) -m pytest -q -m slow
+	$(PY) -m pytest -q -m slow $(XDIST)
 
 bench: $(STAMP)
 	$(VENV)/bin/graspopt bench
@@ -53,7 +55,7 @@ test-latest:
 	$(LATEST)/bin/python -m pip install --quiet --upgrade --upgrade-strategy eager -e '.[dev]'
 	$(LATEST)/bin/python -m pip check
 	$(LATEST)/bin/python -m pip freeze --exclude-editable > $(LATEST)/freeze.txt
-	$(LATEST)/bin/python -m pytest -q
+	$(LATEST)/bin/python -m pytest -q $(XDIST)
 
 clean:
 	rm -rf $(VENV) $(LATEST) build *.egg-info demo-output

@@ -7,6 +7,7 @@ browser tool), else it returns ``None`` with the reason in ``REASON``.
 
 from __future__ import annotations
 
+import fcntl
 import os
 import shutil
 import subprocess
@@ -27,6 +28,16 @@ def ensure_chromium(timeout: float = 900.0) -> Path | None:
     if not hasattr(os, "geteuid") or os.geteuid() != 0 or shutil.which("apt-get") is None:
         REASON = "chromium missing (/usr/bin/chromium) and not root with apt-get: apt-get install chromium"
         return None
+    # The suite runs on two xdist workers: one installs while the other waits on the lock, then finds the binary.
+    with open("/tmp/graspopt-chromium-apt.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        if CHROMIUM.exists():
+            return CHROMIUM
+        return _apt_install(timeout)
+
+
+def _apt_install(timeout: float) -> Path | None:
+    global REASON
     env = {**os.environ, "DEBIAN_FRONTEND": "noninteractive"}
     for cmd in (["apt-get", "update"], ["apt-get", "install", "-y", "--no-install-recommends", "chromium"]):
         try:
