@@ -250,6 +250,8 @@ def _iterate(ev, q, u, lam, stroke, f_ext, slack, locked, *, quasi, max_iter, mo
                 g = inv.solve(res)
         except np.linalg.LinAlgError:
             break
+        if not np.isfinite(g).all():  # a tangent singular in floating point (e.g. a subnormal contact stiffness)
+            break
         prev = norm
         step = -g
         dx = step.copy()
