@@ -146,7 +146,9 @@ def test_the_shipped_table_covers_the_case_set():
     es = [c.E for c in CASES]
     sizes = [v for c in CASES for v in (c.width, c.height)]
     assert min(es) <= 5e3 and max(es) >= 300e3
-    assert min(sizes) == pytest.approx(20e-3) and max(sizes) == pytest.approx(60e-3)
+    assert min(sizes) == pytest.approx(10e-3) and max(sizes) == pytest.approx(60e-3)
+    # faces narrower than the bag (2 x 11 mm): the 20 mm blocks and the chip, origami and sushi faces
+    assert sum(c.width < 22e-3 for c in CASES) >= 5
     for name, (case, curve) in table_curves(table).items():
         assert curve.converged.sum() >= 10, name
         ok = curve.valid

@@ -115,6 +115,9 @@ HELD_OUT_CASES = (
     "E30_50x35",
     "E50_30x30_p1",
     "E50_30x30_p6",
+    "E40_14x10",
+    "E20_17x15",
+    "E30_18x22",
 )
 
 #: fitted on TRAINING_CASES: log-pressure, patch radius and pole depth (weight 0.3), log-slope of p(s), and a

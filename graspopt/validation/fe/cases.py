@@ -69,6 +69,11 @@ CONVERGENCE_STROKES_M = tuple(round(1e-3 * k, 7) for k in range(1, 9))  # 1 .. 8
 SOFT_STROKES_M = tuple(round(0.5e-3 * k, 7) for k in range(1, 45))  # 0.5 .. 22 mm: soft blocks reach the CP later
 
 
+def _narrow_strokes(end_mm: float) -> tuple[float, ...]:
+    """0.25 mm steps to ``end_mm``: a short block's CP window (3/4 of its half-length) holds 30-60 of them."""
+    return tuple(round(0.25e-3 * k, 7) for k in range(1, int(round(end_mm / 0.25)) + 1))
+
+
 @dataclass(frozen=True)
 class FECase:
     """One case (SI): a block of modulus ``E`` [Pa], ``nu``, ``width`` x ``height`` [m] under ``p0`` [Pa]."""
@@ -141,6 +146,12 @@ CASES: tuple[FECase, ...] = (
     # the initial pressure the planner chooses (1-6 kPa): the law was fitted at 3 kPa only
     FECase("E50_30x30_p1", "food gel, p0 1 kPa", 50e3, 0.03, 0.03, p0=1e3),
     FECase("E50_30x30_p6", "food gel, p0 6 kPa", 50e3, 0.03, 0.03, p0=6e3),
+    # faces narrower than the bag (22 mm across): paper 1's chip, origami and sushi at their class sizes
+    # (PAPER_SIZES_MM; the face as the circle of its area, the half-length as the height), modulus and Poisson
+    # ratio of PAPER_OBJECTS; held out from the fit (brief fragile-small)
+    FECase("E40_14x10", "potato chip 15 x 10 mm face", 40e3, 13.82e-3, 10e-3, nu=0.3, strokes=_narrow_strokes(9.5)),
+    FECase("E20_17x15", "origami 15 x 15 mm face", 20e3, 16.93e-3, 15e-3, nu=0.3, strokes=_narrow_strokes(14.0)),
+    FECase("E30_18x22", "sushi 18 x 14 mm face", 30e3, 17.91e-3, 22.5e-3, nu=0.35, strokes=_narrow_strokes(20.0)),
 )
 
 
