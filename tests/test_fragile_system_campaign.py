@@ -13,7 +13,9 @@ Point 7 (stop / physical CP median <= 1.15, p95 <= 1.30; >= 95 % of the draws wh
 the CP end grasped and intact), slope, 50 draws, seed 1 (with the continuous physical CP of block.py): gelatin
 0.86 / 1.15, 39 of 39; soft tofu 0.81 / 0.87, 10 of 10; sushi 1.30 / 1.42, 5 of 37; origami 0 of 28 and the chip 0
 of 38 graspable draws intact (every run fractures before a CP is found: faces narrower than the bag, the curve
-keeps stiffening). On the wrap law (``law="wrap"``) 12-83 % of
+keeps stiffening). The FE reference agrees that the chip and origami faces have no linear section, but not with
+the law's CP there: the law's curvature valley at face coverage (its physical CP) is absent from the FE, and the law
+is 12-25 % low past coverage (tests/test_fragile_small_faces.py). On the wrap law (``law="wrap"``) 12-83 % of
 the fractures were flagged: its rigid-bag regime does not change the pressure at fracture.
 """
 
