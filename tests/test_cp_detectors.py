@@ -152,11 +152,11 @@ def _block_compare():
 
 
 def test_detectors_side_by_side_on_the_block_law_curves():
-    """Point 4 on the FE-built block law (the 23 FE cases' geometries, CP = the plant's physical CP, 3 seeds);
+    """Point 4 on the FE-built block law (the 25 FE cases' geometries, CP = the plant's physical CP, 3 seeds);
     measured on the first 20 (median / p95): drmse 0.19 / 0.82, slope 0.87 / never (6 misses), cusum 0.86 / 1.24
-    (p5 0.48), pelt 0.71 / 1.08, bocpd 0.55 / 0.90. With the chip, origami and sushi faces (brief fragile-small):
-    slope 0.89 / never (15 misses: both 20 x 20 mm blocks and the three narrow faces), cusum 0.90 / never (6
-    misses: the chip and origami faces, no linear section); no test stops at >= 0.8 x CP on the 5th percentile."""
+    (p5 0.48), pelt 0.71 / 1.08, bocpd 0.55 / 0.90. With the five narrow faces (brief fragile-small): slope 0.90 /
+    never (21 misses: both 20 x 20 mm blocks and the five narrow faces), cusum 0.92 / never (12 misses: the chip
+    and origami faces, no linear section); no test stops at >= 0.8 x CP on the 5th percentile."""
     from graspopt.detection.compare import GOAL_MEDIAN
 
     r = _block_compare()
@@ -167,8 +167,8 @@ def test_detectors_side_by_side_on_the_block_law_curves():
 
 @pytest.mark.xfail(
     strict=True,
-    reason="measured: cusum never stops on the block law's chip and origami faces (E40_14x10, E20_17x15: 6 of 69 "
-    "runs missed, p95 never; 1.24 on the 20 wider cases)",
+    reason="measured: cusum never stops on the block law's chip and origami faces (E40_14x10, E100_14x10, "
+    "E20_17x15, E5_17x15: 12 of 75 runs missed, p95 never; 1.24 on the 20 wider cases)",
 )
 def test_cusum_p95_on_the_block_law_curves():
     from graspopt.detection.compare import GOAL_P95

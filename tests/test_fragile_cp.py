@@ -58,8 +58,9 @@ def _cp(s, p):
 
 def test_cp_definition_is_the_fe_knee_where_the_fe_has_one():
     """The physical CP's definition (soft knee moved to the most nearly linear point by the valley's depth) on
-    the FE curves with a knee: within 10 % of the FE table's hard knee on all 18 (measured -5.5 % to +0.3 %:
-    E100 25 x 25 mm 8.31 against 8.79 mm, E5 30 x 30 mm 15.54 against 16.33 mm)."""
+    the FE curves with a knee: within 10 % of the FE table's hard knee on all 19 (measured -5.5 % to +0.3 %:
+    E100 25 x 25 mm 8.31 against 8.79 mm, E5 30 x 30 mm 15.54 against 16.33 mm; the 19th is the stiff chip face
+    E100_14x10, whose knee moves with the window's end: 5.85 / 6.21 / 7.42 mm to 7.5 / 8.0 / 9.5 mm)."""
     n, table = 0, _fe_table()
     for name, (_, curve) in table_curves().items():
         knee = table[name]["cp_knee_m"]
@@ -68,7 +69,7 @@ def test_cp_definition_is_the_fe_knee_where_the_fe_has_one():
         ok = curve.valid
         assert _cp(curve.strokes[ok], curve.pressure[ok]) == pytest.approx(knee, rel=0.10), name
         n += 1
-    assert n == 18
+    assert n == 19
 
 
 def test_lumped_cp_follows_the_fe_cp():

@@ -118,6 +118,8 @@ HELD_OUT_CASES = (
     "E40_14x10",
     "E20_17x15",
     "E30_18x22",
+    "E100_14x10",
+    "E5_17x15",
 )
 
 #: fitted on TRAINING_CASES: log-pressure, patch radius and pole depth (weight 0.3), log-slope of p(s), and a

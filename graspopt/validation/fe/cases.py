@@ -152,6 +152,9 @@ CASES: tuple[FECase, ...] = (
     FECase("E40_14x10", "potato chip 15 x 10 mm face", 40e3, 13.82e-3, 10e-3, nu=0.3, strokes=_narrow_strokes(9.5)),
     FECase("E20_17x15", "origami 15 x 15 mm face", 20e3, 16.93e-3, 15e-3, nu=0.3, strokes=_narrow_strokes(14.0)),
     FECase("E30_18x22", "sushi 18 x 14 mm face", 30e3, 17.91e-3, 22.5e-3, nu=0.35, strokes=_narrow_strokes(20.0)),
+    # the chip and origami faces at an end of their classes' moduli (FOOD_CLASSES: chip 20-100, origami 5-60 kPa)
+    FECase("E100_14x10", "stiff potato chip face", 100e3, 13.82e-3, 10e-3, nu=0.3, strokes=_narrow_strokes(8.0)),
+    FECase("E5_17x15", "soft origami face", 5e3, 16.93e-3, 15e-3, nu=0.3, strokes=_narrow_strokes(14.0)),
 )
 
 
