@@ -13,7 +13,8 @@ Measured (brief fragile-small):
   curvature valley over their whole valid stroke (chip to 9.5 mm, 95 % of the half-length; origami to 11.75 mm):
   ``d2p/ds2`` stays at 0.55-0.78 kPa/mm^2 (chip) and rises from 0.18 to 0.30 kPa/mm^2 (origami) when the patch
   covers the face; the most nearly linear point's valley depth over the block law's CP window is 0.16 (chip) and
-  0.24 (origami). The sushi face (longer body) has one: FE ``flattest`` 6.25 mm, depth 0.54.
+  0.24 (origami); on a mesh twice as fine the chip's pressure moves by at most 0.54 % and its depth is 0.12. The
+  sushi face (longer body) has one: FE ``flattest`` 6.25 mm, depth 0.54.
 - **Invasion stops where the patch covers the face** (paper 1's CP: "invasion almost stops and the body takes
   the load"): the FE indentation (pole depth minus the face edge's drop) peaks at 2.75 / 5.75 / 7.75 mm, where the
   contact radius reaches 95 % of the face radius (3.5 / 6.0 / 8.0 mm); the pressure keeps stiffening past it.
