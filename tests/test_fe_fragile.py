@@ -94,7 +94,7 @@ def test_plant_model_selects_the_law():
 
 @pytest.mark.slow
 def test_fe_rerun_on_every_case_agrees_with_the_lumped_law(tmp_path):
-    """``make slow``: rerun the FE (no cache) on all 23 cases across the ranges and check the lumped law on the
+    """``make slow``: rerun the FE (no cache) on all 25 cases across the ranges and check the lumped law on the
     fresh curves (the shipped table is not read): at least 12 cases within 10 % in every row. About 3-4
     CPU-hours (8-2300 s per case)."""
     pytest.importorskip("ngsolve")
