@@ -17,12 +17,28 @@ ROOT = Path(__file__).resolve().parents[1] / "problems"
 
 
 def test_past_its_limit_the_planner_refuses(monkeypatch):
-    monkeypatch.setattr(budget, "REFUSE_AFTER_S", 0.0)
+    monkeypatch.setattr(budget.TimeBudget, "elapsed", lambda self: 1e9)  # a clock that has run out
     prob = graspopt.load_problem(ROOT / "stu_fountain_pen.toml")
     with pytest.raises(Infeasible) as e:
         graspopt.plan(prob)
     assert e.value.group == "time" and e.value.cause == "time_bound"
     assert "time bound" in str(e.value) and "before a formation round" in str(e.value)
+    assert f"after {budget.REFUSE_AFTER_S:g} s" in str(e.value)  # the task's default limit is the module's
+
+
+def test_the_task_sets_its_own_limit(monkeypatch, tmp_path):
+    """``plan_time_limit_s`` in ``[task]`` replaces the 8 s default (a caller who can wait longer, or less)."""
+    from graspopt.cli import main
+
+    monkeypatch.setattr(budget.TimeBudget, "elapsed", lambda self: 1e9)
+    f = tmp_path / "pen.toml"
+    f.write_text(
+        (ROOT / "stu_fountain_pen.toml").read_text().replace("[task]\n", "[task]\nplan_time_limit_s = 30\n", 1)
+    )
+    with pytest.raises(Infeasible, match="after 30 s"):
+        graspopt.plan(graspopt.load_problem(f))
+    f.write_text((ROOT / "stu_fountain_pen.toml").read_text().replace("[task]\n", "[task]\nplan_time_limit_s = 0\n", 1))
+    assert main(["plan", str(f)]) == 2  # below the schema's 0.1 s
 
 
 def test_the_checks_reach_the_nonlinear_bisection(monkeypatch):

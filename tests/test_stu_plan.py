@@ -155,7 +155,9 @@ def test_sohe_pen_does_better_with_a_thinner_root():
 
     def plan(h_root_m):
         grip = dataclasses.replace(base.gripper, root_board_thickness=h_root_m)
-        return graspopt.plan(dataclasses.replace(base, gripper=grip))
+        # (a limit a loaded CI host cannot reach: the outcome asserted is the physics', not the clock's)
+        task = dataclasses.replace(base.task, plan_time_limit=120.0)
+        return graspopt.plan(dataclasses.replace(base, gripper=grip, task=task))
 
     w = wrap_sohe(dataclasses.replace(base.gripper, root_board_thickness=1.0e-3), base.object.radius)
     assert w.q.sum() / 2 > math.pi  # one finger's total turn [rad]

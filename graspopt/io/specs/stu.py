@@ -96,3 +96,12 @@ class HalfEnvelopingSpec(Spec):
         default="ring",
         doc="ring: a cup's rim resists torsion and bending (Dex-Net 3.0 style); point: the paper's point cup",
     )
+    plan_time_limit: float = quantity(
+        "plan_time_limit_s",
+        "s",
+        lo=0.1,
+        hi=3600,
+        default=8.0,
+        doc="wall time after which the planner refuses at its next step (exit 1); the plan ends within about 2 s "
+        "more (the default keeps every plan within 10 s)",
+    )

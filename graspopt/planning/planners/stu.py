@@ -195,7 +195,7 @@ def plan_stu(problem: Problem) -> Plan:
     seal is left out and the state chosen again with the sealed cups only, until every certified cup seals."""
     from graspopt.planning.stu.budget import TimeBudget
 
-    budget = TimeBudget(problem.name)  # every plan ends within the bound (issue 23, point 8): refused past it
+    budget = TimeBudget(problem.name, problem.task.plan_time_limit)  # refused past it: every plan ends in time
     left_out: frozenset[str] = frozenset()
     for _ in range(FORMATION_ROUNDS):
         budget.check("a formation round")

@@ -24,7 +24,7 @@ log = logging.getLogger(__name__)
 #: the wall time [s] within which an STU plan ends (a plan or a refusal)
 PLAN_BOUND_S = 10.0
 #: the wall time [s] after which the planner refuses at its next check (chosen: the bound less a margin of 2 s for
-#: the longest step between checks and the report)
+#: the longest step between checks and the report); the task's ``plan_time_limit_s`` defaults to it
 REFUSE_AFTER_S = 8.0
 
 
