@@ -27,18 +27,19 @@ def test_past_its_limit_the_planner_refuses(monkeypatch):
 
 
 def test_the_task_sets_its_own_limit(monkeypatch, tmp_path):
-    """``plan_time_limit_s`` in ``[task]`` replaces the 8 s default (a caller who can wait longer, or less)."""
+    """``plan_time_limit_s`` in ``[task]`` shortens the 8 s default (never lengthens it: the schema's top is 8 s, the
+    10 s bound)."""
     from graspopt.cli import main
 
     monkeypatch.setattr(budget.TimeBudget, "elapsed", lambda self: 1e9)
     f = tmp_path / "pen.toml"
-    f.write_text(
-        (ROOT / "stu_fountain_pen.toml").read_text().replace("[task]\n", "[task]\nplan_time_limit_s = 30\n", 1)
-    )
-    with pytest.raises(Infeasible, match="after 30 s"):
+    f.write_text((ROOT / "stu_fountain_pen.toml").read_text().replace("[task]\n", "[task]\nplan_time_limit_s = 3\n", 1))
+    with pytest.raises(Infeasible, match="after 3 s"):
         graspopt.plan(graspopt.load_problem(f))
     f.write_text((ROOT / "stu_fountain_pen.toml").read_text().replace("[task]\n", "[task]\nplan_time_limit_s = 0\n", 1))
     assert main(["plan", str(f)]) == 2  # below the schema's 0.1 s
+    f.write_text((ROOT / "stu_fountain_pen.toml").read_text().replace("[task]\n", "[task]\nplan_time_limit_s = 9\n", 1))
+    assert main(["plan", str(f)]) == 2  # above its 8 s
 
 
 def test_the_checks_reach_the_nonlinear_bisection(monkeypatch):

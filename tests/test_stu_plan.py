@@ -155,7 +155,7 @@ def test_sohe_pen_does_better_with_a_thinner_root():
 
     def plan(h_root_m):
         grip = dataclasses.replace(base.gripper, root_board_thickness=h_root_m)
-        # (a limit a loaded CI host cannot reach: the outcome asserted is the physics', not the clock's)
+        # (past the schema's 8 s, set here only: the outcome asserted is the physics', not a loaded host's clock)
         task = dataclasses.replace(base.task, plan_time_limit=120.0)
         return graspopt.plan(dataclasses.replace(base, gripper=grip, task=task))
 

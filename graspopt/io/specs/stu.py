@@ -100,8 +100,8 @@ class HalfEnvelopingSpec(Spec):
         "plan_time_limit_s",
         "s",
         lo=0.1,
-        hi=3600,
+        hi=8.0,
         default=8.0,
         doc="wall time after which the planner refuses at its next step (exit 1); the plan ends within about 2 s "
-        "more (the default keeps every plan within 10 s)",
+        "more, so every plan within 10 s (a caller may shorten the limit, not lengthen it)",
     )
