@@ -44,15 +44,17 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from graspopt.mechanics.fragile.contact import block_contact
+from graspopt.mechanics.fragile.contact import FE_FIT, FE_FIT_DRAPE, ContactConstants, block_contact
 from graspopt.mechanics.fragile.objects import ContactState, FragilePlantModel
 
 __all__ = [
     "BlockPlantModel",
+    "DrapeBlockPlantModel",
     "CP_WINDOW",
     "CP_POINTS",
     "SOFT_KNEE_TAU",
@@ -196,6 +198,9 @@ class BlockPlantModel(FragilePlantModel):
     ``indentation`` are the object's displacement under the pole ``d``, ``bulk`` is 0 (the body's compression is
     part of ``d``)."""
 
+    #: the law's constants (:data:`~graspopt.mechanics.fragile.contact.FE_FIT`; the planner's block_eval uses them)
+    constants: ClassVar[ContactConstants] = FE_FIT
+
     @property
     def face_diameter(self) -> float:
         """Diameter [m] of the circle of the face's area (the FE reference's block is a cylinder)."""
@@ -217,6 +222,7 @@ class BlockPlantModel(FragilePlantModel):
             radius=ft.radius,
             p0=ft.p0,
             volume_stiffness=ft.volume_stiffness,
+            constants=self.constants,
         )
         c["indentation"] = c["invasion"]
         return c
@@ -262,8 +268,17 @@ class BlockPlantModel(FragilePlantModel):
         return cp_of(soft_knee_of(s, p), *most_linear_of(s, p))
 
 
+@dataclass(frozen=True)
+class DrapeBlockPlantModel(BlockPlantModel):
+    """:class:`BlockPlantModel` with the drape over a narrow face's edge
+    (:data:`~graspopt.mechanics.fragile.contact.FE_FIT_DRAPE`, fitted on the rigid-punch FE study): an option,
+    not the planner's law (its physical CP jumps on 10-16 mm faces; tests/test_fragile_drape.py)."""
+
+    constants: ClassVar[ContactConstants] = FE_FIT_DRAPE
+
+
 #: the contact laws of the fragile plant, by name
-LAWS = {"wrap": FragilePlantModel, "fe-block": BlockPlantModel}
+LAWS = {"wrap": FragilePlantModel, "fe-block": BlockPlantModel, "fe-block-drape": DrapeBlockPlantModel}
 
 
 def plant_model(obj, fingertip=None, law: str = "fe-block") -> FragilePlantModel:

@@ -25,6 +25,16 @@ object's displacement under the pole ``d``: ``x = delta + d``.
    fingers; never below a fifth of the half-space term), divided by the neo-Hookean secant stiffening of the
    compressed body ``1 + (2a/W)^2 ((1 - d/H)^(-n) - 1)`` (it sets in as the patch covers the face).
 
+**Drape** (an option, :data:`FE_FIT_DRAPE`; off in :data:`FE_FIT`). On a face narrower than the bag the patch
+stops at the face's edge, and the law's displaced volume at ``pi W^2 / 4 delta``; the FE bag on rigid flat
+punches (:mod:`graspopt.validation.fe.punch`) keeps nearly the wide face's pressure past coverage: the membrane
+draped over the edge keeps pushing oil. The option adds the patch the face cannot offer, a smooth ramp of ``a_w^2
+- (W/2)^2`` (width 0.1 ``(W/2)^2``) times ``(a / a_w)^drape_pow``, to the displaced volume with the share
+``drape_vol`` (and to the loaded area with ``drape_force``). Fitted on the punches alone, it brings the chip and
+origami faces within 10 % of the FE block cases and removes the chip's spurious curvature valley, but its onset
+puts a second curvature peak into 10-16 mm faces, and the physical CP of block.py then jumps by 4-6 mm per mm of
+face (tests/test_fragile_drape.py): it is not the default.
+
 ``delta`` solves ``x - delta = C F(delta)`` by bisection (34 halvings, vectorised: 6e-12 m at a 100 mm push).
 
 **The constants** (:data:`FE_FIT`) are *fitted* to the FE reference's pressure curves, patch radii and pole
@@ -38,6 +48,7 @@ at 1 kPa it is 13.5 % high at 2 mm (7 % at 5 mm, its CP within 1 %). Over the cl
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -49,6 +60,8 @@ from graspopt.errors import InvalidInput
 __all__ = [
     "ContactConstants",
     "FE_FIT",
+    "FE_FIT_DRAPE",
+    "DRAPE_FIT",
     "TRAINING_CASES",
     "HELD_OUT_CASES",
     "block_contact",
@@ -82,13 +95,16 @@ class ContactConstants:
     beta: float
     n_stiff: float
     a_max: float
+    drape_vol: float = 0.0
+    drape_force: float = 0.0
+    drape_pow: float = 0.0
 
     @classmethod
     def from_fit_units(cls, th: ArrayLike) -> ContactConstants:
         """From the fit's vector in mm / kPa (``k_v`` kPa/mm^3, ``p_h`` kPa, ``delta_m`` and ``a_max`` mm)."""
         t = [float(v) for v in np.asarray(th, dtype=float).ravel()]
-        k, ph, kr, cw, cf, phi, dm, al, lam, be, n, am = t
-        return cls(k * 1e12, ph * 1e3, kr, cw, cf, phi, dm * 1e-3, al, lam, be, n, am * 1e-3)
+        k, ph, kr, cw, cf, phi, dm, al, lam, be, n, am = t[:12]
+        return cls(k * 1e12, ph * 1e3, kr, cw, cf, phi, dm * 1e-3, al, lam, be, n, am * 1e-3, *t[12:15])
 
 
 #: FE cases the constants were fitted on, and the cases held out to check them (validation/fe/cases.py names)
@@ -122,11 +138,24 @@ HELD_OUT_CASES = (
     "E5_17x15",
 )
 
+#: the drape (``drape_vol``, ``drape_force``, ``drape_pow``), fitted on the rigid-punch FE study only
+#: (``validation/fe/data/punch.json``, :func:`graspopt.validation.fe.punch.fit_drape`): the law's p(delta; W) /
+#: p(delta; 30 mm) against the FE's on punches 8-20 mm across, delta <= 6 mm (rms 0.17 in log); ``drape_force``
+#: 0: the measured edge load is not in the law (adding it, fitted on the punches, moves the chip face to -20 %:
+#: the extra force sinks the body, whose compliance was fitted on the block cases without it)
+DRAPE_FIT = (1.1743, 0.0, 0.8979)
+
 #: fitted on TRAINING_CASES: log-pressure, patch radius and pole depth (weight 0.3), log-slope of p(s), and a
 #: smooth (soft-min) knee of p(s) (weight 8), in mm / kPa (:meth:`ContactConstants.from_fit_units`)
 FE_FIT = ContactConstants.from_fit_units(
     [0.010037, 132.72, 13.457, 0.30711, 1.0687, 1.0567, 0.37148, 1.1617, 0.92975, 8.3185e-13, 0.49575, 14.997]
 )
+#: :data:`FE_FIT` with the drape of :data:`DRAPE_FIT` (the membrane over a narrow face's edge keeps pushing oil):
+#: a named option, not the default (module docstring, "Drape")
+FE_FIT_DRAPE = dataclasses.replace(FE_FIT, drape_vol=DRAPE_FIT[0], drape_force=DRAPE_FIT[1], drape_pow=DRAPE_FIT[2])
+
+
+_DRAPE_SOFT = 0.1  # width of the smooth ramp of the drape's patch, a fraction of the face radius squared
 
 
 def _bag_rise(y: Array, p_h: float, k_r: float) -> Array:
@@ -162,9 +191,11 @@ def _parts(
         af = np.sqrt(np.maximum(a2, 1e-30))
         a = af / (1.0 + (af / a_face) ** 6) ** (1.0 / 6.0)
         area = math.pi * a * a
-        p = p0 + _bag_rise(kv * area * dl, c.p_h, c.k_r)
+        z = (a2 - a_face * a_face) / (_DRAPE_SOFT * a_face * a_face)  # the patch beyond the face (smooth ramp)
+        ring = math.pi * _DRAPE_SOFT * a_face * a_face * np.logaddexp(0.0, z) * (a / af) ** c.drape_pow
+        p = p0 + _bag_rise(kv * (area + c.drape_vol * ring) * dl, c.p_h, c.k_r)
         q = c.phi * p * dl / (dl + c.delta_m)
-        f = q * area
+        f = q * (area + c.drape_force * ring)
         local = c.alpha * hs / a * (1.0 + c.beta * (a / a_face) ** 2)
         comp = np.maximum(local + (hl - c.lam * w) / s_face, 0.2 * c.alpha * hs / a) / e
         lam_b = 1.0 - np.clip(d / hl, 0.0, 0.95)

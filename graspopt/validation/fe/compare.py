@@ -29,7 +29,9 @@ def _fe_cp(curve: Any) -> float:
     return cp if math.isfinite(cp) else curve.change_point("flattest")
 
 
-def fe_cases(table: dict[str, Any] | None = None, strokes_mm: tuple[float, ...] = DEFAULT_STROKES_MM) -> list[dict]:
+def fe_cases(
+    table: dict[str, Any] | None = None, strokes_mm: tuple[float, ...] = DEFAULT_STROKES_MM, law: str = "fe-block"
+) -> list[dict]:
     """Rows for ``graspopt validate --engine fe``: per case the pressure [kPa] at ``strokes_mm`` (those inside the
     FE curve's valid part) and the CP [mm], the lumped model's (``model_value``) beside the FE's
     (``engine_value``); each row carries its ``case``, whether the lumped constants were ``fitted`` on it, and
@@ -42,7 +44,7 @@ def fe_cases(table: dict[str, Any] | None = None, strokes_mm: tuple[float, ...] 
         s_fe = curve.strokes[ok]
         q = np.asarray([v for v in strokes_mm if v * 1e-3 <= s_fe[-1] + 1e-12]) * 1e-3
         p_fe = curve.pressure_at(q)
-        p_lm, cp_lm = lumped_curve(case, q, s_fe)
+        p_lm, cp_lm = lumped_curve(case, q, s_fe, law)
         extra = {"case": name, "fitted": name in TRAINING_CASES}
         for s, pf, pl in zip(q, p_fe, p_lm, strict=True):
             rows.append(_row(f"{name}:p@{s * 1e3:g}mm", "pressure_kpa", pl * 1e-3, pf * 1e-3) | extra)
@@ -52,12 +54,14 @@ def fe_cases(table: dict[str, Any] | None = None, strokes_mm: tuple[float, ...] 
     return rows
 
 
-def fe_validation(table: dict[str, Any] | None = None, tolerance: float = TOLERANCE) -> dict[str, Any]:
+def fe_validation(
+    table: dict[str, Any] | None = None, tolerance: float = TOLERANCE, law: str = "fe-block"
+) -> dict[str, Any]:
     """The ``--engine fe`` report: ``engine``, ``ok`` (at least :data:`REQUIRED_CASES` cases with every row within
     ``tolerance`` of the FE), ``tolerance``, ``cases`` (:func:`fe_cases`, each row with ``ok``), and the per-case
     summary ``by_case`` (``name``, ``fitted``, ``ok``) with the counts ``cases_ok`` and ``held_out_ok``.
     Runs no FE."""
-    rows = fe_cases(table)
+    rows = fe_cases(table, law=law)
     for r in rows:
         r["ok"] = r["rel_diff"] is not None and abs(r["rel_diff"]) <= tolerance
     by: dict[str, dict[str, Any]] = {}

@@ -29,7 +29,7 @@ def _lumped_classes():
     return FragileObject, BlockPlantModel, FluidFingertip
 
 
-def lumped_model(case: Any):
+def lumped_model(case: Any, law: str = "fe-block"):
     """The lumped plant (the FE-built block law, :class:`~graspopt.mechanics.fragile.block.BlockPlantModel`) of an :class:`~graspopt.validation.fe.cases.FECase`."""
     FragileObject, FragilePlantModel, FluidFingertip = _lumped_classes()
     side = case.width * math.sqrt(math.pi) / 2.0
@@ -44,16 +44,20 @@ def lumped_model(case: Any):
         shear_strength=0.0,
         poisson_ratio=case.nu,
     )
-    return FragilePlantModel(obj, FluidFingertip(p0=case.p0))
+    from graspopt.mechanics.fragile.block import LAWS
+
+    return LAWS[law](obj, FluidFingertip(p0=case.p0))
 
 
-def lumped_curve(case: Any, strokes_m: Any, cp_strokes_m: Any = None) -> tuple[np.ndarray, float]:
+def lumped_curve(
+    case: Any, strokes_m: Any, cp_strokes_m: Any = None, law: str = "fe-block"
+) -> tuple[np.ndarray, float]:
     """(pressure [Pa] at ``strokes_m``, CP [m]) of the lumped model for ``case``. The CP is the knee of the lumped
     curve over ``cp_strokes_m`` (the FE curve's own strokes, so both knees see the same window; the most
     nearly linear point where there is no knee), or the model's physical CP when ``cp_strokes_m`` is None."""
     from graspopt.mechanics.fragile.block import flattest_of, knee_of
 
-    m = lumped_model(case)
+    m = lumped_model(case, law)
     st = m.intact_state(np.asarray(strokes_m, dtype=float))
     if cp_strokes_m is None:
         return np.asarray(st.pressure, dtype=float), float(m.physical_cp())
