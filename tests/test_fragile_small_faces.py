@@ -27,6 +27,10 @@ Measured (brief fragile-small):
   12.8-13.8 %, E15_20x20 to 13.4-13.7 % and the p0 1 kPa case to 14.6-17.5 %: 14 or 11 cases within 10 % against
   15 now. The law is not changed; the missing physics (the membrane draped over the face edge carrying load, F >
   p A) is named in the strict xfails below.
+- The drape (brief fragile-drape, tests/test_fragile_drape.py): a rigid-punch FE study shows the bag keeps the
+  wide face's pressure past coverage; the law's drape option (``fe-block-drape``, fitted on the punches) passes
+  the chip and origami pressures and the chip's valley, but is not the default (its physical CP jumps on 10-16 mm
+  faces), so the xfails below, on the default law, stand.
 """
 
 from __future__ import annotations
