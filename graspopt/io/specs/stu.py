@@ -96,3 +96,9 @@ class HalfEnvelopingSpec(Spec):
         default="ring",
         doc="ring: a cup's rim resists torsion and bending (Dex-Net 3.0 style); point: the paper's point cup",
     )
+    lip_shear: bool = flag(
+        "lip_shear",
+        default=False,
+        doc="each cup's lip sticks where it sealed in the closing and the further winding shears it (a preload in "
+        "the hold statics and the cups' bounds); false: the lips at rest at the formed reference",
+    )

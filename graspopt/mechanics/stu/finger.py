@@ -124,6 +124,12 @@ class FingerStatics:
     #: the active body points at ``q`` (:class:`~graspopt.mechanics.stu.body.BodyStatics`), one-component contacts of
     #: the cups' form in the linearised statics; ``None``: none
     body: Any = None
+    #: (m, 3) the object's material points the cups' lips stuck to, base frame [m] (where each lip sealed in the
+    #: closing, :mod:`graspopt.mechanics.stu.formed_state`); ``None``: the cups' positions at ``q`` (lips at rest)
+    anchors: np.ndarray | None = None
+    #: (m, 3, 3) each cup frame's rotation where its lip sealed (the ring's bending and torsion springs at rest
+    #: there); ``None``: at ``q``
+    anchor_rot: np.ndarray | None = None
 
     @property
     def m(self) -> int:

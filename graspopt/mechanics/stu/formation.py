@@ -178,7 +178,8 @@ class Formation:
     ``first_touch_stroke`` [m] (``None``: nothing touches up to the final stroke), ``stroke`` the final stroke,
     ``q`` (N,) the formed right finger there, ``cup_names`` (right finger, ``"{set}{a|b}"``), ``cup_gap`` (m,) each
     cup's smallest gap on the way [m], ``cup_sealed_at`` (m,) the stroke at which it sealed (``nan``: never),
-    ``body_clearance`` [m] the body's smallest clearance at the final stroke, ``lip_reach`` [m], ``strokes`` the
+    ``cup_sealed_q`` (m, N) the finger's joints at that stroke (``nan`` rows: never; where the lip stuck on the
+    object, :mod:`graspopt.mechanics.stu.formed_state`), ``body_clearance`` [m] the body's smallest clearance at the final stroke, ``lip_reach`` [m], ``strokes`` the
     continuation's strokes, ``converged`` (every step's solver succeeded)."""
 
     first_touch_stroke: float | None
@@ -192,6 +193,7 @@ class Formation:
     lip_reach: float
     strokes: np.ndarray
     converged: bool
+    cup_sealed_q: np.ndarray | None = None
 
     def sealed(self, planned: tuple[str, ...] | None = None) -> dict[str, list[str]]:
         """Per finger the sealed cups' URDF names (``{side}_cup_{set}{a|b}``; both fingers alike), optionally
@@ -251,12 +253,14 @@ def formation(
     m = len(chain.cup_names)
     cup_gap = np.full(m, np.inf)
     sealed_at = np.full(m, np.nan)
+    sealed_q = np.full((m, chain.n), np.nan)
 
     def record(q: np.ndarray, s: float) -> np.ndarray:
         gc = _gaps(chain, q, c, radius, sphere, True)[0]
         np.minimum(cup_gap, gc, out=cup_gap)
         new = np.isnan(sealed_at) & (gc <= lip_reach)
         sealed_at[new] = s
+        sealed_q[new] = q
         return gc
 
     # free closing up to the first touch: record the cups on the way (a cup may come within reach before touching)
@@ -315,6 +319,7 @@ def formation(
         lip_reach=float(lip_reach),
         strokes=np.array(strokes),
         converged=ok,
+        cup_sealed_q=sealed_q,
     )
 
 

@@ -30,7 +30,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["FormedReference", "formed_reference", "reference_statics"]
+__all__ = ["FormedReference", "formed_reference", "lip_preload", "reference_statics", "sheared_lips"]
 
 
 @dataclass(frozen=True, eq=False)  # identity equality: array fields have no truth value, no hash
@@ -47,10 +47,19 @@ class FormedReference:
     unsealed: tuple[str, ...]
 
 
-def formed_reference(spec: Any, model: Any, wrap: Any, st: Any, kind: str, lip_reach: float) -> FormedReference:
+#: the default of :func:`formed_reference`'s ``sheared`` (the planner passes the task's ``lip_shear``): ``True`` the
+#: lips stuck where they sealed and sheared since; ``False`` at rest at the reference stroke
+SHEARED_LIPS = False
+
+
+def formed_reference(
+    spec: Any, model: Any, wrap: Any, st: Any, kind: str, lip_reach: float, sheared: bool | None = None
+) -> FormedReference:
     """The formed reference of the wrap ``wrap`` with statics ``st`` (:func:`~graspopt.mechanics.stu.statics.
     statics_at_wrap`, its cups the candidates) around an object of ``kind`` (``"sphere"``/``"cylinder"``), the
-    lips closing ``lip_reach`` [m] (module docstring)."""
+    lips closing ``lip_reach`` [m] (module docstring). ``sheared`` (the default): each sealed lip stuck where it
+    sealed and sheared by the winding since (:func:`sheared_lips`); ``False``: the lips at rest at the reference
+    (the named simplification of the plans before); ``None``: :data:`SHEARED_LIPS`."""
     from graspopt.kinematics.urdf import STUGeometry
     from graspopt.mechanics.stu.body import body_model
     from graspopt.mechanics.stu.formation import formation
@@ -64,18 +73,28 @@ def formed_reference(spec: Any, model: Any, wrap: Any, st: Any, kind: str, lip_r
     sealed = {n for v in f.sealed(tuple(names)).values() for n in v}
     unsealed = tuple(n for n in names if n not in sealed)
     q = np.asarray(st.q, dtype=float).copy()
-    qf = np.asarray(f.q, dtype=float)
-    n_fine = geom.segments
-    if qf.size != n_fine:  # the closing's coarser chain: each coarse joint's turn spread over the fine joints it spans
-        edges = np.linspace(0.0, n_fine, qf.size + 1)
-        owner = np.minimum(np.searchsorted(edges, np.arange(n_fine) + 0.5) - 1, qf.size - 1)
-        per = np.bincount(owner, minlength=qf.size)
-        qf = qf[owner] / per[owner]
-    # (the closing's limits are stiff penalties: a joint held by its lower limit sits a fraction of a mrad past it)
-    qf = np.clip(qf, 0.0, np.asarray(geom.joint_upper_limits(), dtype=float))
-    for side in ("right", "left"):
-        for j in range(n_fine):
-            q[model.joint_index(f"{side}_j{j}")] = qf[j]
+    upper = np.asarray(geom.joint_upper_limits(), dtype=float)
+
+    def expand(qc: np.ndarray) -> np.ndarray:
+        """Both fingers' joints (the model's ``q``) of the closing's right finger ``qc`` (coarse or fine)."""
+        qc = np.asarray(qc, dtype=float)
+        n_fine = geom.segments
+        if (
+            qc.size != n_fine
+        ):  # the closing's coarser chain: each coarse joint's turn spread over the fine ones it spans
+            edges = np.linspace(0.0, n_fine, qc.size + 1)
+            owner = np.minimum(np.searchsorted(edges, np.arange(n_fine) + 0.5) - 1, qc.size - 1)
+            per = np.bincount(owner, minlength=qc.size)
+            qc = qc[owner] / per[owner]
+        # (the closing's limits are stiff penalties: a joint held by its lower limit sits a fraction of a mrad past it)
+        qc = np.clip(qc, 0.0, upper)
+        out = q.copy()
+        for side in ("right", "left"):
+            for j in range(n_fine):
+                out[model.joint_index(f"{side}_j{j}")] = qc[j]
+        return out
+
+    q = expand(f.q)
     keep = [fr.name for fr in wrap.frames if fr.name in sealed]
     frames = tuple(model.contact_frames(q, keep)) if keep else ()
     wrap_f = replace(wrap, q=q, frames=frames, angles=np.asarray(wrap.angles)[[names.index(n) for n in keep]])
@@ -84,16 +103,77 @@ def formed_reference(spec: Any, model: Any, wrap: Any, st: Any, kind: str, lip_r
     st_f = finger_statics(model, wrap_f, st.params, st.cup_radius, geom.segment_length, geom.root_joints)
     bm = body_model(spec, model, q, wrap.center, wrap.radius, sphere=sphere)
     st_f = replace(st_f, body_model=replace(bm, g0=np.zeros_like(bm.g0)))  # the closing's overlaps, as they are
+    if SHEARED_LIPS if sheared is None else sheared:
+        st_f = sheared_lips(st_f, model, f, q, keep, wrap.center, wrap.radius, sphere, expand)
     return FormedReference(st=st_f, wrap=wrap_f, formation=f, stroke=s_ref, unsealed=unsealed)
 
 
-def reference_statics(spec: Any, radius: float, kind: str, mode: str, model: Any = None) -> tuple[Any, FormedReference]:
+def _surface_point(p: np.ndarray, center: np.ndarray, radius: float, sphere: bool) -> np.ndarray:
+    """The object's surface points (k, 3) nearest the points ``p`` (k, 3): a sphere, or a cylinder along x."""
+    d = np.asarray(p, dtype=float) - center
+    if not sphere:
+        d[:, 0] = 0.0
+    return np.asarray(p, dtype=float) - d + radius * d / np.linalg.norm(d, axis=1, keepdims=True)
+
+
+def lip_preload(st: Any, p: np.ndarray, R: np.ndarray, anchors: np.ndarray, anchor_rot: np.ndarray) -> np.ndarray:
+    """(m, 6) the lips' wrenches on the object in the contact frames ``st.frames`` with the cups at ``p`` (m, 3)
+    turned by ``R`` (m, 3, 3), their lips stuck at ``anchors`` (m, 3) with the cups' rotations ``anchor_rot``
+    there: ``K_c R_cᵀ (p - a)`` and (ring) ``K_rot R_cᵀ log(R R_aᵀ)``, the springs of
+    :mod:`graspopt.mechanics.stu.hold` (the lip's ``k_t = k_n / 3``, ``k_n``, the rim's ``k_n r²/2``, ``k_t r²``)."""
+    from graspopt.mechanics.stu.hold_eval import _log
+    from graspopt.mechanics.stu.statics import _contact_stiffness
+
+    kc = _contact_stiffness(st, 6)
+    F = np.asarray(st.frames, dtype=float)
+    d = np.einsum("mji,mj->mi", F, np.asarray(p, dtype=float) - anchors)
+    th = np.einsum("mji,mj->mi", F, _log(np.asarray(R) @ np.asarray(anchor_rot).transpose(0, 2, 1)))
+    return np.concatenate([d, th], axis=1) * kc
+
+
+def sheared_lips(
+    st: Any, model: Any, f: Any, q: np.ndarray, keep: list[str], center: Any, radius: float, sphere: bool, expand: Any
+) -> Any:
+    """The reference statics ``st`` (cups ``keep`` at the formed ``q``) with each sealed lip stuck where it sealed.
+
+    In the closing a cup's lip seals at the stroke where it comes within its reach (``f.cup_sealed_at``); from
+    then on its contact point sticks on the object (the vacuum presses the rim, the silicone's friction holds it),
+    so the further winding to the reference stroke shears the lip: the statics' material point of cup c is the
+    object's surface point nearest the cup's lip where it sealed (``anchors``), its rim's bending and torsion
+    springs at rest at the cup's rotation there (``anchor_rot``), and the lips' wrenches at ``q`` are a preload
+    (``w_ref``, :func:`lip_preload`) that enters the hold statics and the friction and rim bounds. The object
+    stays where the wrap puts it (as in the closing). Simplifications, named: the cups' seal strokes are the
+    frictionless closing's (:mod:`graspopt.mechanics.stu.formation`: a lip sealed earlier does not hold the
+    finger back before the reference stroke; the finger's response to the preloads is the nonlinear hold's at
+    the reference stroke), and the seal stroke is the first of the closing's steps at which the gap is within the
+    reach."""
+    c = np.asarray(center, dtype=float)
+    ids = [model.frame_id(n) for n in keep]
+    p_f, R_f, _ = model.frame_kinematics(q, ids)
+    anchors, arot = np.empty((len(keep), 3)), np.empty((len(keep), 3, 3))
+    tags = list(f.cup_names)
+    for i, name in enumerate(keep):
+        qs = f.cup_sealed_q[tags.index(name.split("_cup_", 1)[1])] if f.cup_sealed_q is not None else None
+        if qs is None or not np.all(np.isfinite(qs)):
+            p, R = p_f[i : i + 1], R_f[i : i + 1]
+        else:
+            p, R, _ = model.frame_kinematics(expand(qs), [ids[i]])
+        anchors[i] = _surface_point(p, c, radius, sphere)[0]
+        arot[i] = R[0]
+    w = lip_preload(st, p_f, R_f, anchors, arot)
+    return replace(st, anchors=anchors, anchor_rot=arot, r=anchors - c, w_ref=w)
+
+
+def reference_statics(
+    spec: Any, radius: float, kind: str, mode: str, model: Any = None, sheared: bool | None = None
+) -> tuple[Any, FormedReference]:
     """The STU planner's reference (:func:`formed_reference` of the geometric wrap, the body in contact) for an
     ``STUHandSpec`` around an object of ``radius`` [m] and ``kind`` in ``mode``: ``(geometric wrap, reference)``.
-    What :func:`graspopt.planning.planners.stu.plan_stu` certifies from, for callers that rebuild a plan's statics."""
+    What :func:`graspopt.planning.planners.stu.plan_stu` certifies from, for callers that rebuild a plan's statics
+    (``sheared``: the task's ``lip_shear``, a plan's ``details.formation.lip_shear``)."""
     from graspopt.kinematics.model import stu_model
     from graspopt.mechanics.stu.statics import statics_at_wrap
 
     model = model or stu_model(spec)
     wrap, st = statics_at_wrap(spec, radius, mode, model)
-    return wrap, formed_reference(spec, model, wrap, st, kind, spec.lip_reach)
+    return wrap, formed_reference(spec, model, wrap, st, kind, spec.lip_reach, sheared=sheared)

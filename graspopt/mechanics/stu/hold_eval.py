@@ -93,10 +93,14 @@ class HoldEvaluator:
         self.kc_all = np.ascontiguousarray(np.tile(self.kc, st0.m))  # tangent_system's k_c (m nw,)
         self.names = [model.frame_id(n) for n in st0.names]  # frame ids: looked up once
         self.a0, self.R_L0, _ = model.frame_kinematics(st0.q, self.names)
-        self.R_L0T = np.ascontiguousarray(self.R_L0.transpose(0, 2, 1))
-        self.r0 = self.a0 - self.c0  # the material points' lever arms at the wrap
         # the contact frame turns with the cup's link: frames(q) = R_L(q) @ (R_L(q_w)ᵀ R_c0)
         self.B = np.einsum("mji,mjk->mik", self.R_L0, np.asarray(st0.frames))
+        if st0.anchors is not None:  # the lips stuck where they sealed (formed_state): preloaded at st0.q
+            self.a0 = np.asarray(st0.anchors, dtype=float).copy()
+        if st0.anchor_rot is not None:  # the ring's springs at rest at the cup's rotation where it sealed
+            self.R_L0 = np.asarray(st0.anchor_rot, dtype=float).copy()
+        self.R_L0T = np.ascontiguousarray(self.R_L0.transpose(0, 2, 1))
+        self.r0 = self.a0 - self.c0  # the material points' lever arms (at the wrap, or where the lips sealed)
         # the fingers' joints (the tangent's block structure, :func:`finger_blocks`; one group where none)
         blocks = finger_blocks(st0.J, st0.D)
         joints = np.arange(st0.nq)

@@ -243,7 +243,7 @@ def _plan_stu(problem: Problem, left_out: frozenset[str], budget) -> Plan:
     # (graspopt.mechanics.stu.formed_state); the geometric wrap stays the closed forms' shape
     from graspopt.mechanics.stu.formed_state import formed_reference
 
-    ref = formed_reference(grip, model, wrap, st, obj.kind, grip.lip_reach)
+    ref = formed_reference(grip, model, wrap, st, obj.kind, grip.lip_reach, sheared=task.lip_shear)
     if ref.st is None:
         raise Infeasible(
             f"{problem.name}: the grasp does not form: closing from the open hand to the wrap's wire length "
@@ -474,7 +474,8 @@ def _plan_stu(problem: Problem, left_out: frozenset[str], budget) -> Plan:
     from graspopt.planning.stu.formed import certified_limit_check, formation_details, hold_clearance, limit_check
 
     budget.check("the formation's report")
-    formed = formation_details(grip, obj, wrap.center, ref.stroke, [f.name for f in geo_wrap.frames], ref.formation)
+    formed = formation_details(grip, obj, wrap.center, ref.stroke, [f.name for f in geo_wrap.frames], ref.formation,
+                               ref.st)  # fmt: skip
     clearance = hold_clearance(grip, obj, model, q_hold, wrap.center + (nl.u + hold["u"])[:3])
     # the joints' limits, the wires and the skin's contacts in the certified states: each direction's slip analysis
     # (the joint limits and skin points settled at their events) at every load from the hold to its certificate

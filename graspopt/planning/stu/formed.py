@@ -34,13 +34,16 @@ LIMIT_TOL_RAD = 1e-6
 
 
 def formation_details(
-    grip: Any, obj: Any, center: np.ndarray, stroke: float, planned: list[str], f: Any = None
+    grip: Any, obj: Any, center: np.ndarray, stroke: float, planned: list[str], f: Any = None, st: Any = None
 ) -> dict[str, Any]:
     """The formation's report for a plan at ``stroke`` [m] with the object centre ``center`` (3,) [m] and the planned
     cups' URDF names ``planned`` (module docstring). Keys: ``cups_planned``, ``cups_sealed`` ({side: names}),
     ``cups_unsealed``, ``first_touch_stroke_mm`` (``None``: nothing touches), ``lip_reach_mm``,
     ``cup_gap_min_mm`` ({cup: its smallest gap on the way}), ``cup_gap_final_mm`` (at the stroke, the frictionless
-    closing's, without the vacuum's hold), ``formed_body_clearance_mm``, ``converged``."""
+    closing's, without the vacuum's hold), ``formed_body_clearance_mm``, ``converged``; with the reference statics
+    ``st`` (:mod:`graspopt.mechanics.stu.formed_state`) ``lip_shear`` (the lips stuck where they sealed) and, if so,
+    ``lip_preload_n`` ({cup: the lip's spring force on the object at the reference stroke, (t1, t2, n) in its
+    contact frame [N]})."""
     from graspopt.mechanics.stu.formation import formation
 
     sphere = obj.kind == "sphere"
@@ -74,7 +77,18 @@ def formation_details(
         # formed_state): only its sealed cups are certified
         "reference_stroke_mm": f.stroke * 1e3,
         "sealed_only": given,
+        **_lip_details(st),
     }
+
+
+def _lip_details(st: Any) -> dict[str, Any]:
+    """``lip_shear`` and ``lip_preload_n`` of :func:`formation_details` (none without the statics ``st``)."""
+    if st is None:
+        return {}
+    if st.anchors is None:
+        return {"lip_shear": False}
+    pre = {n: [float(v) for v in w[:3]] for n, w in zip(st.names, np.asarray(st.w_ref), strict=True)}
+    return {"lip_shear": True, "lip_preload_n": pre}
 
 
 def unsealed_cups(details: dict[str, Any]) -> frozenset[str]:

@@ -45,7 +45,8 @@ def plan_statics(problem: Any, plan: Any) -> dict[str, Any]:
     g, obj, task = problem.gripper, problem.object, problem.task
     det, val, si = plan.details, plan.values, plan.si
     model = stu_model(g)
-    _, ref = reference_statics(g, obj.radius, obj.kind, val["mode"], model)  # the planner's formed reference
+    sheared = bool(det.get("formation", {}).get("lip_shear", False))  # as the plan's task had it
+    _, ref = reference_statics(g, obj.radius, obj.kind, val["mode"], model, sheared=sheared)  # the planner's reference
     wrap, st = ref.wrap, ref.st
     gravity = np.array([0.0, 0.0, obj.mass * G0 if task.gravity else 0.0])
     kw = dict(moment_balance=bool(val.get("moment_balance", True)), ring=val.get("cup_model") == "ring")

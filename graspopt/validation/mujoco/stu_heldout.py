@@ -1,0 +1,124 @@
+"""A held-out MuJoCo campaign for the STU planner's certificate from the open hand (issue 23 point 3).
+
+Objects nothing in the planner or the harness was tuned to: balls of published sizes (the governing bodies'
+circumference ranges, their middle; masses likewise; frictions chosen, stated per object) and seeded draws from
+the schema's ranges with seeds no other test uses. Each object gets the soccer ball's task (BOHE, ring cups, the
+paper's F1/F2 set, 2 N x 1.5) or, for the SOHE cylinders, the fountain pen's (point cups). Every plan is checked
+by :func:`graspopt.validation.validate` from the open hand (the default start): the row is MuJoCo's first slip
+over the plan's certificate (``resistible_force_n``) per direction. An object the planner refuses is a row too
+(``status = "refused"``, its reason), never dropped.
+
+Run ``python -m graspopt.validation.mujoco.stu_heldout`` (about 50 s of MuJoCo per object on one core).
+"""
+
+from __future__ import annotations
+
+import copy
+import logging
+import tomllib
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+__all__ = ["HELD_OUT", "HeldOutRow", "held_out_problems", "run_campaign"]
+
+log = logging.getLogger(__name__)
+
+#: (name, radius [mm], mass [g], friction): circumference and mass ranges of the balls' rules, their middle;
+#: frictions chosen (ball cover on the silicone skin), not measured
+HELD_OUT: tuple[tuple[str, float, float, float], ...] = (
+    ("volleyball (FIVB: 65-67 cm, 260-280 g)", 104.7, 270.0, 0.5),
+    ("size-4 soccer ball (63.5-66 cm, 350-390 g)", 103.1, 370.0, 0.6),
+    ("size-3 soccer ball (58.5-61 cm, 300-320 g)", 95.1, 310.0, 0.6),
+    ("size-2 handball (54-56 cm, 290-330 g)", 87.5, 310.0, 0.7),
+    ("size-5 basketball (69-71 cm, 470-500 g)", 111.4, 485.0, 0.7),
+)
+#: the BOHE objects' required force [N] (x the soccer ball's safety factor 1.5): below the shipped file's 2 N, so
+#: that the plans with the lips sheared since their seal (which need more vacuum) still exist to be checked
+BOHE_REQUIRED_N = 1.6
+#: seeded draws from the schema's ranges (seeds no other campaign uses): BOHE spheres, SOHE cylinders
+SEEDS = {"bohe": (2027, 3), "sohe": (2028, 2)}
+
+
+@dataclass(frozen=True)
+class HeldOutRow:
+    """One direction of one object: ``ratio`` MuJoCo's first slip over the certificate (``None``: refused)."""
+
+    problem: str
+    direction: str
+    resistible_force_n: float | None
+    sim_first_slip_n: float | None
+    ratio: float | None
+    status: str
+
+
+def held_out_problems(root: str = ".") -> list[tuple[str, Any]]:
+    """``(name, Problem)`` of the held-out objects (module docstring), parsed from the shipped soccer ball and
+    fountain pen files under ``root`` with the object replaced."""
+    import graspopt
+    from graspopt.io.problem import parse_problem
+    from graspopt.mechanics.stu import geometry as stu
+
+    def base(name: str) -> dict[str, Any]:
+        with open(f"{root}/problems/{name}.toml", "rb") as fh:
+            return tomllib.load(fh)
+
+    out = []
+    soccer, pen = base("stu_soccer_ball"), base("stu_fountain_pen")
+    for name, r_mm, m_g, mu in HELD_OUT:
+        data = copy.deepcopy(soccer)
+        data["name"] = name
+        data["object"].update(radius_mm=r_mm, mass_g=m_g, friction=mu)
+        data["task"]["required_force_n"] = BOHE_REQUIRED_N
+        out.append((name, parse_problem(data, name=name)))
+    hand = stu.HandGeometry.from_spec(graspopt.load_problem(f"{root}/problems/stu_soccer_ball.toml").gripper)
+    ranges = {
+        "bohe": (stu.r_min_bohe(hand) * 1e3 + 2.0, stu.r_max_bohe(hand) * 1e3 - 15.0, (50, 600), (0.4, 0.8), soccer),
+        "sohe": (stu.r_sohe(hand) * 1e3 + 0.3, 8.0, (3, 30), (0.3, 0.6), pen),
+    }
+    for mode, (seed, n) in SEEDS.items():
+        lo, hi, masses, mus, b = ranges[mode]
+        rng = np.random.default_rng(seed)
+        for _ in range(n):
+            r_mm, m_g, mu = float(rng.uniform(lo, hi)), float(rng.uniform(*masses)), float(rng.uniform(*mus))
+            data = copy.deepcopy(b)
+            data["object"].update(radius_mm=round(r_mm, 2), mass_g=round(m_g, 1), friction=round(mu, 3))
+            if mode == "bohe":
+                data["task"]["required_force_n"] = BOHE_REQUIRED_N
+            data["name"] = f"held-out {mode} R={r_mm:.1f} mm m={m_g:.0f} g mu={mu:.2f}"
+            out.append((data["name"], parse_problem(data, name=data["name"])))
+    return out
+
+
+def run_campaign(problems: list[tuple[str, Any]], rate: float = 1.0, start: str = "open") -> list[HeldOutRow]:
+    """Plan and validate each problem (module docstring); one row per direction, or one refused row."""
+    import graspopt
+    from graspopt.errors import Infeasible
+    from graspopt.validation import validate
+
+    rows = []
+    for name, prob in problems:
+        try:
+            plan = graspopt.plan(prob)
+        except Infeasible as e:
+            rows.append(HeldOutRow(name, "-", None, None, None, f"refused: {e}"))
+            continue
+        res = validate(prob, plan, rate=rate, start=start)
+        for d in res.directions:
+            rows.append(
+                HeldOutRow(name, d.name, d.resistible_force_n, d.sim_first_slip_n, d.first_slip_ratio, d.status)
+            )
+        log.info("held-out %s: %s", name, [(d.name, d.first_slip_ratio) for d in res.directions])
+    return rows
+
+
+if __name__ == "__main__":  # pragma: no cover - a measurement script
+    import sys
+
+    import graspopt.mechanics.stu.formed_state as fs
+
+    if len(sys.argv) > 1:
+        fs.SHEARED_LIPS = sys.argv[1] != "0"
+    for row in run_campaign(held_out_problems()):
+        print(row, flush=True)
