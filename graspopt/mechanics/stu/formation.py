@@ -59,6 +59,8 @@ __all__ = ["LIP_REACH_M", "FingerChain", "Formation", "formation", "body_clearan
 #: millimetre to about 1 mm under vacuum; not measured here). With the harness's scene MuJoCo measured cups of
 #: four-set grasps hovering 0.15-0.53 mm off the object (shared notes).
 LIP_REACH_M = 0.5e-3
+#: halvings of each cup's seal stroke between the closing's recorded strokes (:func:`formation`): 2^-12 of a step
+SEAL_BISECTIONS = 12
 SIDES = ("right", "left")
 
 
@@ -207,6 +209,44 @@ class Formation:
         return out
 
 
+def _refine_seals(chain, c, radius, sphere, reach, shape, touch, strokes, states, sealed_at, sealed_q, steps) -> None:
+    """Each sealed cup's seal stroke, bisected (:data:`SEAL_BISECTIONS` halvings) between the closing's recorded
+    stroke before it (free closing: its grid; in contact: the step before) and the one at which it was recorded, to
+    where its gap reaches the lip's reach; ``sealed_at`` and ``sealed_q`` updated in place (where the lip sticks,
+    :mod:`graspopt.mechanics.stu.formed_state`)."""
+    s_free = strokes[0]
+
+    def q_at(s: float) -> np.ndarray:
+        if touch is None or s <= touch:
+            return np.minimum(s * shape, chain.upper)
+        i = min(max(int(np.searchsorted(strokes, s)), 1), len(strokes) - 1)
+        a = (s - strokes[i - 1]) / (strokes[i] - strokes[i - 1])
+        return _equilibrium(chain, (1.0 - a) * states[i - 1] + a * states[i], s, c, radius, sphere)[0]
+
+    def gap(s: float, j: int) -> tuple[float, np.ndarray]:
+        qs = q_at(s)
+        return float(_gaps(chain, qs, c, radius, sphere, True, jac=False)[0][j]), qs
+
+    for j in np.flatnonzero(np.isfinite(sealed_at) & (sealed_at > 0)):
+        hi = float(sealed_at[j])
+        if touch is None or hi <= s_free:
+            lo = max(0.0, hi - s_free / (max(2, steps) - 1))
+        else:
+            lo = max(float(touch), hi - (strokes[-1] - float(touch)) / steps)
+        if gap(lo, j)[0] <= reach:
+            continue
+        q_hi = None
+        for _ in range(SEAL_BISECTIONS):
+            mid = 0.5 * (lo + hi)
+            g, qm = gap(mid, j)
+            if g <= reach:
+                hi, q_hi = mid, qm
+            else:
+                lo = mid
+        if q_hi is not None:
+            sealed_at[j], sealed_q[j] = hi, q_hi
+
+
 def _free_shape(chain: FingerChain) -> np.ndarray:
     """Joint angles per unit stroke of the free finger: ``q_j = λ d / k_j`` with ``d Σ q_j = s``."""
     c = 1.0 / chain.k
@@ -305,6 +345,7 @@ def formation(
                     a, x1, f1 = x1, x2, f2
                     x2 = a + r * (b - a)
                     f2 = g_at(x2)
+    _refine_seals(chain, c, radius, sphere, lip_reach, shape, touch, strokes, states, sealed_at, sealed_q, steps)
     gb = _gaps(chain, q, c, radius, sphere, False)[0]
     gc = _gaps(chain, q, c, radius, sphere, True)[0]
     return Formation(

@@ -53,9 +53,10 @@ class HeldOutRow:
     status: str
 
 
-def held_out_problems(root: str = ".") -> list[tuple[str, Any]]:
+def held_out_problems(root: str = ".", lip_shear: bool | None = None) -> list[tuple[str, Any]]:
     """``(name, Problem)`` of the held-out objects (module docstring), parsed from the shipped soccer ball and
-    fountain pen files under ``root`` with the object replaced."""
+    fountain pen files under ``root`` with the object replaced; ``lip_shear`` sets the tasks' key of that name
+    (``None``: the files' own)."""
     import graspopt
     from graspopt.io.problem import parse_problem
     from graspopt.mechanics.stu import geometry as stu
@@ -66,6 +67,9 @@ def held_out_problems(root: str = ".") -> list[tuple[str, Any]]:
 
     out = []
     soccer, pen = base("stu_soccer_ball"), base("stu_fountain_pen")
+    if lip_shear is not None:
+        for b in (soccer, pen):
+            b["task"]["lip_shear"] = bool(lip_shear)
     for name, r_mm, m_g, mu in HELD_OUT:
         data = copy.deepcopy(soccer)
         data["name"] = name
@@ -116,9 +120,7 @@ def run_campaign(problems: list[tuple[str, Any]], rate: float = 1.0, start: str 
 if __name__ == "__main__":  # pragma: no cover - a measurement script
     import sys
 
-    import graspopt.mechanics.stu.formed_state as fs
-
-    if len(sys.argv) > 1:
-        fs.SHEARED_LIPS = sys.argv[1] != "0"
-    for row in run_campaign(held_out_problems()):
-        print(row, flush=True)
+    shear = None if len(sys.argv) < 2 else sys.argv[1] != "0"  # argument 1/0: every task's lip_shear on/off
+    for item in held_out_problems(lip_shear=shear):
+        for row in run_campaign([item]):
+            print(row, flush=True)
