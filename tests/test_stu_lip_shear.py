@@ -2,10 +2,11 @@
 sheared_lips`; issue 23 point 3).
 
 Independent numbers:
-- a cup that seals at the reference stroke itself has not been sheared: its lip spans the gap to the object's
-  nearest surface point, so by the spring law of the hold statics (``k_t = k_n / 3``, ``k_n``) its preload is
-  ``K_c R_cᵀ (a - p)`` with ``a = c + R (p - c)/|p - c|`` on the sphere: recomputed here from the cup's position
-  and frame alone (closed form, no anchors read);
+- a cup that seals with the hand still open (``q = 0``) sticks at the sphere's point nearest its open position,
+  ``a = c + R (p_0 - c)/|p_0 - c|``; by the spring law of the hold statics (``k_t = k_n / 3``, ``k_n``, the rim's
+  ``k_n r²/2`` and ``k_t r²``) its preload at the formed configuration is ``K_c R_cᵀ (p_f - a)`` and
+  ``K_rot R_cᵀ θ`` (θ the cup's turn since q = 0): recomputed here from the URDF's frames at the two
+  configurations alone (closed form, no anchors read);
 - every cup's preload as the planner certifies it (``w_ref`` of the reference statics, NumPy) against the
   nonlinear hold model's lip forces at the same configuration (the compiled residual kernel of
   :class:`graspopt.mechanics.stu.hold_eval.HoldEvaluator`, a second code path of the same springs);
@@ -34,24 +35,31 @@ def soccer():
     return prob, model, wrap, ref
 
 
-def test_a_cup_sealed_at_the_reference_stroke_spans_its_gap(soccer):
+def test_a_cup_sealed_at_the_open_hand_is_sheared_by_the_whole_closing(soccer):
+    """The soccer ball's tip cups come within the lip's reach with the hand still open (q = 0): their lips stick at
+    the sphere's point nearest the straight finger's cup and the closing shears them from there. Closed form from
+    the URDF's cup frames at q = 0 and at the formed configuration only (no anchor read)."""
     prob, model, wrap, ref = soccer
     st, f = ref.st, ref.formation
-    at_ref = [n for n in st.names if n.startswith("right_") and f.cup_sealed_at[f.cup_names.index(n.split("_cup_")[1])]
-              >= ref.stroke * (1 - 1e-12)]  # fmt: skip
-    assert at_ref, "the soccer ball's base cups seal at the reference stroke (the closing's last step)"
-    kn = prob.gripper.contact_stiffness
+    at_open = [n for n in st.names if f.cup_sealed_at[f.cup_names.index(n.split("_cup_")[1])] == 0.0]
+    assert at_open, "the soccer ball's tip cups seal at the open hand"
+    kn, r = prob.gripper.contact_stiffness, prob.gripper.cup_radius
     k = np.array([kn / 3.0, kn / 3.0, kn])
+    krot = np.array([kn * r**2 / 2, kn * r**2 / 2, kn / 3.0 * r**2])
     c, R = np.asarray(wrap.center, dtype=float), prob.object.radius
-    pos, rot, _ = model.frame_kinematics(ref.wrap.q, at_ref)
-    for i, n in enumerate(at_ref):
-        p, F = pos[i], st.frames[st.names.index(n)]
-        a = c + R * (p - c) / np.linalg.norm(p - c)  # the sphere's nearest point: where the lip reaches
-        expect = k * (F.T @ (p - a))
-        got = st.w_ref[st.names.index(n), :3]
-        assert got == pytest.approx(expect, abs=1e-9), n
-        # a hovering cup on a sphere: its lip stretched over the gap pulls the object (about k_n x 0.1 mm)
-        assert got[2] < -0.1
+    p0, R0, _ = model.frame_kinematics(np.zeros_like(ref.wrap.q), at_open)  # the open hand
+    pf, Rf, _ = model.frame_kinematics(ref.wrap.q, at_open)  # the formed configuration
+    for i, n in enumerate(at_open):
+        a = c + R * (p0[i] - c) / np.linalg.norm(p0[i] - c)  # where the lip reached the sphere
+        F = st.frames[st.names.index(n)]
+        got = st.w_ref[st.names.index(n)]
+        assert got[:3] == pytest.approx(k * (F.T @ (pf[i] - a)), abs=1e-9), n
+        # the link's turn since the open hand bends the rim: one small rotation about the cup's t1 axis
+        dR = Rf[i] @ R0[i].T
+        ang = np.arccos(np.clip((np.trace(dR) - 1.0) / 2.0, -1.0, 1.0))
+        axis = np.array([dR[2, 1] - dR[1, 2], dR[0, 2] - dR[2, 0], dR[1, 0] - dR[0, 1]]) / (2.0 * np.sin(ang))
+        assert got[3:] == pytest.approx(krot * (F.T @ (ang * axis)), abs=1e-12), n
+        assert np.hypot(got[0], got[1]) > 0.1  # N: sheared by the closing (0.37 N measured)
 
 
 def test_certified_preload_is_the_nonlinear_models_lip_force(soccer):

@@ -59,8 +59,8 @@ __all__ = ["LIP_REACH_M", "FingerChain", "Formation", "formation", "body_clearan
 #: millimetre to about 1 mm under vacuum; not measured here). With the harness's scene MuJoCo measured cups of
 #: four-set grasps hovering 0.15-0.53 mm off the object (shared notes).
 LIP_REACH_M = 0.5e-3
-#: halvings of each cup's seal stroke between the closing's recorded strokes (:func:`formation`): 2^-12 of a step
-SEAL_BISECTIONS = 12
+#: halvings of each cup's seal stroke between the closing's recorded strokes (:func:`formation`): 2^-8 of a step
+SEAL_BISECTIONS = 8
 SIDES = ("right", "left")
 
 
@@ -263,9 +263,12 @@ def formation(
     lip_reach: float = LIP_REACH_M,
     steps: int = 12,
     params: Any = None,
+    refine_seals: bool = False,
 ) -> Formation:
     """Close the hand from the open configuration to ``stroke`` [m] around an object of ``radius`` [m] centred on the
-    axis at ``z = center_z`` [m] (module docstring). ``sphere``: the object's shape (else a cylinder along x)."""
+    axis at ``z = center_z`` [m] (module docstring). ``sphere``: the object's shape (else a cylinder along x).
+    ``refine_seals``: each cup's seal stroke bisected to where its gap reaches the reach (:func:`_refine_seals`;
+    else the first recorded stroke within it), for the lips that stick where they sealed."""
 
     if not (math.isfinite(stroke) and stroke >= 0):
         raise InvalidInput(f"formation: stroke = {stroke!r} m: expected >= 0", key="stroke", value=stroke)
@@ -345,7 +348,8 @@ def formation(
                     a, x1, f1 = x1, x2, f2
                     x2 = a + r * (b - a)
                     f2 = g_at(x2)
-    _refine_seals(chain, c, radius, sphere, lip_reach, shape, touch, strokes, states, sealed_at, sealed_q, steps)
+    if refine_seals:
+        _refine_seals(chain, c, radius, sphere, lip_reach, shape, touch, strokes, states, sealed_at, sealed_q, steps)
     gb = _gaps(chain, q, c, radius, sphere, False)[0]
     gc = _gaps(chain, q, c, radius, sphere, True)[0]
     return Formation(

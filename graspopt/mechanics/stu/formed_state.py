@@ -68,7 +68,9 @@ def formed_reference(
     geom = STUGeometry.from_spec(spec)
     s_ref = float(np.max(st.D.T @ st.q))
     sphere = kind == "sphere"
-    f = formation(spec, wrap.radius, float(wrap.center[2]), s_ref, sphere=sphere, lip_reach=lip_reach)
+    sheared = SHEARED_LIPS if sheared is None else bool(sheared)
+    f = formation(spec, wrap.radius, float(wrap.center[2]), s_ref, sphere=sphere, lip_reach=lip_reach,
+                  refine_seals=sheared)  # fmt: skip
     names = [fr.name for fr in wrap.frames]
     sealed = {n for v in f.sealed(tuple(names)).values() for n in v}
     unsealed = tuple(n for n in names if n not in sealed)
@@ -103,7 +105,7 @@ def formed_reference(
     st_f = finger_statics(model, wrap_f, st.params, st.cup_radius, geom.segment_length, geom.root_joints)
     bm = body_model(spec, model, q, wrap.center, wrap.radius, sphere=sphere)
     st_f = replace(st_f, body_model=replace(bm, g0=np.zeros_like(bm.g0)))  # the closing's overlaps, as they are
-    if SHEARED_LIPS if sheared is None else sheared:
+    if sheared:
         st_f = sheared_lips(st_f, model, f, q, keep, wrap.center, wrap.radius, sphere, expand)
     return FormedReference(st=st_f, wrap=wrap_f, formation=f, stroke=s_ref, unsealed=unsealed)
 

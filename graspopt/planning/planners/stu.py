@@ -260,7 +260,9 @@ def _plan_stu(problem: Problem, left_out: frozenset[str], budget) -> Plan:
 
     t_solve = time.perf_counter()
     sf, req = task.safety_factor, task.required_force
-    common = dict(mu=mu, cup_area=cup_area, vacuum_max=grip.vacuum_max)
+    common = dict(
+        mu=mu, cup_area=cup_area, vacuum_max=grip.vacuum_max, stroke_min=ref.stroke if task.lip_shear else 0.0
+    )
 
     socps: dict[str, StaticsSOCP] = {}  # one per structure: re-solved with new numbers (StaticsSOCP.update)
 

@@ -69,11 +69,15 @@ class StaticsProblem:
     body_compressive: bool = False
     #: ``min_vacuum`` at the given ``stroke`` (else the stroke is chosen too)
     fix_stroke: bool = False
+    #: the least stroke [m] a chosen stroke may take (the closing's reference stroke where the lips stick where they
+    #: sealed on the way there, ``lip_shear``: a shorter stroke is a closing that never sealed them so)
+    stroke_min: float = 0.0
 
     def __post_init__(self) -> None:
         if self.objective not in OBJECTIVES:
             raise InvalidInput(f"objective = {self.objective!r}: expected one of {OBJECTIVES}", key="objective")
-        for k, unit in (("mu", None), ("cup_area", "mm2"), ("vacuum", "kPa"), ("stroke", "mm"), ("force", "N")):
+        for k, unit in (("mu", None), ("cup_area", "mm2"), ("vacuum", "kPa"), ("stroke", "mm"), ("force", "N"),
+                        ("stroke_min", "mm")):  # fmt: skip
             v = getattr(self, k)
             if v is None and k == "stroke":
                 if self.objective == "max_load":
@@ -200,7 +204,7 @@ class StaticsSOCP:
         bt = b[row : row + 4 * St].reshape(St, 2, 2)
         bt[:, :, 0], bt[:, :, 1] = mp.lam0[None, :], T - mp.lam0[None, :]
         row += 4 * St
-        A[row, 2] = -1.0  # s >= 0
+        A[row, 2], b[row] = -1.0, -prob.stroke_min  # s >= stroke_min (>= 0)
         A[row + 1, 1] = -1.0  # p >= 0
         A[row + 2, 1], b[row + 2] = 1.0, 1.0  # p <= 1
         row += 3
@@ -388,7 +392,7 @@ class CvxpyStatics:
         self.stroke_fix = cp.Parameter(nonneg=True, value=prob.stroke or 0.0)
         self.t, self.p, self.s = cp.Variable(), cp.Variable(), cp.Variable()
         pref, S, r = prob.vacuum_max, prob.cup_area, st.cup_radius
-        cons = [self.s >= 0, self.p >= 0, self.p <= 1]
+        cons = [self.s >= prob.stroke_min, self.p >= 0, self.p <= 1]
         if prob.objective == "max_load":
             cons += [self.p == self.fixed]
             if prob.stroke is not None:
