@@ -209,44 +209,6 @@ class Formation:
         return out
 
 
-def _refine_seals(chain, c, radius, sphere, reach, shape, touch, strokes, states, sealed_at, sealed_q, steps) -> None:
-    """Each sealed cup's seal stroke, bisected (:data:`SEAL_BISECTIONS` halvings) between the closing's recorded
-    stroke before it (free closing: its grid; in contact: the step before) and the one at which it was recorded, to
-    where its gap reaches the lip's reach; ``sealed_at`` and ``sealed_q`` updated in place (where the lip sticks,
-    :mod:`graspopt.mechanics.stu.formed_state`)."""
-    s_free = strokes[0]
-
-    def q_at(s: float) -> np.ndarray:
-        if touch is None or s <= touch:
-            return np.minimum(s * shape, chain.upper)
-        i = min(max(int(np.searchsorted(strokes, s)), 1), len(strokes) - 1)
-        a = (s - strokes[i - 1]) / (strokes[i] - strokes[i - 1])
-        return _equilibrium(chain, (1.0 - a) * states[i - 1] + a * states[i], s, c, radius, sphere)[0]
-
-    def gap(s: float, j: int) -> tuple[float, np.ndarray]:
-        qs = q_at(s)
-        return float(_gaps(chain, qs, c, radius, sphere, True, jac=False)[0][j]), qs
-
-    for j in np.flatnonzero(np.isfinite(sealed_at) & (sealed_at > 0)):
-        hi = float(sealed_at[j])
-        if touch is None or hi <= s_free:
-            lo = max(0.0, hi - s_free / (max(2, steps) - 1))
-        else:
-            lo = max(float(touch), hi - (strokes[-1] - float(touch)) / steps)
-        if gap(lo, j)[0] <= reach:
-            continue
-        q_hi = None
-        for _ in range(SEAL_BISECTIONS):
-            mid = 0.5 * (lo + hi)
-            g, qm = gap(mid, j)
-            if g <= reach:
-                hi, q_hi = mid, qm
-            else:
-                lo = mid
-        if q_hi is not None:
-            sealed_at[j], sealed_q[j] = hi, q_hi
-
-
 def _free_shape(chain: FingerChain) -> np.ndarray:
     """Joint angles per unit stroke of the free finger: ``q_j = λ d / k_j`` with ``d Σ q_j = s``."""
     c = 1.0 / chain.k
@@ -264,15 +226,22 @@ def formation(
     steps: int = 12,
     params: Any = None,
     refine_seals: bool = False,
+    stick: bool = False,
 ) -> Formation:
     """Close the hand from the open configuration to ``stroke`` [m] around an object of ``radius`` [m] centred on the
     axis at ``z = center_z`` [m] (module docstring). ``sphere``: the object's shape (else a cylinder along x).
     ``refine_seals``: each cup's seal stroke bisected to where its gap reaches the reach (:func:`_refine_seals`;
-    else the first recorded stroke within it), for the lips that stick where they sealed."""
+    else the first recorded stroke within it), for the lips that stick where they sealed. ``stick``: the sealed
+    lips stick on the object from their seal on and hold the finger as it closes on
+    (:func:`~graspopt.mechanics.stu.formation_stick.stuck_closing`; the final state and the seals are its own)."""
 
     if not (math.isfinite(stroke) and stroke >= 0):
         raise InvalidInput(f"formation: stroke = {stroke!r} m: expected >= 0", key="stroke", value=stroke)
     chain = finger_chain(spec, params, FORMATION_SEGMENTS_MAX)
+    if stick:
+        from graspopt.mechanics.stu.statics import FingerParameters
+
+        kn = (params or FingerParameters.from_spec(spec)).contact_stiffness
     c = np.array([0.0, float(center_z)])
     shape = _free_shape(chain)
 
@@ -348,8 +317,14 @@ def formation(
                     a, x1, f1 = x1, x2, f2
                     x2 = a + r * (b - a)
                     f2 = g_at(x2)
-    if refine_seals:
-        _refine_seals(chain, c, radius, sphere, lip_reach, shape, touch, strokes, states, sealed_at, sealed_q, steps)
+    if stick:  # the sealed lips stuck where they sealed hold the finger on the rest of the closing
+        from graspopt.mechanics.stu.formation_stick import stuck_closing
+
+        q = stuck_closing(chain, c, radius, sphere, lip_reach, stroke, shape, cup_gap, sealed_at, sealed_q, kn)
+    elif refine_seals:
+        from graspopt.mechanics.stu.formation_stick import refine_seals as _refine
+
+        _refine(chain, c, radius, sphere, lip_reach, shape, touch, strokes, states, sealed_at, sealed_q, steps)
     gb = _gaps(chain, q, c, radius, sphere, False)[0]
     gc = _gaps(chain, q, c, radius, sphere, True)[0]
     return Formation(
@@ -382,11 +357,25 @@ FORMATION_SEGMENTS_MAX = 50
 GOLDEN_STEPS = 6
 
 
-def _equilibrium(chain: FingerChain, q0: np.ndarray, s: float, c: np.ndarray, radius: float, sphere: bool):
+def _equilibrium(
+    chain: FingerChain, q0: np.ndarray, s: float, c: np.ndarray, radius: float, sphere: bool, springs: Any = None
+):
     """The closing's state at stroke ``s``: ``min ½ qᵀKq + ½ k_p Σ min(0, g_i)² + ½ k_l Σ (limit violations)²`` on
     ``d Σ q = s`` by Gauss-Newton on its KKT system (the penalties stand for the constraints of the module
-    docstring), from ``q0``, with a backtracking line search on the energy. Returns ``(q, converged)``."""
+    docstring), from ``q0``, with a backtracking line search on the energy. ``springs``: ``(cups (k,), anchors (k, 2),
+    stiffness (k, 2, 2))``, sealed lips stuck at their anchors (``+ ½ Σ (p - a)ᵀ K (p - a)``,
+    :mod:`graspopt.mechanics.stu.formation_stick`). Returns ``(q, converged)``."""
     n, d = chain.n, chain.arm
+
+    def lips(q: np.ndarray, jac: bool):
+        if springs is None or not len(springs[0]):
+            return 0.0, None, None
+        pl, Jl = chain.points(q, chain.cup_seg[springs[0]], chain.cup_xi[springs[0]], jac)
+        dl = pl - springs[1]
+        Kd = np.einsum("kij,kj->ki", springs[2], dl)
+        if not jac:
+            return 0.5 * float(np.sum(dl * Kd)), None, None
+        return 0.0, np.einsum("kin,ki->n", Jl, Kd), np.einsum("kin,kij,kjm->nm", Jl, springs[2], Jl)
 
     seg = np.concatenate([chain.body_seg, chain.cup_seg])
     xi = np.concatenate([chain.body_xi, chain.cup_xi])
@@ -397,7 +386,8 @@ def _equilibrium(chain: FingerChain, q0: np.ndarray, s: float, c: np.ndarray, ra
         dd = pp - c
         pen = np.sum(np.minimum(np.sqrt(np.sum(dd * dd, axis=1) + x2) - radius, 0.0) ** 2)
         lim = np.sum(np.minimum(q, 0.0) ** 2) + np.sum(np.maximum(q - chain.upper, 0.0) ** 2)
-        return 0.5 * float(chain.k @ (q * q)) + 0.5 * PENALTY_N_PER_M * pen + 0.5 * LIMIT_NM_PER_RAD * lim
+        e = 0.5 * float(chain.k @ (q * q)) + 0.5 * PENALTY_N_PER_M * pen + 0.5 * LIMIT_NM_PER_RAD * lim
+        return e + lips(q, False)[0]
 
     q = q0 + (s - d * q0.sum()) / (d * n)  # onto the stroke
     e_prev = None
@@ -414,6 +404,9 @@ def _equilibrium(chain: FingerChain, q0: np.ndarray, s: float, c: np.ndarray, ra
         lo, hi = q < 0, q > chain.upper
         grad += LIMIT_NM_PER_RAD * (np.minimum(q, 0.0) + np.maximum(q - chain.upper, 0.0))
         H[np.diag_indices(n)] += LIMIT_NM_PER_RAD * (lo | hi)
+        _, gl, Hl = lips(q, True)
+        if gl is not None:
+            grad, H = grad + gl, H + Hl
         # KKT of the stroke's equality: [H  d1; d1ᵀ 0] [dq; λ] = [-grad; s - d Σ q]
         A = np.zeros((n + 1, n + 1))
         A[:n, :n], A[:n, n], A[n, :n] = H, d, d

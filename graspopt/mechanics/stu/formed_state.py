@@ -50,6 +50,9 @@ class FormedReference:
 #: the default of :func:`formed_reference`'s ``sheared`` (the planner passes the task's ``lip_shear``): ``True`` the
 #: lips stuck where they sealed and sheared since; ``False`` at rest at the reference stroke
 SHEARED_LIPS = False
+#: with ``sheared``: the closing itself with the sealed lips stuck (:func:`~graspopt.mechanics.stu.formation_stick.
+#: stuck_closing`; ``False``: the frictionless closing's seals and configuration, the lips stuck only from there)
+STUCK_CLOSING = True
 
 
 def formed_reference(
@@ -70,7 +73,7 @@ def formed_reference(
     sphere = kind == "sphere"
     sheared = SHEARED_LIPS if sheared is None else bool(sheared)
     f = formation(spec, wrap.radius, float(wrap.center[2]), s_ref, sphere=sphere, lip_reach=lip_reach,
-                  refine_seals=sheared)  # fmt: skip
+                  refine_seals=sheared, stick=sheared and STUCK_CLOSING)  # fmt: skip
     names = [fr.name for fr in wrap.frames]
     sealed = {n for v in f.sealed(tuple(names)).values() for n in v}
     unsealed = tuple(n for n in names if n not in sealed)
