@@ -22,14 +22,36 @@ def rows():
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="MEASURED")
+def test_open_start_first_slip_on_held_out_bohe_objects(rows):
+    """The BOHE balls the planner plans (ring cups): measured 1.13-2.77 over 6 objects, 12 directions (before the
+    lips stuck where they sealed: 0.81 at the 101.5 mm ball's F2)."""
+    bohe = [r for r in rows if r.ratio is not None and "sohe" not in r.problem]
+    assert len(bohe) >= 12
+    low = [(r.problem, r.direction, r.ratio) for r in bohe if r.ratio < 0.98]
+    assert not low, low
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(
+    strict=True,
+    reason="measured (issue 23 point 3): the SOHE cylinders' F1 first slips at 0.926 (R 5.7 mm) and 0.928 (R 7.9 mm) "
+    "x the certificate from the open hand, with or without the lips stuck (0.929 / 0.931 before): MuJoCo's tip cups "
+    "land where the planner's closing does not put them (the first-touch angle), not a lip preload",
+)
 def test_open_start_first_slip_on_held_out_objects(rows):
     low = [(r.problem, r.direction, r.ratio) for r in rows if r.ratio is not None and r.ratio < 0.98]
     assert not low, low
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="REFUSED")
+@pytest.mark.xfail(
+    strict=True,
+    reason="measured: with the lips stuck the volleyball (104.7 mm, 270 g) and the size-4 soccer ball (103.1 mm, "
+    "370 g) are refused at 1.5 x 1.6 N (F2 1.42 and 2.17 N at 80 kPa), where MuJoCo from the open hand holds the plans of "
+    "the lips-at-rest model to 2.57 N and 3.11 N at 63.6 and 57.4 kPa. Not located; the volleyball's tip "
+    "cups' rim bending preload takes 0.0105 of their 0.0128 N m bound; on the 110 mm ball MuJoCo's tip rims carry "
+    "0.003 N m after closing against the planner's 0.007",
+)
 def test_every_held_out_object_is_planned(rows):
     refused = [r.problem for r in rows if r.ratio is None]
     assert not refused, refused
