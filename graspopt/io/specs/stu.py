@@ -105,3 +105,9 @@ class HalfEnvelopingSpec(Spec):
         doc="wall time after which the planner refuses at its next step (exit 1); the plan ends within about 2 s "
         "more, so every plan within 10 s (a caller may shorten the limit, not lengthen it)",
     )
+    lip_shear: bool = flag(
+        "lip_shear",
+        default=False,
+        doc="each cup's lip sticks where it sealed in the closing and the further winding shears it (a preload in "
+        "the hold statics and the cups' bounds); false: the lips at rest at the formed reference",
+    )

@@ -59,6 +59,8 @@ __all__ = ["LIP_REACH_M", "FingerChain", "Formation", "formation", "body_clearan
 #: millimetre to about 1 mm under vacuum; not measured here). With the harness's scene MuJoCo measured cups of
 #: four-set grasps hovering 0.15-0.53 mm off the object (shared notes).
 LIP_REACH_M = 0.5e-3
+#: halvings of each cup's seal stroke between the closing's recorded strokes (:func:`formation`): 2^-8 of a step
+SEAL_BISECTIONS = 8
 SIDES = ("right", "left")
 
 
@@ -178,7 +180,8 @@ class Formation:
     ``first_touch_stroke`` [m] (``None``: nothing touches up to the final stroke), ``stroke`` the final stroke,
     ``q`` (N,) the formed right finger there, ``cup_names`` (right finger, ``"{set}{a|b}"``), ``cup_gap`` (m,) each
     cup's smallest gap on the way [m], ``cup_sealed_at`` (m,) the stroke at which it sealed (``nan``: never),
-    ``body_clearance`` [m] the body's smallest clearance at the final stroke, ``lip_reach`` [m], ``strokes`` the
+    ``cup_sealed_q`` (m, N) the finger's joints at that stroke (``nan`` rows: never; where the lip stuck on the
+    object, :mod:`graspopt.mechanics.stu.formed_state`), ``body_clearance`` [m] the body's smallest clearance at the final stroke, ``lip_reach`` [m], ``strokes`` the
     continuation's strokes, ``converged`` (every step's solver succeeded)."""
 
     first_touch_stroke: float | None
@@ -192,6 +195,7 @@ class Formation:
     lip_reach: float
     strokes: np.ndarray
     converged: bool
+    cup_sealed_q: np.ndarray | None = None
 
     def sealed(self, planned: tuple[str, ...] | None = None) -> dict[str, list[str]]:
         """Per finger the sealed cups' URDF names (``{side}_cup_{set}{a|b}``; both fingers alike), optionally
@@ -221,13 +225,23 @@ def formation(
     lip_reach: float = LIP_REACH_M,
     steps: int = 12,
     params: Any = None,
+    refine_seals: bool = False,
+    stick: bool = False,
 ) -> Formation:
     """Close the hand from the open configuration to ``stroke`` [m] around an object of ``radius`` [m] centred on the
-    axis at ``z = center_z`` [m] (module docstring). ``sphere``: the object's shape (else a cylinder along x)."""
+    axis at ``z = center_z`` [m] (module docstring). ``sphere``: the object's shape (else a cylinder along x).
+    ``refine_seals``: each cup's seal stroke bisected to where its gap reaches the reach (:func:`_refine_seals`;
+    else the first recorded stroke within it), for the lips that stick where they sealed. ``stick``: the sealed
+    lips stick on the object from their seal on and hold the finger as it closes on
+    (:func:`~graspopt.mechanics.stu.formation_stick.stuck_closing`; the final state and the seals are its own)."""
 
     if not (math.isfinite(stroke) and stroke >= 0):
         raise InvalidInput(f"formation: stroke = {stroke!r} m: expected >= 0", key="stroke", value=stroke)
     chain = finger_chain(spec, params, FORMATION_SEGMENTS_MAX)
+    if stick:
+        from graspopt.mechanics.stu.statics import FingerParameters
+
+        kn = (params or FingerParameters.from_spec(spec)).contact_stiffness
     c = np.array([0.0, float(center_z)])
     shape = _free_shape(chain)
 
@@ -251,12 +265,14 @@ def formation(
     m = len(chain.cup_names)
     cup_gap = np.full(m, np.inf)
     sealed_at = np.full(m, np.nan)
+    sealed_q = np.full((m, chain.n), np.nan)
 
     def record(q: np.ndarray, s: float) -> np.ndarray:
         gc = _gaps(chain, q, c, radius, sphere, True)[0]
         np.minimum(cup_gap, gc, out=cup_gap)
         new = np.isnan(sealed_at) & (gc <= lip_reach)
         sealed_at[new] = s
+        sealed_q[new] = q
         return gc
 
     # free closing up to the first touch: record the cups on the way (a cup may come within reach before touching)
@@ -301,6 +317,14 @@ def formation(
                     a, x1, f1 = x1, x2, f2
                     x2 = a + r * (b - a)
                     f2 = g_at(x2)
+    if stick:  # the sealed lips stuck where they sealed hold the finger on the rest of the closing
+        from graspopt.mechanics.stu.formation_stick import stuck_closing
+
+        q = stuck_closing(chain, c, radius, sphere, lip_reach, stroke, shape, cup_gap, sealed_at, sealed_q, kn)
+    elif refine_seals:
+        from graspopt.mechanics.stu.formation_stick import refine_seals as _refine
+
+        _refine(chain, c, radius, sphere, lip_reach, shape, touch, strokes, states, sealed_at, sealed_q, steps)
     gb = _gaps(chain, q, c, radius, sphere, False)[0]
     gc = _gaps(chain, q, c, radius, sphere, True)[0]
     return Formation(
@@ -315,6 +339,7 @@ def formation(
         lip_reach=float(lip_reach),
         strokes=np.array(strokes),
         converged=ok,
+        cup_sealed_q=sealed_q,
     )
 
 
@@ -332,11 +357,25 @@ FORMATION_SEGMENTS_MAX = 50
 GOLDEN_STEPS = 6
 
 
-def _equilibrium(chain: FingerChain, q0: np.ndarray, s: float, c: np.ndarray, radius: float, sphere: bool):
+def _equilibrium(
+    chain: FingerChain, q0: np.ndarray, s: float, c: np.ndarray, radius: float, sphere: bool, springs: Any = None
+):
     """The closing's state at stroke ``s``: ``min ½ qᵀKq + ½ k_p Σ min(0, g_i)² + ½ k_l Σ (limit violations)²`` on
     ``d Σ q = s`` by Gauss-Newton on its KKT system (the penalties stand for the constraints of the module
-    docstring), from ``q0``, with a backtracking line search on the energy. Returns ``(q, converged)``."""
+    docstring), from ``q0``, with a backtracking line search on the energy. ``springs``: ``(cups (k,), anchors (k, 2),
+    stiffness (k, 2, 2))``, sealed lips stuck at their anchors (``+ ½ Σ (p - a)ᵀ K (p - a)``,
+    :mod:`graspopt.mechanics.stu.formation_stick`). Returns ``(q, converged)``."""
     n, d = chain.n, chain.arm
+
+    def lips(q: np.ndarray, jac: bool):
+        if springs is None or not len(springs[0]):
+            return 0.0, None, None
+        pl, Jl = chain.points(q, chain.cup_seg[springs[0]], chain.cup_xi[springs[0]], jac)
+        dl = pl - springs[1]
+        Kd = np.einsum("kij,kj->ki", springs[2], dl)
+        if not jac:
+            return 0.5 * float(np.sum(dl * Kd)), None, None
+        return 0.0, np.einsum("kin,ki->n", Jl, Kd), np.einsum("kin,kij,kjm->nm", Jl, springs[2], Jl)
 
     seg = np.concatenate([chain.body_seg, chain.cup_seg])
     xi = np.concatenate([chain.body_xi, chain.cup_xi])
@@ -347,7 +386,8 @@ def _equilibrium(chain: FingerChain, q0: np.ndarray, s: float, c: np.ndarray, ra
         dd = pp - c
         pen = np.sum(np.minimum(np.sqrt(np.sum(dd * dd, axis=1) + x2) - radius, 0.0) ** 2)
         lim = np.sum(np.minimum(q, 0.0) ** 2) + np.sum(np.maximum(q - chain.upper, 0.0) ** 2)
-        return 0.5 * float(chain.k @ (q * q)) + 0.5 * PENALTY_N_PER_M * pen + 0.5 * LIMIT_NM_PER_RAD * lim
+        e = 0.5 * float(chain.k @ (q * q)) + 0.5 * PENALTY_N_PER_M * pen + 0.5 * LIMIT_NM_PER_RAD * lim
+        return e + lips(q, False)[0]
 
     q = q0 + (s - d * q0.sum()) / (d * n)  # onto the stroke
     e_prev = None
@@ -364,6 +404,9 @@ def _equilibrium(chain: FingerChain, q0: np.ndarray, s: float, c: np.ndarray, ra
         lo, hi = q < 0, q > chain.upper
         grad += LIMIT_NM_PER_RAD * (np.minimum(q, 0.0) + np.maximum(q - chain.upper, 0.0))
         H[np.diag_indices(n)] += LIMIT_NM_PER_RAD * (lo | hi)
+        _, gl, Hl = lips(q, True)
+        if gl is not None:
+            grad, H = grad + gl, H + Hl
         # KKT of the stroke's equality: [H  d1; d1ᵀ 0] [dq; λ] = [-grad; s - d Σ q]
         A = np.zeros((n + 1, n + 1))
         A[:n, :n], A[:n, n], A[n, :n] = H, d, d
