@@ -146,18 +146,21 @@ def test_sohe_tendon_wrap_is_the_free_fingers_equilibrium():
     assert w.bend == pytest.approx(q[:n_root].sum(), rel=1e-12)
 
 
-def test_sohe_pen_does_better_with_a_thinner_root():
+def test_sohe_pen_does_better_with_a_thinner_root(monkeypatch):
     """Paper 3: the joints' stiffness is configured (the board's thickness) so that the finger root moves before
     the fingertip, and the hand "performs better". On the pen (SOHE): with a uniform 1 mm board the tendon curls
     the finger evenly through more than a half turn before the tips reach the pen, and the grasp needs the
     motor's whole 40 N; with a thinner root the same pen needs less vacuum and less wire tension."""
+    from graspopt.planning.stu.budget import TimeBudget
+
     base = graspopt.load_problem(ROOT / "problems" / "stu_fountain_pen.toml")
 
     def plan(h_root_m):
         grip = dataclasses.replace(base.gripper, root_board_thickness=h_root_m)
-        # (past the schema's 8 s, set here only: the outcome asserted is the physics', not a loaded host's clock)
-        task = dataclasses.replace(base.task, plan_time_limit=120.0)
-        return graspopt.plan(dataclasses.replace(base, gripper=grip, task=task))
+        return graspopt.plan(dataclasses.replace(base, gripper=grip))
+
+    # the outcome asserted is the physics', not a loaded host's clock: the time bound is off here
+    monkeypatch.setattr(TimeBudget, "check", lambda self, where: None)
 
     w = wrap_sohe(dataclasses.replace(base.gripper, root_board_thickness=1.0e-3), base.object.radius)
     assert w.q.sum() / 2 > math.pi  # one finger's total turn [rad]
