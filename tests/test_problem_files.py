@@ -35,3 +35,14 @@ def test_schema_documented():
     assert not missing, "problems/README.md is stale; run graspopt schema --write problems/README.md: " + ", ".join(
         missing
     )
+
+
+def test_schema_tells_required_keys_from_optional_ones():
+    """A key without a default is required; one whose default is "none" (the planner chooses) is optional: the
+    sphere's radius must be given, the STU task's vacuum may be omitted."""
+    from graspopt.io.schema import describe, spec_class
+
+    rows = {r["key"]: r for r in describe(spec_class("object", "sphere"))}
+    assert rows["radius_mm"]["required"] and rows["friction"]["required"]
+    task = {r["key"]: r for r in describe(spec_class("task", "half-enveloping"))}
+    assert not task["vacuum_kpa"]["required"] and task["vacuum_kpa"]["default"] is None

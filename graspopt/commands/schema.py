@@ -46,7 +46,7 @@ def markdown(rows: dict) -> str:
             lines.append("| key | type | unit | range | default | meaning |")
             lines.append("| --- | --- | --- | --- | --- | --- |")
             for r in info["keys"]:
-                d = "required" if r["default"] is None else f"`{r['default']!r}`"
+                d = "required" if r["required"] else "none" if r["default"] is None else f"`{r['default']!r}`"
                 if isinstance(r["default"], float):
                     d = f"`{r['default']:g}`"
                 lines.append(f"| `{r['key']}` | {r['type']} | {r['unit'] or ''} | {r['range']} | {d} | {r['doc']} |")

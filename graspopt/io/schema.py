@@ -466,6 +466,7 @@ def describe(cls: type[Spec]) -> list[dict[str, Any]]:
                 "unit": m.unit,
                 "range": _range_text(m),
                 "default": d,
+                "required": f.default is MISSING and f.default_factory is MISSING,
                 "doc": m.doc,
                 **({"class_lo": m.class_lo, "class_hi": m.class_hi} if m.class_lo is not None else {}),
             }
