@@ -137,7 +137,9 @@ def test_run_fragile_over_modbus_against_the_emulator(tmp_path, capsys):
     plant = FragileObjectPlant(obj, gap=3e-3, law=PLAN_LAW)
     log = tmp_path / "modbus.csv"
     with ModbusEmulator(plant, time_scale=2.5, fluid_p0=0.0) as emu:
-        url = f"{emu.url}?period=0.002&io_rate=1000"
+        # (a 2 s request timeout: on a loaded host the emulator's thread may answer late; this test is about the
+        # grasp, the timeouts have their own tests)
+        url = f"{emu.url}?period=0.002&io_rate=1000&timeout=2"
         code, r = run_json(capsys, str(prob), "--driver", url, "--log", str(log))
         truth = plant.truth()
     assert code == 0 and r["outcome"] == "grasped", r

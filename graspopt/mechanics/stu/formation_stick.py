@@ -17,6 +17,9 @@ from __future__ import annotations
 
 import numpy as np
 
+#: halvings of each cup's seal stroke between the closing's recorded strokes (:func:`formation`): 2^-8 of a step
+SEAL_BISECTIONS = 8
+
 __all__ = ["STICK_STEPS", "refine_seals", "stuck_closing"]
 
 #: steps of the stroke from the open hand in :func:`stuck_closing` (a seal is resolved to one of them)
@@ -27,7 +30,7 @@ def stuck_closing(chain, c, radius, sphere, reach, stroke, shape, cup_gap, seale
     """The closing from the open hand to ``stroke`` with each sealed lip stuck where it sealed (module docstring);
     ``cup_gap``, ``sealed_at`` and ``sealed_q`` (:class:`~graspopt.mechanics.stu.formation.Formation`'s) are
     recomputed in place. Returns the formed right finger's joints (N,)."""
-    from graspopt.mechanics.stu.formation import _equilibrium, _gaps
+    from graspopt.mechanics.stu.closing_energy import _equilibrium, _gaps
 
     cup_gap[:] = np.inf
     sealed_at[:] = np.nan
@@ -66,7 +69,7 @@ def refine_seals(chain, c, radius, sphere, reach, shape, touch, strokes, states,
     :mod:`graspopt.mechanics.stu.formation`) between the closing's recorded stroke before it (free closing: its grid; in contact: the step before) and the one at which it was recorded, to
     where its gap reaches the lip's reach; ``sealed_at`` and ``sealed_q`` updated in place (where the lip sticks,
     :mod:`graspopt.mechanics.stu.formed_state`)."""
-    from graspopt.mechanics.stu.formation import SEAL_BISECTIONS, _equilibrium, _gaps
+    from graspopt.mechanics.stu.closing_energy import _equilibrium, _gaps
 
     s_free = strokes[0]
 
