@@ -23,7 +23,9 @@ SILICONE_COLLAPSE = (
 )
 
 
-@pytest.mark.parametrize("kw", [{"damping": -1.0}, {"drag_spring": math.nan}, {"edge_blend": -0.01}])
+@pytest.mark.parametrize(
+    "kw", [{"damping": -1.0}, {"drag_spring": math.nan}, {"edge_blend": -0.01}, {"drag_mode": "glide"}]
+)
 def test_contact_numerics_options_are_checked(kw):
     """A negative or non-finite numerics option is refused before any FE is built."""
     from graspopt.validation.fe.sheet_contact import ContactCase, simulate_contact
@@ -45,3 +47,37 @@ def test_silicone_edge_reaches_gross_sliding_at_5_mm():
     assert row["fe_sliding"], row["fe_stall"]
     cone = math.tan(math.atan(row["mu"]) - math.radians(row["fe_tilt_deg"]))
     assert row["fe_ratio"] == pytest.approx(cone, rel=0.01)
+
+
+@pytest.mark.slow
+def test_sliding_state_on_a_rigid_tip_is_the_coulomb_limit():
+    """``make slow`` (~15 s): the sliding state (``drag_mode="slide"``, every contact point sliding) of the edge on
+    the ABS disc at its push position: V/N = μ (Coulomb on a rigid body, a closed form), within 2 %."""
+    pytest.importorskip("ngsolve")
+    from graspopt.validation.fe.sheet_contact import ContactCase, simulate_contact
+
+    c = ContactCase("abs", 1e-5, math.radians(19.0), mu=0.5, drag=0.1e-3)
+    cur = simulate_contact(c, h_contact=0.08, drag_mode="slide")
+    assert cur.slide_start == 0 and cur.sliding
+    assert cur.ratio()[0] == pytest.approx(0.5, rel=0.02)
+
+
+@pytest.mark.slow
+def test_sliding_state_matches_the_stick_drag_on_shallow_silicone():
+    """``make slow`` (~3 CPU-min): a second method for the soft tip's limit. At a shallow push (0.2 mm, where the
+    stick drag of the silicone disc goes through to gross sliding) the sliding state at the drag's onset of
+    sliding agrees with the stick drag's largest V'/N' within 2 % (measured: 0.5287 at 0.20 mm against 0.5246)."""
+    pytest.importorskip("ngsolve")
+    import numpy as np
+
+    from graspopt.validation.fe.sheet_contact import ContactCase, simulate_contact
+
+    c = ContactCase("silicone", 0.2e-3, math.radians(19.02), mu=0.5, drag=0.4e-3)
+    stick = simulate_contact(c)
+    assert stick.sliding
+    i = int(np.argmax(stick.ratio()))
+    onset = float(stick.drag[i])
+    slide = simulate_contact(
+        ContactCase("silicone", 0.2e-3, math.radians(19.02), mu=0.5, drag=onset), drag_mode="slide"
+    )
+    assert slide.ratio()[-1] == pytest.approx(stick.ratio()[i], rel=0.02)

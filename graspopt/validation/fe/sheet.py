@@ -132,6 +132,7 @@ def run_case(
     sheet: SheetProperties = TABLE_SHEET,
     mu: float = TABLE_MU,
     h_contact: float = 0.04,
+    drag: float = 5e-3,
     **fe_kw: Any,
 ) -> dict[str, Any]:
     """One FE case: the planner's limit state at ``stroke`` [m] for ``tip_name``, then the FE contact at its
@@ -157,7 +158,7 @@ def run_case(
         pressure=pressure,
         mu=mu,
         thickness=sheet.thickness,
-        drag=5e-3,
+        drag=drag,
         steps=50,
     )
     t0, c0 = time.perf_counter(), time.process_time()

@@ -58,6 +58,7 @@ from graspopt.validation.fe.sheet_edge_case import (
     ContactCurve,
     contact_mesh,
 )
+from graspopt.validation.fe.sheet_slide import slide_drag as _slide_drag
 
 __all__ = ["ContactCase", "ContactCurve", "simulate_contact", "TIP_MATERIALS", "MEMBRANE", "FE_KERNEL_VERSION"]
 
@@ -83,6 +84,10 @@ def simulate_contact(
     max_cuts: int = 5,
     eps_continuation: tuple[float, ...] = (),
     edge_blend: float = 0.0,
+    drag_mode: str = "stick",
+    slide_sign_width: float = 0.05,
+    slide_from: float | None = None,
+    slide_after: float | None = None,
 ) -> ContactCurve:
     """Run the push and the drag of ``case`` (module docstring); ``h_contact`` [mm] the element size on the
     ``fine_arc`` [mm] about the apex. The drag stops at gross sliding or once the limit is passed: V'/N' has
@@ -99,6 +104,8 @@ def simulate_contact(
     (λ + √(λ² + δ²)) / 2: the surface moves by ≤ δ² / (8 · t/2), 0.24 µm at δ 0.02 mm). Defaults: the shipped table's
     numerics. Raises :class:`SolverFailed` if Newton stalls in the push even at 1/32 of a step; a stalled drag ends
     the record there."""
+    if drag_mode not in ("stick", "slide"):
+        raise InvalidInput(f"drag_mode = {drag_mode!r}: expected stick or slide", key="drag_mode", value=drag_mode)
     if drag_control not in ("displacement", "force"):
         raise InvalidInput(f"drag_control = {drag_control!r}: expected displacement or force", key="drag_control")
     if not (math.isfinite(damping) and damping >= 0):
@@ -129,7 +136,7 @@ def simulate_contact(
     gf = ng.GridFunction(X)
     gu, gux = gf.components
     prev = ng.GridFunction(V)
-    par = {k: ng.Parameter(0.0) for k in ("Uy", "Uy_prev", "Ux_prev", "Uxt", "N", "mode", "p", "Ux0")}
+    par = {k: ng.Parameter(0.0) for k in ("Uy", "Uy_prev", "Ux_prev", "Uxt", "N", "mode", "p", "Ux0", "bias")}
     k_spring = ng.Parameter(drag_spring * 1e-3)  # [kPa]: N' per unit depth [kPa mm] per mm of the edge's x
     area = ng.Integrate(ng.CF(1.0), mesh)
 
@@ -174,7 +181,7 @@ def simulate_contact(
     def set_eps(step_len: float) -> None:
         par["eps"].Set(max(eps0, rate * abs(step_len)) if rate > 0 else eps0)
 
-    mu = case.mu
+    mu = ng.Parameter(case.mu)  # ramped from 0 into the sliding state (drag_mode "slide")
     # the penalty's optional smoothing [mm] (none by default; it leaves kn w² / (4 g) at an open gap g)
     w_pen = penalty_smoothing if penalty_smoothing is not None else 0.0
 
@@ -198,6 +205,10 @@ def simulate_contact(
         tau = ng.CF((-nvec[1], nvec[0]))
         dU = ng.CF((uxx - par["Ux_prev"], par["Uy"] - par["Uy_prev"]))
         s_inc = ng.InnerProduct(uu - prev - dU, tau)
+        # gross sliding (drag_mode "slide"): the obstacle's rigid motion across the axis dominates every point's
+        # slip (a bias of B mm of obstacle travel per step), so the traction is μ t_n along τ, its y-part with the
+        # obstacle's motion, wherever the edge bears
+        s_inc = s_inc - par["bias"] * tau[1]
         tt = -mu * tn * s_inc / ng.sqrt(s_inc * s_inc + par["eps"] * par["eps"])
         contact.on_face = ng.IfPos(lam, 1.0, 0.0)  # the point bears on the sheet's flat face, not its rounded end
         return tn * nvec + tt * tau, tn, s_inc, nvec
@@ -281,6 +292,7 @@ def simulate_contact(
 
         a.Apply(gf.vec, res)
         r0 = norm(res)
+        r_start = r0
         trace: list[tuple[float, float, float]] = []
         for _it in range(maxit):
             counter["it"] += 1
@@ -306,10 +318,15 @@ def simulate_contact(
             r0 = r1
             trace.append((err, r1, alpha))
             if err < 1e-8 or r1 < 1e-9:
+                log.debug("newton ok %s", [(f"{e:.2e}", f"{r:.2e}", a) for e, r, a in trace])
                 return True
             if len(trace) >= 8 and r1 > 0.1 * trace[0][1]:  # stagnating (damped steps): cut the load step
                 break
-        log.debug("Newton failed: (err, residual, alpha) %s", [(f"{e:.2e}", f"{r:.2e}", a) for e, r, a in trace])
+        log.debug(
+            "Newton failed (r0 %.3g): (err, residual, alpha) %s",
+            r_start,
+            [(f"{e:.2e}", f"{r:.2e}", a) for e, r, a in trace],
+        )
         last_trace[:] = [*trace, ("jmin of the failed iterate", jmin())]
         return False
 
@@ -349,7 +366,9 @@ def simulate_contact(
     # where the apex is now: first touch
     apex = R + float(gu(mesh(R - 1e-3, 0.0))[0])
     start = apex - R - 1e-3
-    depth = case.depth * 1e3
+    depth_full = case.depth * 1e3
+    # drag_mode "slide" with slide_from: push in stick to slide_from only, the rest of the push already sliding
+    depth = min(depth_full, slide_from) if (drag_mode == "slide" and slide_from) else depth_full
     prev.vec.data = gu.vec
     par["Ux_prev"].Set(start)
     older = gu.vec.CreateVector()
@@ -391,6 +410,30 @@ def simulate_contact(
     par["mode"].Set(1.0 if drag_control == "displacement" else 0.0)
     c_damp.Set(damping * E / R**2)
     drag = case.drag * 1e3
+    if drag_mode == "slide" and slide_after is None:
+        return _slide_drag(
+            out,
+            case,
+            par,
+            mu,
+            gf,
+            gu,
+            gux,
+            prev,
+            step,
+            set_eps,
+            forces,
+            contact_stats,
+            jmin,
+            stretch_min,
+            counter,
+            drag,
+            slide_sign_width,
+            c_damp,
+            E / R**2,
+            V,
+            depth_full - depth,
+        )
     uy = 0.0
     h_max = drag / case.steps
     h = min(0.002, h_max)  # the first steps small: a stiff tip's stick phase is microns long
@@ -476,5 +519,32 @@ def simulate_contact(
         if sliding_run >= slide_steps or (below >= peak_steps and rat.max() > 0):
             out.sliding = True
             break
+        if drag_mode == "slide" and slide_after is not None and uy >= slide_after - 1e-12:
+            # from here the contact held fully sliding (the sliding state at each further position)
+            return _slide_drag(
+                out,
+                case,
+                par,
+                mu,
+                gf,
+                gu,
+                gux,
+                prev,
+                step,
+                set_eps,
+                forces,
+                contact_stats,
+                jmin,
+                stretch_min,
+                counter,
+                drag,
+                slide_sign_width,
+                c_damp,
+                E / R**2,
+                V,
+                0.0,
+                uy0=uy,
+                eps_stick=par["eps"].Get(),
+            )
     out.newton = counter["it"]
     return out

@@ -87,6 +87,8 @@ class ContactCurve:
     #: U_y [m] of the first drag step with an inverted element (min det F ≤ 0; the record past it is not valid)
     inverted_at: float | None = None
     sliding: bool = False
+    #: index of the first record of the sliding state (drag_mode "slide"; None: a plain stick drag)
+    slide_start: int | None = None
     newton: int = 0
     dofs: int = 0
 
