@@ -54,39 +54,27 @@ def slide_drag(
     at a position is an elastic equilibrium that does not depend on the path (no stick history, no crushed
     surface dragged along): μ ramped from 0 at the push's position, then the edge moved in steps, each one
     solved from the last. The record's V'/N' is the sliding limit at each position; ``sliding`` true."""
-    import ngsolve as ng
 
-    du = ng.GridFunction(space)
     saved = gu.vec.CreateVector()
 
     def solve(update: dict) -> bool:
-        """pseudo-transient continuation: damped solves (a body force c (u − u_prev), c from 0.01 E/R² up)
-        repeated with u_prev the last iterate until the state stops moving, then an undamped solve from there"""
+        """pseudo-transient continuation: a solve that fails is retried with a body force c (u − u_prev) (c from
+        1 E/R² up, ×8 per failure, to 1e7: at the contact's scale the penalty k_n h needs c h² ≫ it); each damped
+        solve that goes through halves c (u_prev the new state), until an undamped solve goes through"""
         c = 0.0
-        moved = math.inf
-        for _k in range(40):
-            du.vec.data = gu.vec
+        for _k in range(80):
             c_damp.Set(c * c_unit)
             if not step(update):
-                if c == 0.0:
-                    c = 0.01
-                elif c < 1e3:
-                    c *= 4
-                else:
-                    c_damp.Set(0.0)
-                    return False
+                if c >= 1e7:
+                    break
+                c = 1.0 if c == 0.0 else 8 * c
                 continue
-            du.vec.data -= gu.vec
-            moved = math.sqrt(abs(ng.InnerProduct(du.vec, du.vec)))
             prev.vec.data = gu.vec
             if c == 0.0:
                 return True
-            if moved < 1e-7:
-                c = 0.0  # the damped fixed point: one undamped solve from it
-            elif moved < 1e-3:
-                c /= 4
+            c = 0.0 if c < 1e-2 else c / 2
         c_damp.Set(0.0)
-        return moved < 1e-6
+        return False
 
     mu_end = case.mu
     par["Ux_prev"].Set(float(gux.vec[0]))
