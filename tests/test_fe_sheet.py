@@ -55,7 +55,9 @@ SILICONE_STALL = (
     "stretch 0.52 -> 0.09, det F -> 0.12 at P3; an inverted element at P2 h 0.04) and folds; refinement, P3, "
     "penalty smoothing, an edge blend and damping leave the 5 mm stall at 1.27-1.33 mm of drag (V/N 0.726-0.749); P3 + edge blend + penalty 200 E gets to the "
     "onset of gross sliding (89 % of N' sliding) and stalls there at V/N 0.7852, 2.6 % below its cone (-12.3 deg): "
-    "FE 0.521-0.526 N against the planner's 0.427 N at 5 mm (-18 %), not in the shipped table (fe_sliding false)"
+    "FE 0.521-0.526 N against the planner's 0.427 N at 5 mm (-18 %), not in the shipped table (fe_sliding false). "
+    "The fully sliding state (a second method, drag_mode slide) converges at 0.2 mm deep but not at the limit "
+    "states' 1.07-2.14 mm (tests/test_fe_sheet_silicone.py)"
 )
 
 

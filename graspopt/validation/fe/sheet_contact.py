@@ -37,7 +37,8 @@ fingertip's apex, per unit depth along the edge. Nothing here imports the planne
   largest V'/N' is then only a lower bound on the limit). Each drag step also records the tip's min det F and
   smallest principal stretch, the edge's penetration and the shares of N' on the sheet's face and sliding; a
   stall records its Newton trace and where det F and the stretch are smallest (why a silicone drag stalls: the
-  surface ahead of the sticking edge is crushed, docs/models/sheet.md).
+  surface ahead of the sticking edge is crushed, docs/models/sheet.md). ``drag_mode="slide"`` records the fully
+  sliding state at each position instead (:mod:`graspopt.validation.fe.sheet_slide`), a second method for the limit.
 
 Units: mm, kPa inside; a force per unit depth is kPa·mm = N/m. Results are SI.
 """
@@ -102,7 +103,10 @@ def simulate_contact(
     stabilisation, a body force c (u − u_prev) on the tip (recorded in ``damping_force``). ``edge_blend`` [mm]
     smooths the gap's kink where the edge's round end meets its flat face (the segment's end clamp replaced by
     (λ + √(λ² + δ²)) / 2: the surface moves by ≤ δ² / (8 · t/2), 0.24 µm at δ 0.02 mm). Defaults: the shipped table's
-    numerics. Raises :class:`SolverFailed` if Newton stalls in the push even at 1/32 of a step; a stalled drag ends
+    numerics. ``drag_mode="slide"``: the contact held fully sliding instead of dragged through its stick phase
+    (:mod:`graspopt.validation.fe.sheet_slide`; ``slide_sign_width`` the slip sign's smoothing in |τ_y|,
+    ``slide_from`` [mm] push in stick only that deep and the rest already sliding, ``slide_after`` [mm] switch to
+    sliding after that much stick drag). Raises :class:`SolverFailed` if Newton stalls in the push even at 1/32 of a step; a stalled drag ends
     the record there."""
     if drag_mode not in ("stick", "slide"):
         raise InvalidInput(f"drag_mode = {drag_mode!r}: expected stick or slide", key="drag_mode", value=drag_mode)
