@@ -85,22 +85,22 @@ def test_sliding_state_matches_the_stick_drag_on_shallow_silicone():
 
 SILICONE_SLIDING_STATE = (
     "measured (issue 24 point 1): the fully sliding state of the edge at the 5 mm limit state (1.067 mm deep, "
-    "19.0 deg) does not converge: from the push the frictionless state already stalls (P2, h 0.04 mm; 123 CPU-s); "
-    "continued from a shallow sliding state (slide_from 0.2 mm) the sliding push advances 0.05 mm per ~1.5 CPU-min "
-    "with singular tangents; switched from a stick drag at 0.6 or 1.0 mm the slip bias stalls at 0.03-0.1 mm. "
-    "At 0.2 mm deep the same sliding state converges and matches the stick drag (V/N 0.529 against 0.525)"
+    "19.0 deg) is found only up to mu ~0.19: the damped continuation ramps mu in ever smaller steps and stalls past "
+    "0.193 (h 0.08 mm, 18 CPU-min; h 0.04 mm at 0.184 still creeping); switched from a stick drag at 0.6 or "
+    "1.0 mm the slip bias stalls at 0.03-0.1 mm. At 0.2 mm deep the same sliding state converges and matches the "
+    "stick drag (V/N 0.529 against 0.525)"
 )
 
 
 @pytest.mark.slow
 @pytest.mark.xfail(strict=True, reason=SILICONE_SLIDING_STATE)
 def test_silicone_sliding_state_at_the_5_mm_limit_state():
-    """``make slow`` (~2 CPU-min): the sliding state at the 5 mm limit state converges and its V/N is the cone
-    about its mean contact normal, tan(atan μ − β), within 1 % (a closed form of Coulomb about the tilted normal)."""
+    """``make slow`` (~18 CPU-min to its failure, h 0.08 mm): the sliding state at the 5 mm limit state converges
+    and its V/N is the cone about its mean contact normal, tan(atan μ − β), within 1 % (a closed form of Coulomb about the tilted normal)."""
     pytest.importorskip("ngsolve")
     from graspopt.validation.fe.sheet_contact import ContactCase, simulate_contact
 
     c = ContactCase("silicone", 1.067e-3, math.radians(19.02), mu=0.5, drag=0.1e-3)
-    cur = simulate_contact(c, drag_mode="slide")
+    cur = simulate_contact(c, h_contact=0.08, drag_mode="slide")
     cone = math.tan(math.atan(0.5) - cur.tilt[0])
     assert cur.ratio()[0] == pytest.approx(cone, rel=0.01)
