@@ -86,7 +86,7 @@ def test_sliding_state_matches_the_stick_drag_on_shallow_silicone():
 SILICONE_SLIDING_STATE = (
     "measured (issue 24 point 1): the fully sliding state of the edge at the 5 mm limit state (1.067 mm deep, "
     "19.0 deg) is found only up to mu ~0.19: the damped continuation ramps mu in ever smaller steps and stalls past "
-    "0.193 (h 0.08 mm, 18 CPU-min; h 0.04 mm at 0.184 still creeping); switched from a stick drag at 0.6 or "
+    "0.193 (h 0.08 mm, 18 CPU-min; h 0.04 mm past 0.184, 27 CPU-min); switched from a stick drag at 0.6 or "
     "1.0 mm the slip bias stalls at 0.03-0.1 mm. At 0.2 mm deep the same sliding state converges and matches the "
     "stick drag (V/N 0.529 against 0.525)"
 )
