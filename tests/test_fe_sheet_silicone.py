@@ -23,7 +23,9 @@ SILICONE_COLLAPSE = (
 )
 
 
-@pytest.mark.parametrize("kw", [{"damping": -1.0}, {"drag_spring": math.nan}, {"edge_blend": -0.01}])
+@pytest.mark.parametrize(
+    "kw", [{"damping": -1.0}, {"drag_spring": math.nan}, {"edge_blend": -0.01}, {"drag_mode": "glide"}]
+)
 def test_contact_numerics_options_are_checked(kw):
     """A negative or non-finite numerics option is refused before any FE is built."""
     from graspopt.validation.fe.sheet_contact import ContactCase, simulate_contact
@@ -45,3 +47,60 @@ def test_silicone_edge_reaches_gross_sliding_at_5_mm():
     assert row["fe_sliding"], row["fe_stall"]
     cone = math.tan(math.atan(row["mu"]) - math.radians(row["fe_tilt_deg"]))
     assert row["fe_ratio"] == pytest.approx(cone, rel=0.01)
+
+
+@pytest.mark.slow
+def test_sliding_state_on_a_rigid_tip_is_the_coulomb_limit():
+    """``make slow`` (~15 s): the sliding state (``drag_mode="slide"``, every contact point sliding) of the edge on
+    the ABS disc at its push position: V/N = μ (Coulomb on a rigid body, a closed form), within 2 %."""
+    pytest.importorskip("ngsolve")
+    from graspopt.validation.fe.sheet_contact import ContactCase, simulate_contact
+
+    c = ContactCase("abs", 1e-5, math.radians(19.0), mu=0.5, drag=0.1e-3)
+    cur = simulate_contact(c, h_contact=0.08, drag_mode="slide")
+    assert cur.slide_start == 0 and cur.sliding
+    assert cur.ratio()[0] == pytest.approx(0.5, rel=0.02)
+
+
+@pytest.mark.slow
+def test_sliding_state_matches_the_stick_drag_on_shallow_silicone():
+    """``make slow`` (~3 CPU-min): a second method for the soft tip's limit. At a shallow push (0.2 mm, where the
+    stick drag of the silicone disc goes through to gross sliding) the sliding state at the drag's onset of
+    sliding agrees with the stick drag's largest V'/N' within 2 % (measured: 0.5287 at 0.20 mm against 0.5246)."""
+    pytest.importorskip("ngsolve")
+    import numpy as np
+
+    from graspopt.validation.fe.sheet_contact import ContactCase, simulate_contact
+
+    c = ContactCase("silicone", 0.2e-3, math.radians(19.02), mu=0.5, drag=0.4e-3)
+    stick = simulate_contact(c)
+    assert stick.sliding
+    i = int(np.argmax(stick.ratio()))
+    onset = float(stick.drag[i])
+    slide = simulate_contact(
+        ContactCase("silicone", 0.2e-3, math.radians(19.02), mu=0.5, drag=onset), drag_mode="slide"
+    )
+    assert slide.ratio()[-1] == pytest.approx(stick.ratio()[i], rel=0.02)
+
+
+SILICONE_SLIDING_STATE = (
+    "measured (issue 24 point 1): the fully sliding state of the edge at the 5 mm limit state (1.067 mm deep, "
+    "19.0 deg) is found only up to mu ~0.19: the damped continuation ramps mu in ever smaller steps and stalls past "
+    "0.193 (h 0.08 mm, 18 CPU-min; h 0.04 mm past 0.184, 27 CPU-min); switched from a stick drag at 0.6 or "
+    "1.0 mm the slip bias stalls at 0.03-0.1 mm. At 0.2 mm deep the same sliding state converges and matches the "
+    "stick drag (V/N 0.529 against 0.525)"
+)
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason=SILICONE_SLIDING_STATE)
+def test_silicone_sliding_state_at_the_5_mm_limit_state():
+    """``make slow`` (~18 CPU-min to its failure, h 0.08 mm): the sliding state at the 5 mm limit state converges
+    and its V/N is the cone about its mean contact normal, tan(atan μ − β), within 1 % (a closed form of Coulomb about the tilted normal)."""
+    pytest.importorskip("ngsolve")
+    from graspopt.validation.fe.sheet_contact import ContactCase, simulate_contact
+
+    c = ContactCase("silicone", 1.067e-3, math.radians(19.02), mu=0.5, drag=0.1e-3)
+    cur = simulate_contact(c, h_contact=0.08, drag_mode="slide")
+    cone = math.tan(math.atan(0.5) - cur.tilt[0])
+    assert cur.ratio()[0] == pytest.approx(cone, rel=0.01)
