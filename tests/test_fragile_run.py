@@ -103,7 +103,8 @@ def plan_ft(plan):
 def test_controller_no_cp_before_stroke_limit():
     plant = FragileObjectPlant(OBJECTS["gelatin"], gap=10e-3)
     drv = SimulatedGripper(plant, seed=0)
-    ctrl = FragileGrasp(drv, FragileGraspParams(stroke_limit=15e-3))
+    limit = 11e-3  # 1 mm past contact (the gap): an eighth of the gelatin's CP push, no CP can be found before it
+    ctrl = FragileGrasp(drv, FragileGraspParams(stroke_limit=limit))
     res = ctrl.run()
     assert (
         ctrl.state is FragileState.STOPPED
@@ -111,7 +112,7 @@ def test_controller_no_cp_before_stroke_limit():
         and res.stop_reason == "no_cp"
         and res.detail == "stroke_limit"
     )
-    assert res.stop_position == pytest.approx(15e-3, abs=5e-6)
+    assert res.stop_position == pytest.approx(limit, abs=5e-6)
 
 
 class Dropping:

@@ -105,8 +105,8 @@ class FragileObjectPlant:
     ``dx`` [m] (default 5 um, linear interpolation) for the current p0 and rebuilt only when the pump's p0
     moves by more than ``p0_tolerance`` [Pa]. Fracture is irreversible: once the deepest push passed
     ``x_f`` the pressure follows the post-fracture branch. ``law`` names the contact law
-    (:data:`graspopt.mechanics.fragile.block.LAWS`: ``"wrap"``, the planner's, or ``"fe-block"``, the FE-built
-    one). :meth:`truth` reports the physical CP and the
+    (:data:`graspopt.mechanics.fragile.block.LAWS`: ``"fe-block"``, the FE-built one the planner uses, by default;
+    ``"wrap"``, the earlier rigid-bag wrap law, a simplification kept as an option). :meth:`truth` reports the physical CP and the
     fracture point computed by the mechanics (never inputs) and the resistible force at the current push.
     """
 
@@ -119,7 +119,7 @@ class FragileObjectPlant:
         x_max: float = 0.06,
         dx: float = 5e-6,
         p0_tolerance: float = 0.5,
-        law: str = "wrap",
+        law: str = "fe-block",
     ) -> None:
         nonneg(gap, "gap", "mm", owner="FragileObjectPlant")
         positive(dx, "dx", "mm", owner="FragileObjectPlant")
