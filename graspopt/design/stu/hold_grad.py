@@ -135,6 +135,7 @@ class CaseHold:
         from graspopt.kinematics.model import stu_model
         from graspopt.mechanics.stu.formed_state import formed_reference
         from graspopt.mechanics.stu.hold_eval import HoldEvaluator
+        from graspopt.mechanics.stu.lip import lip_reach
         from graspopt.mechanics.stu.statics import statics_at_wrap
 
         spec = _spec(x, self.n)
@@ -143,7 +144,7 @@ class CaseHold:
         wrap, st0 = statics_at_wrap(spec, radius, self.mode, model)
         stroke0 = None
         if getattr(self.settings, "formation", "open-hand") == "open-hand":
-            ref = formed_reference(spec, model, wrap, st0, "cylinder", spec.lip_reach)
+            ref = formed_reference(spec, model, wrap, st0, "cylinder", lip_reach(spec, spec.vacuum_max))
             if ref.st is None:
                 raise Infeasible("no cup seals from the open hand", group="hold")
             wrap, st0, stroke0 = ref.wrap, ref.st, float(ref.stroke)

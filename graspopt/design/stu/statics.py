@@ -126,6 +126,7 @@ class StaticsHolding:
         hold (:attr:`reason` says why)."""
         from graspopt.mechanics.stu.formed_state import formed_reference
         from graspopt.mechanics.stu.hold import formation_vacuum, successive_linearisation
+        from graspopt.mechanics.stu.lip import lip_reach
         from graspopt.mechanics.stu.statics import statics_at_wrap
         from graspopt.planning.planners.stu import load_directions
         from graspopt.planning.stu.socp import StaticsProblem
@@ -136,7 +137,7 @@ class StaticsHolding:
             start = None
             if getattr(st, "formation", "open-hand") == "open-hand":
                 # the planner's reference: the closing from the open hand, its sealed cups, the body in contact
-                ref = formed_reference(spec, model, wrap, fs, "cylinder", spec.lip_reach)
+                ref = formed_reference(spec, model, wrap, fs, "cylinder", lip_reach(spec, spec.vacuum_max))
                 if ref.st is None:
                     log.debug("statics holding %s R = %.4g mm: no cup seals from the open hand", mode, radius * 1e3)
                     self.reason = 5

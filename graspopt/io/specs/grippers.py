@@ -19,8 +19,6 @@ ROOT_BOARD_THICKNESS_MM = 0.7
 #: the silicone skin on the finger's inner face [mm] (chosen: the paper covers the finger with "silica gel skin"
 #: and gives no thickness); the cups are set into it, their lips on its surface
 SKIN_THICKNESS_MM = 1.5
-#: the gap a free cup lip closes before it seals [mm] (chosen, see graspopt.mechanics.stu.formation)
-LIP_REACH_MM = 0.5
 
 
 @spec("gripper", "stu-hand")
@@ -121,13 +119,14 @@ class STUHandSpec(Spec):
         default=SKIN_THICKNESS_MM,
         doc="silicone skin on the finger's inner face; the cup lips lie on its surface (chosen)",
     )
-    lip_reach: float = quantity(
+    lip_reach: float | None = quantity(
         "lip_reach_mm",
         "mm",
         lo=0,
         hi=10,
-        default=LIP_REACH_MM,
-        doc="gap a free cup lip closes before it seals while the hand closes (chosen)",
+        default=None,
+        doc="gap a free cup lip closes before it seals while the hand closes; omit for the lip's own, vacuum x cup "
+        "area / contact_stiffness at the plan's vacuum (a fixed value is a named simplification)",
     )
     board_width: float = quantity(
         "board_width_mm", "mm", lo=0, lo_open=True, hi=200, default=20.0, doc="PVC board (finger) width"

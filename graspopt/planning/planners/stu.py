@@ -183,6 +183,10 @@ def _none(x: float) -> float | None:
 
 #: re-plans with the cups that did not seal left out, before the plan is refused
 FORMATION_ROUNDS = 3
+#: plans at a lowered closing vacuum (the lips' reach, graspopt.mechanics.stu.lip) before the vacuum is fixed
+CLOSING_ROUNDS = 3
+#: the closing vacuum is the plan's within this [Pa]
+CLOSING_VACUUM_TOL_PA = 50.0
 #: raises of the vacuum where the certificate with the joints' limits kept falls short of the requirement
 VACUUM_RAISES = 4
 
@@ -196,10 +200,65 @@ def plan_stu(problem: Problem) -> Plan:
     from graspopt.planning.stu.budget import TimeBudget
 
     budget = TimeBudget(problem.name, problem.task.plan_time_limit)  # refused past it: every plan ends in time
+    # the closing's vacuum: the plan's own (the valve is open while the hand closes, graspopt.mechanics.stu.lip), so
+    # the lips' reach depends on the vacuum the plan chooses; started at the fixed vacuum or the pump's limit and
+    # lowered to the plan's until the reach the plan was formed with is at most the one its vacuum gives
+    from graspopt.mechanics.stu.lip import lip_reach
+
+    task = problem.task
+    p_close = task.vacuum if task.vacuum is not None else problem.gripper.vacuum_max
+    plan, p_prev = None, p_close
+    for k in range(CLOSING_ROUNDS):
+        try:
+            plan = _plan_formed(problem, budget, p_close)
+        except Infeasible:
+            if plan is None:
+                raise
+            # a lower closing vacuum does not form what the previous one did: the vacuum fixed at the previous one
+            p_close = p_prev
+            plan = _plan_formed(replace(problem, task=replace(task, vacuum=p_close)), budget, p_close)
+            plan.details["formation"]["closing_vacuum_fixed"] = True
+            break
+        p_plan = float(plan.si["vacuum_pa"])
+        if task.vacuum is not None or p_plan >= p_close - CLOSING_VACUUM_TOL_PA or lip_fixed(problem.gripper):
+            break
+        if not task.lip_shear and _same_seals(plan, lip_reach(problem.gripper, p_plan)):
+            # lips at rest: the reach only picks the sealed set, and every sealed cup came within the plan's own
+            # reach on the way (the unsealed ones stay out of a smaller one): the same plan
+            p_close = p_plan
+            plan.details["formation"]["lip_reach_mm"] = lip_reach(problem.gripper, p_plan) * 1e3
+            break
+        if k == CLOSING_ROUNDS - 1:  # not settled: the plan again with its vacuum fixed at the closing's
+            plan = _plan_formed(replace(problem, task=replace(task, vacuum=p_close)), budget, p_close)
+            plan.details["formation"]["closing_vacuum_fixed"] = True
+            break
+        p_prev, p_close = p_close, p_plan
+    plan.details["formation"]["closing_vacuum_kpa"] = p_close / 1e3
+    return plan
+
+
+def _same_seals(plan: Plan, reach: float) -> bool:
+    """Whether every cup the plan's closing sealed came within ``reach`` [m] of the object on the way."""
+    f = plan.details["formation"]
+    sealed = [n for v in f["cups_sealed"].values() for n in v]
+    return all(f["cup_gap_min_mm"][n] <= reach * 1e3 for n in sealed if n in f["cup_gap_min_mm"])
+
+
+def lip_fixed(grip) -> bool:
+    """Whether the gripper's lip reach is a fixed override (``lip_reach_mm``), not the vacuum's."""
+    return getattr(grip, "lip_reach", None) is not None
+
+
+def _plan_formed(problem: Problem, budget, p_close: float) -> Plan:
+    """The plan whose closing seals the cups within the lips' reach at vacuum ``p_close`` [Pa]: re-planned with the
+    cups that did not seal left out (:data:`FORMATION_ROUNDS`)."""
+    from graspopt.mechanics.stu.lip import lip_reach
+
+    reach = lip_reach(problem.gripper, p_close)
     left_out: frozenset[str] = frozenset()
     for _ in range(FORMATION_ROUNDS):
         budget.check("a formation round")
-        plan = _plan_stu(problem, left_out, budget)
+        plan = _plan_stu(problem, left_out, budget, reach)
         new = frozenset(plan.details["formation"]["cups_unsealed"])
         if not new or plan.details["formation"].get("sealed_only"):  # (the formed reference certifies sealed cups)
             plan.details["cups_left_out"] = sorted(left_out)
@@ -209,14 +268,15 @@ def plan_stu(problem: Problem) -> Plan:
             break  # no cup seals
     raise Infeasible(
         f"{problem.name}: the grasp does not form: closing from the open hand, cups {', '.join(sorted(new))} do not "
-        f"come within the lip's reach ({problem.gripper.lip_reach * 1e3:g} mm) of the object",
+        f"come within the lip's reach ({reach * 1e3:.3g} mm at {p_close / 1e3:.4g} kPa) of the object",
         group="hold",
     )
 
 
-def _plan_stu(problem: Problem, left_out: frozenset[str], budget) -> Plan:
+def _plan_stu(problem: Problem, left_out: frozenset[str], budget, reach: float) -> Plan:
     """One round of :func:`plan_stu` with the cups ``left_out`` (URDF names) removed from the contact set; ``budget``
-    the plan's :class:`~graspopt.planning.stu.budget.TimeBudget`, checked between its steps."""
+    the plan's :class:`~graspopt.planning.stu.budget.TimeBudget`, checked between its steps; ``reach`` [m] the lips'
+    reach in the closing (:mod:`graspopt.mechanics.stu.lip`)."""
     from graspopt.kinematics.model import stu_model
     from graspopt.mechanics.stu import geometry as stu
     from graspopt.mechanics.stu.hold import formation_vacuum, successive_linearisation
@@ -243,11 +303,11 @@ def _plan_stu(problem: Problem, left_out: frozenset[str], budget) -> Plan:
     # (graspopt.mechanics.stu.formed_state); the geometric wrap stays the closed forms' shape
     from graspopt.mechanics.stu.formed_state import formed_reference
 
-    ref = formed_reference(grip, model, wrap, st, obj.kind, grip.lip_reach, sheared=task.lip_shear)
+    ref = formed_reference(grip, model, wrap, st, obj.kind, reach, sheared=task.lip_shear)
     if ref.st is None:
         raise Infeasible(
             f"{problem.name}: the grasp does not form: closing from the open hand to the wrap's wire length "
-            f"({ref.stroke * 1e3:.4g} mm), no cup comes within the lip's reach ({grip.lip_reach * 1e3:g} mm) of the object",
+            f"({ref.stroke * 1e3:.4g} mm), no cup comes within the lip's reach ({reach * 1e3:.3g} mm) of the object",
             group="hold",
         )
     geo_wrap, wrap, st = wrap, ref.wrap, ref.st

@@ -2,7 +2,7 @@
 
 - **Formation** (:func:`formation_details`): the closing from the open hand to the plan's stroke
   (:func:`graspopt.mechanics.stu.formation.formation`): the winding at first touch, which of the planned cups
-  seal (their lip comes within ``lip_reach_mm`` of the object on the way) and the cups' smallest gaps. The planner
+  seal (their lip comes within its reach, :mod:`graspopt.mechanics.stu.lip`, of the object on the way) and the cups' smallest gaps. The planner
   certifies only sealed cups: a planned cup that does not seal is left out of the contact set and the state is
   chosen again (:func:`unsealed_cups`).
 - **The body** (:func:`hold_clearance`): the skin's smallest clearance from the object in the certified hold state
@@ -45,11 +45,13 @@ def formation_details(
     ``lip_preload_n`` ({cup: the lip's spring force on the object at the reference stroke, (t1, t2, n) in its
     contact frame [N]})."""
     from graspopt.mechanics.stu.formation import formation
+    from graspopt.mechanics.stu.lip import lip_reach
 
     sphere = obj.kind == "sphere"
     given = f is not None
-    if f is None:
-        f = formation(grip, obj.radius, float(center[2]), stroke, sphere=sphere, lip_reach=grip.lip_reach)
+    if f is None:  # (the lips' reach at the pump's limit: the most the closing can seal)
+        reach = lip_reach(grip, grip.vacuum_max)
+        f = formation(grip, obj.radius, float(center[2]), stroke, sphere=sphere, lip_reach=reach)
     sealed = f.sealed(tuple(planned))
     gap = {
         f"{side}_cup_{n}": float(g) * 1e3

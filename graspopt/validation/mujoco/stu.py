@@ -317,6 +317,12 @@ def hand_state_from_plan(problem: Any, plan: Any) -> HandState:
             extra={
                 "cup_model": val.get("cup_model", "point"),
                 "cup_radius": float(det["cup_radius_m"]),
+                # the planner's lip (graspopt.mechanics.stu.lip): a fixed reach where the gripper overrides the rule
+                **(
+                    {}
+                    if getattr(problem.gripper, "lip_reach", None) is None
+                    else {"fixed_lip_reach": float(problem.gripper.lip_reach)}
+                ),
                 "hold_q": dict(zip(names, [float(v) for v in si.get("hold_q", q)], strict=True)),
                 "tension_max": float(fs.get("tendon_tension_max_n", math.inf)),
             },
