@@ -20,7 +20,7 @@ import pytest
 import graspopt
 from graspopt._units import G0
 from graspopt.kinematics.model import stu_model
-from graspopt.mechanics.stu.formed_state import reference_statics
+from graspopt.mechanics.stu.formed_state import plan_reach, reference_statics
 from graspopt.mechanics.stu.hold import RELINEARISE_HOLD_TOL, nonlinear_hold
 from graspopt.mechanics.stu.statics import statics_maps, tangent_system
 from graspopt.planning.stu.slip_plan import slip_with_body
@@ -79,7 +79,7 @@ def test_first_slip_is_the_path_free_complementarity_solution(stem, name):
     det, val, si = plan.details, plan.values, plan.si
     assert val["cup_model"] == "ring"
     model = stu_model(g)
-    _, ref = reference_statics(g, obj.radius, obj.kind, val["mode"], model)
+    _, ref = reference_statics(g, obj.radius, obj.kind, val["mode"], model, reach=plan_reach(plan))
     gravity = np.array([0.0, 0.0, obj.mass * G0])
     mb = bool(val["moment_balance"])
     dirs = np.array([d["direction"] for d in det["directions"]])

@@ -15,7 +15,7 @@ import pytest
 
 import graspopt
 from graspopt.kinematics.model import stu_model
-from graspopt.mechanics.stu.formed_state import reference_statics
+from graspopt.mechanics.stu.formed_state import plan_reach, reference_statics
 from graspopt.mechanics.stu.hold import nonlinear_hold
 from graspopt.mechanics.stu.statics import statics_maps
 from graspopt.planning.planners.stu import load_directions
@@ -37,7 +37,9 @@ def own_socp(soccer):
     and Newton's hold at the plan's stroke, one StaticsSOCP per direction (states=(k,))."""
     prob, plan = soccer
     model = stu_model(prob.gripper)
-    _, ref = reference_statics(prob.gripper, prob.object.radius, prob.object.kind, plan.values["mode"], model)
+    _, ref = reference_statics(
+        prob.gripper, prob.object.radius, prob.object.kind, plan.values["mode"], model, reach=plan_reach(plan)
+    )
     wrap, st = ref.wrap, ref.st  # the planner's formed reference
     g = np.array([0.0, 0.0, prob.object.mass * 9.80665])
     ring = prob.task.cup_model == "ring"

@@ -20,7 +20,7 @@ import pytest
 
 import graspopt
 from graspopt.kinematics.model import stu_model
-from graspopt.mechanics.stu.formed_state import reference_statics
+from graspopt.mechanics.stu.formed_state import plan_reach, reference_statics
 from graspopt.mechanics.stu.hold import RELINEARISE_HOLD_TOL, nonlinear_hold
 from graspopt.mechanics.stu.statics import statics_maps, tangent_system
 from graspopt.planning.stu import slip as stu_slip
@@ -36,7 +36,7 @@ def _inputs(name: str):
     plan = graspopt.plan(prob)
     g, obj, task = prob.gripper, prob.object, prob.task
     model = stu_model(g)
-    _, ref = reference_statics(g, obj.radius, obj.kind, plan.values["mode"], model)
+    _, ref = reference_statics(g, obj.radius, obj.kind, plan.values["mode"], model, reach=plan_reach(plan))
     wrap, st = ref.wrap, ref.st  # the planner's formed reference
     gravity = np.array([0.0, 0.0, obj.mass * 9.80665 if task.gravity else 0.0])
     ring, mb = task.cup_model == "ring", task.moment_balance

@@ -25,7 +25,7 @@ def _inputs(name: str):
     import graspopt
     from graspopt._units import G0
     from graspopt.kinematics.model import stu_model
-    from graspopt.mechanics.stu.formed_state import reference_statics
+    from graspopt.mechanics.stu.formed_state import plan_reach, reference_statics
     from graspopt.mechanics.stu.hold import RELINEARISE_HOLD_TOL, nonlinear_hold
     from graspopt.mechanics.stu.statics import statics_maps
 
@@ -34,7 +34,7 @@ def _inputs(name: str):
     plan = graspopt.plan(prob)
     g, obj, task = prob.gripper, prob.object, prob.task
     model = stu_model(g)
-    _, ref = reference_statics(g, obj.radius, obj.kind, plan.values["mode"], model)  # the planner's formed reference
+    _, ref = reference_statics(g, obj.radius, obj.kind, plan.values["mode"], model, reach=plan_reach(plan))
     wrap, st = ref.wrap, ref.st
     gravity = np.array([0.0, 0.0, obj.mass * G0 if task.gravity else 0.0])
     ring, mb = task.cup_model == "ring", task.moment_balance

@@ -30,7 +30,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["FormedReference", "formed_reference", "lip_preload", "reference_statics", "sheared_lips"]
+__all__ = ["FormedReference", "formed_reference", "lip_preload", "plan_reach", "reference_statics", "sheared_lips"]
 
 
 @dataclass(frozen=True, eq=False)  # identity equality: array fields have no truth value, no hash
@@ -170,15 +170,30 @@ def sheared_lips(
 
 
 def reference_statics(
-    spec: Any, radius: float, kind: str, mode: str, model: Any = None, sheared: bool | None = None
+    spec: Any,
+    radius: float,
+    kind: str,
+    mode: str,
+    model: Any = None,
+    sheared: bool | None = None,
+    reach: float | None = None,
 ) -> tuple[Any, FormedReference]:
     """The STU planner's reference (:func:`formed_reference` of the geometric wrap, the body in contact) for an
     ``STUHandSpec`` around an object of ``radius`` [m] and ``kind`` in ``mode``: ``(geometric wrap, reference)``.
     What :func:`graspopt.planning.planners.stu.plan_stu` certifies from, for callers that rebuild a plan's statics
-    (``sheared``: the task's ``lip_shear``, a plan's ``details.formation.lip_shear``)."""
+    (``sheared``: the task's ``lip_shear``, a plan's ``details.formation.lip_shear``; ``reach`` [m] the lips' reach
+    in the closing, a plan's :func:`plan_reach`; ``None``: the lips' reach at the pump's limit,
+    :mod:`graspopt.mechanics.stu.lip`)."""
     from graspopt.kinematics.model import stu_model
+    from graspopt.mechanics.stu.lip import lip_reach
     from graspopt.mechanics.stu.statics import statics_at_wrap
 
     model = model or stu_model(spec)
     wrap, st = statics_at_wrap(spec, radius, mode, model)
-    return wrap, formed_reference(spec, model, wrap, st, kind, spec.lip_reach, sheared=sheared)
+    reach = lip_reach(spec, spec.vacuum_max) if reach is None else float(reach)
+    return wrap, formed_reference(spec, model, wrap, st, kind, reach, sheared=sheared)
+
+
+def plan_reach(plan: Any) -> float:
+    """The lips' reach [m] an STU plan's closing sealed its cups with (``details.formation.lip_reach_mm``)."""
+    return float(plan.details["formation"]["lip_reach_mm"]) * 1e-3

@@ -38,7 +38,7 @@ def plan_statics(problem: Any, plan: Any) -> dict[str, Any]:
     there (``maps``), ``gravity`` (3,) [N], ``directions`` (K, 3) and the statics' options ``kw``
     (``moment_balance``, ``ring``)."""
     from graspopt.kinematics.model import stu_model
-    from graspopt.mechanics.stu.formed_state import reference_statics
+    from graspopt.mechanics.stu.formed_state import plan_reach, reference_statics
     from graspopt.mechanics.stu.hold import RELINEARISE_HOLD_TOL, nonlinear_hold
     from graspopt.mechanics.stu.statics import statics_maps
 
@@ -46,7 +46,8 @@ def plan_statics(problem: Any, plan: Any) -> dict[str, Any]:
     det, val, si = plan.details, plan.values, plan.si
     model = stu_model(g)
     sheared = bool(det.get("formation", {}).get("lip_shear", False))  # as the plan's task had it
-    _, ref = reference_statics(g, obj.radius, obj.kind, val["mode"], model, sheared=sheared)  # the planner's reference
+    reach = plan_reach(plan)  # the plan's closing's lips
+    _, ref = reference_statics(g, obj.radius, obj.kind, val["mode"], model, sheared=sheared, reach=reach)
     wrap, st = ref.wrap, ref.st
     gravity = np.array([0.0, 0.0, obj.mass * G0 if task.gravity else 0.0])
     kw = dict(moment_balance=bool(val.get("moment_balance", True)), ring=val.get("cup_model") == "ring")
