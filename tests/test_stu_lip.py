@@ -48,3 +48,18 @@ def test_planner_and_scene_close_with_the_same_lip():
     state = hand_state_from_plan(prob, plan)
     state = replace(state, extra={**state.extra, "start": "open"})
     assert scene_reach(state) == pytest.approx(formation["lip_reach_mm"] * 1e-3, rel=2e-3)
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="measured (issue 23 point 3): with lip_shear = true and the lips' reach P S / k_n the shipped soccer "
+    "ball is refused at its 1.5 x 2 N (F2 2.79 N at 80 kPa; 2.83 N with the 0.5 mm reach) and the melon at "
+    "1.5 x 2 N (min-vacuum statics infeasible up to 80 kPa); the planner's closing keeps the skin on the ball "
+    "where MuJoCo's leaves it off (the cups carrying the squeeze), not located further",
+)
+@pytest.mark.parametrize("name", ["soccer_ball", "melon"])
+def test_shipped_files_plan_with_the_lips_stuck(name):
+    prob = graspopt.load_problem(ROOT / "problems" / f"stu_{name}.toml")
+    prob = replace(prob, task=replace(prob.task, lip_shear=True))
+    plan = graspopt.plan(prob)  # refused: Infeasible
+    assert plan.values["resistible_force_n"] >= prob.task.safety_factor * prob.task.required_force * (1 - 1e-6)
