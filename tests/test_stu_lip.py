@@ -32,22 +32,23 @@ def test_reach_is_the_vacuum_pull_over_the_lip_stiffness():
 
 
 def test_planner_and_scene_close_with_the_same_lip():
-    """The pen's plan: its closing's reach is P S / k_n at the plan's own vacuum, and the MuJoCo scene built from
-    the plan seals across the same gap."""
+    """The pen's plan (vacuum chosen, 30.6 kPa): its closing's reach is P S / k_n at the pump's 80 kPa (the valve
+    open while the hand closes: 0.6283 mm), and the MuJoCo scene built from the plan seals across the same gap."""
     pytest.importorskip("mujoco")
     from graspopt.validation.mujoco.stu import hand_state_from_plan
     from graspopt.validation.mujoco.stu_scene import lip_reach as scene_reach
 
     prob = graspopt.load_problem(ROOT / "problems" / "stu_fountain_pen.toml")
+    assert prob.task.vacuum is None
     plan = graspopt.plan(prob)
-    p = float(plan.si["vacuum_pa"])
-    closed = p * math.pi * prob.gripper.cup_radius**2 / prob.gripper.contact_stiffness
+    closed = 80e3 * math.pi * 0.005**2 / 1.0e4
     formation = plan.details["formation"]
-    assert formation["closing_vacuum_kpa"] * 1e3 == pytest.approx(p, abs=50.0)  # the planner's tolerance
-    assert formation["lip_reach_mm"] * 1e-3 == pytest.approx(closed, rel=2e-3)
+    assert formation["closing_vacuum_kpa"] == pytest.approx(80.0, rel=1e-12)
+    assert formation["lip_reach_mm"] * 1e-3 == pytest.approx(closed, rel=1e-9)
     state = hand_state_from_plan(prob, plan)
     state = replace(state, extra={**state.extra, "start": "open"})
-    assert scene_reach(state) == pytest.approx(formation["lip_reach_mm"] * 1e-3, rel=2e-3)
+    assert float(plan.si["vacuum_pa"]) < 60e3  # the hold's vacuum is not the closing's
+    assert scene_reach(state) == pytest.approx(closed, rel=1e-9)
 
 
 @pytest.mark.xfail(

@@ -8,10 +8,14 @@ along the cup's axis and ``k_t = k_n / 3`` across it (rubber, G = E / 3, the sam
 
 **Reach**: a cup hovering a gap ``g`` off the surface with the valve open draws its lip onto it when the vacuum's
 pull on the cup's area exceeds the lip's spring force at that stretch: it seals across ``g <= P S / k_n`` (0.63 mm
-at 80 kPa on a 5 mm cup, 10 N/mm). The vacuum ``P`` is the one the cups see while the hand closes: the plan's own
-(the valve is open from the start of the closing, as in the MuJoCo scene). This replaces the fixed 0.5 mm chosen
-before (the gripper's ``lip_reach_mm``, now an override: a named simplification), which the MuJoCo scene did not
-use, so that the two closings sealed across different gaps.
+at 80 kPa on a 5 mm cup, 10 N/mm). The vacuum ``P`` is the one the cups see while the hand closes: the paper's
+vacuum circuit is the pump, an on/off solenoid valve and the cups (no regulator), so with the valve open during the
+closing the cups are on the pump, up to its limit (``vacuum_max_kpa``, 80 kPa); a task's fixed ``vacuum_kpa`` is
+taken as the closing's too. The hold's vacuum (the plan's, possibly lower) acts from the formed reference on. The
+planner's closing and the MuJoCo scene's open start both take the reach from :meth:`CupLip.reach` at the plan's
+``details.formation.closing_vacuum_kpa``. This replaces the fixed 0.5 mm chosen before (the gripper's
+``lip_reach_mm``, now an override: a named simplification), which the MuJoCo scene did not use (it took
+``P S / k_n`` at the hold's vacuum), so that the two closings sealed across different gaps.
 """
 
 from __future__ import annotations

@@ -183,10 +183,6 @@ def _none(x: float) -> float | None:
 
 #: re-plans with the cups that did not seal left out, before the plan is refused
 FORMATION_ROUNDS = 3
-#: plans at a lowered closing vacuum (the lips' reach, graspopt.mechanics.stu.lip) before the vacuum is fixed
-CLOSING_ROUNDS = 3
-#: the closing vacuum is the plan's within this [Pa]
-CLOSING_VACUUM_TOL_PA = 50.0
 #: raises of the vacuum where the certificate with the joints' limits kept falls short of the requirement
 VACUUM_RAISES = 4
 
@@ -200,53 +196,12 @@ def plan_stu(problem: Problem) -> Plan:
     from graspopt.planning.stu.budget import TimeBudget
 
     budget = TimeBudget(problem.name, problem.task.plan_time_limit)  # refused past it: every plan ends in time
-    # the closing's vacuum: the plan's own (the valve is open while the hand closes, graspopt.mechanics.stu.lip), so
-    # the lips' reach depends on the vacuum the plan chooses; started at the fixed vacuum or the pump's limit and
-    # lowered to the plan's until the reach the plan was formed with is at most the one its vacuum gives
-    from graspopt.mechanics.stu.lip import lip_reach
-
-    task = problem.task
-    p_close = task.vacuum if task.vacuum is not None else problem.gripper.vacuum_max
-    plan, p_prev = None, p_close
-    for k in range(CLOSING_ROUNDS):
-        try:
-            plan = _plan_formed(problem, budget, p_close)
-        except Infeasible:
-            if plan is None:
-                raise
-            # a lower closing vacuum does not form what the previous one did: the vacuum fixed at the previous one
-            p_close = p_prev
-            plan = _plan_formed(replace(problem, task=replace(task, vacuum=p_close)), budget, p_close)
-            plan.details["formation"]["closing_vacuum_fixed"] = True
-            break
-        p_plan = float(plan.si["vacuum_pa"])
-        if task.vacuum is not None or p_plan >= p_close - CLOSING_VACUUM_TOL_PA or lip_fixed(problem.gripper):
-            break
-        if not task.lip_shear and _same_seals(plan, lip_reach(problem.gripper, p_plan)):
-            # lips at rest: the reach only picks the sealed set, and every sealed cup came within the plan's own
-            # reach on the way (the unsealed ones stay out of a smaller one): the same plan
-            p_close = p_plan
-            plan.details["formation"]["lip_reach_mm"] = lip_reach(problem.gripper, p_plan) * 1e3
-            break
-        if k == CLOSING_ROUNDS - 1:  # not settled: the plan again with its vacuum fixed at the closing's
-            plan = _plan_formed(replace(problem, task=replace(task, vacuum=p_close)), budget, p_close)
-            plan.details["formation"]["closing_vacuum_fixed"] = True
-            break
-        p_prev, p_close = p_close, p_plan
+    # the closing's vacuum (graspopt.mechanics.stu.lip): the pump's, through the open valve while the hand closes
+    # (the task's fixed vacuum where it sets one); the lips' reach follows from it
+    p_close = problem.task.vacuum if problem.task.vacuum is not None else problem.gripper.vacuum_max
+    plan = _plan_formed(problem, budget, p_close)
     plan.details["formation"]["closing_vacuum_kpa"] = p_close / 1e3
     return plan
-
-
-def _same_seals(plan: Plan, reach: float) -> bool:
-    """Whether every cup the plan's closing sealed came within ``reach`` [m] of the object on the way."""
-    f = plan.details["formation"]
-    sealed = [n for v in f["cups_sealed"].values() for n in v]
-    return all(f["cup_gap_min_mm"][n] <= reach * 1e3 for n in sealed if n in f["cup_gap_min_mm"])
-
-
-def lip_fixed(grip) -> bool:
-    """Whether the gripper's lip reach is a fixed override (``lip_reach_mm``), not the vacuum's."""
-    return getattr(grip, "lip_reach", None) is not None
 
 
 def _plan_formed(problem: Problem, budget, p_close: float) -> Plan:

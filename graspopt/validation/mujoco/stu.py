@@ -317,7 +317,13 @@ def hand_state_from_plan(problem: Any, plan: Any) -> HandState:
             extra={
                 "cup_model": val.get("cup_model", "point"),
                 "cup_radius": float(det["cup_radius_m"]),
-                # the planner's lip (graspopt.mechanics.stu.lip): a fixed reach where the gripper overrides the rule
+                # the planner's lip (graspopt.mechanics.stu.lip): its closing's vacuum, and a fixed reach where the
+                # gripper overrides the rule
+                **(
+                    {"closing_vacuum": float(det["formation"]["closing_vacuum_kpa"]) * 1e3}
+                    if "closing_vacuum_kpa" in det.get("formation", {})
+                    else {}
+                ),
                 **(
                     {}
                     if getattr(problem.gripper, "lip_reach", None) is None

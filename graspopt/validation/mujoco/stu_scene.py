@@ -102,8 +102,8 @@ REACH_SUFFIX = "_reach"
 #: ``--start open``: the lip's reach, the gap across which a cup seals, its compliance closing it. MuJoCo's
 #: adhesion acts on contacts within the geom margin, so each cup's reach twin gets ``margin = reach`` (detected
 #: within the reach; the pushing sphere has no margin, :data:`REACH_MODE`). The reach is the lip's deflection under its own seal
-#: force, ``P S / k_n`` (0.63 mm at 80 kPa on a 5 mm cup with the default 10 N/mm lip; 0.40 mm at the soccer
-#: ball's 51 kPa): the planner's own lip (:mod:`graspopt.mechanics.stu.lip`, one model for both closings; a
+#: force, ``P S / k_n`` at the closing's vacuum, the pump's (0.63 mm at 80 kPa on a 5 mm cup with the default
+#: 10 N/mm lip): the planner's own lip (:mod:`graspopt.mechanics.stu.lip`, one model for both closings; a
 #: gripper's fixed ``lip_reach_mm`` is passed on as ``extra["fixed_lip_reach"]``; ``extra["lip_reach"]`` [m]
 #: overrides both)
 
@@ -179,13 +179,15 @@ def _f(x: float) -> str:
 
 def lip_reach(state: HandState) -> float:
     """The gap [m] a cup seals across from the open hand: the planner's lip (:class:`graspopt.mechanics.stu.lip.
-    CupLip`, ``P S / k_n`` at the state's vacuum, or the plan's fixed reach) or ``extra["lip_reach"]``."""
+    CupLip`, ``P S / k_n`` at the plan's closing vacuum ``extra["closing_vacuum"]`` [Pa], else the state's, or the
+    plan's fixed reach) or ``extra["lip_reach"]``."""
     from graspopt.mechanics.stu.lip import CupLip
 
     if "lip_reach" in state.extra:
         return float(state.extra["lip_reach"])
     fixed = state.extra.get("fixed_lip_reach")
-    return CupLip(k_n=state.lip[1], cup_area=state.cup_area, fixed_reach=fixed).reach(state.vacuum)
+    p_close = float(state.extra.get("closing_vacuum", state.vacuum))  # the plan's closing's (the pump's) vacuum
+    return CupLip(k_n=state.lip[1], cup_area=state.cup_area, fixed_reach=fixed).reach(p_close)
 
 
 def cup_points(name: str, rim_radius: float, rim_points: int = 0) -> list[tuple[str, tuple[float, float]]]:
