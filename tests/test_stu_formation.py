@@ -96,7 +96,7 @@ def test_plan_reports_formation(melon):
     prob, plan = melon
     d = plan.details
     assert d["cups_planned"] == 16
-    assert {len(v) for v in d["cups_sealed"].values()} == {8}  # within the 0.5 mm lip reach
+    assert {len(v) for v in d["cups_sealed"].values()} == {8}  # within the lip reach (0.63 mm at 80 kPa)
     assert d["first_touch_stroke_mm"] is not None
     assert set(d["formation"]["cup_gap_min_mm"]) == {c["name"] for c in d["contacts"]}
 
