@@ -34,6 +34,7 @@ from graspopt.validation.mujoco.stu_scene import (  # noqa: F401 - HandState, Sc
     HandState,
     Scene,
     build_scene,
+    closing_vacuum,
     lip_reach,
 )
 
@@ -82,6 +83,9 @@ def _settle(scene: Scene, wind_s: float, hold_s: float) -> dict[str, Any]:
             m.tendon_range[t, 0] = max(m.tendon_range[t, 0], l_start + a * (st.stroke - l_start))
         if open_start and i == n_wind + n_hold:
             d.eq_active[:] = 0  # the grasp has formed: the object's support goes
+            d.ctrl[:] = (
+                st.vacuum / closing_vacuum(st) if closing_vacuum(st) > 0 else 0.0
+            )  # the hold's vacuum from here on
         mujoco.mj_step(m, d)
     # the soft limit lets the wire stop short of the stroke by a few 10 µm under tension: wind the spool
     # on by the shortfall (a position-controlled spool reaching its set point), twice, up to the motor's limit

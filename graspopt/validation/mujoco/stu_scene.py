@@ -78,7 +78,17 @@ from graspopt.errors import InvalidInput
 from graspopt.kinematics.urdf import SKIN_THICKNESS as SKIN
 from graspopt.validation.mujoco.sim import GEOM_DEFAULT, OPTION
 
-__all__ = ["HandState", "Scene", "build_scene", "cup_points", "lip_reach", "SIDES", "RIM_POINTS", "OPEN_WIND_S"]
+__all__ = [
+    "HandState",
+    "Scene",
+    "build_scene",
+    "closing_vacuum",
+    "cup_points",
+    "lip_reach",
+    "SIDES",
+    "RIM_POINTS",
+    "OPEN_WIND_S",
+]
 
 SIDES = ("right", "left")
 _CUP_SPHERE = 0.002  # m: radius of the contact sphere under a cup frame (only its surface point matters)
@@ -186,8 +196,17 @@ def lip_reach(state: HandState) -> float:
     if "lip_reach" in state.extra:
         return float(state.extra["lip_reach"])
     fixed = state.extra.get("fixed_lip_reach")
-    p_close = float(state.extra.get("closing_vacuum", state.vacuum))  # the plan's closing's (the pump's) vacuum
-    return CupLip(k_n=state.lip[1], cup_area=state.cup_area, fixed_reach=fixed).reach(p_close)
+    return CupLip(k_n=state.lip[1], cup_area=state.cup_area, fixed_reach=fixed).reach(closing_vacuum(state))
+
+
+def closing_vacuum(state: HandState) -> float:
+    """The cups' vacuum [Pa] while the hand closes from the open hand: the plan's closing's (the pump's,
+    ``extra["closing_vacuum"]``), never below the hold's; the hold's for ``start = "hold"``. The suction actuators'
+    gain is this vacuum; the settling turns them down to the hold's (``ctrl = vacuum / closing_vacuum``) when the
+    object's support goes."""
+    if state.extra.get("start", "hold") != "open":
+        return float(state.vacuum)
+    return max(float(state.extra.get("closing_vacuum", state.vacuum)), float(state.vacuum))
 
 
 def cup_points(name: str, rim_radius: float, rim_points: int = 0) -> list[tuple[str, tuple[float, float]]]:
@@ -360,10 +379,10 @@ def _compose(state: HandState, offsets: dict[str, float]) -> str:
         if ring and rim_points > 0:  # each rim point seals its share
             for gname, _ in cup_points(name, rr, rim_points):
                 ET.SubElement(act, "adhesion", name=f"{gname}_suction", body=f"{gname}_b", ctrlrange="0 1",
-                              gain=_f(state.vacuum * state.cup_area / rim_points))  # fmt: skip
+                              gain=_f(closing_vacuum(state) * state.cup_area / rim_points))  # fmt: skip
             continue
         ET.SubElement(act, "adhesion", name=f"{name}_suction", body=f"{name}_lip", ctrlrange="0 1",
-                      gain=_f(state.vacuum * state.cup_area))  # fmt: skip
+                      gain=_f(closing_vacuum(state) * state.cup_area))  # fmt: skip
     return ET.tostring(root, encoding="unicode")
 
 
