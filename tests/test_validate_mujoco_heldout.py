@@ -26,7 +26,7 @@ def rows():
     strict=True,
     reason="measured (issue 23 point 3) with one lip in planner and MuJoCo, its reach P S / k_n at the closing's "
     "80 kPa (0.63 mm): 3 BOHE balls planned, the size-3 soccer ball (95.1 mm) first slips at 0.438 (F1) / 0.409 "
-    "(F2) x the certificate (MuJoCo 4.56 / 0.98 N against 10.40 / 2.40 N), the handball 2.90 / 3.17, the "
+    "(F2) x the certificate (MuJoCo 4.56 / 0.98 N against 10.40 / 2.40 N), the handball 2.94 / 3.28, the "
     "basketball 1.65 / 1.14; the same lip at a 0.5 mm reach in both passes (1.13-1.99, test below): the stuck "
     "closing under-predicts the shear of lips that seal earlier",
 )
@@ -58,8 +58,8 @@ def test_open_start_first_slip_with_one_fixed_lip_reach():
 @pytest.mark.slow
 @pytest.mark.xfail(
     strict=True,
-    reason="measured (issue 23 point 3): the SOHE cylinders' F1 first slips at 0.927 (R 5.7 mm) and 0.935 (R 7.9 mm) "
-    "x the certificate from the open hand, with the one lip (lips at rest 0.930 / 0.937; 0.926-0.931 before it): MuJoCo's tip cups "
+    reason="measured (issue 23 point 3): the SOHE cylinders' F1 first slips at 0.928 (R 5.7 mm) and 0.931 (R 7.9 mm) "
+    "x the certificate from the open hand, with the one lip (lips at rest 0.931 / 0.934; 0.926-0.931 before it): MuJoCo's tip cups "
     "land where the planner's closing does not put them (the first-touch angle), not a lip preload",
 )
 def test_open_start_first_slip_on_held_out_objects(rows):
