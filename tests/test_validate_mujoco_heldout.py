@@ -27,7 +27,7 @@ def rows():
     reason="measured (issue 23 point 3) with one lip in planner and MuJoCo, its reach P S / k_n at the closing's "
     "80 kPa (0.63 mm): 3 BOHE balls planned, the size-3 soccer ball (95.1 mm) first slips at 0.438 (F1) / 0.409 "
     "(F2) x the certificate (MuJoCo 4.56 / 0.98 N against 10.40 / 2.40 N), the handball 2.94 / 3.28, the "
-    "basketball 1.65 / 1.14; the same lip at a 0.5 mm reach in both passes (1.13-1.99, test below): the stuck "
+    "basketball 1.65 / 1.14; the same lip at a 0.5 mm reach in both passes (1.13-3.66, test below): the stuck "
     "closing under-predicts the shear of lips that seal earlier",
 )
 def test_open_start_first_slip_on_held_out_bohe_objects(rows):
@@ -43,14 +43,14 @@ def test_open_start_first_slip_on_held_out_bohe_objects(rows):
 def test_open_start_first_slip_with_one_fixed_lip_reach():
     """The same lip in both closings at a fixed 0.5 mm reach (the gripper's ``lip_reach_mm``, a named
     simplification, passed to the MuJoCo scene): MuJoCo's first slip >= 0.98 x the certificate on the BOHE balls
-    the planner plans (measured 1.13-1.99 on 5 balls, 10 directions; the volleyball and the size-4 and -2 balls
-    were not run). Expected value: MuJoCo's."""
+    the planner plans (measured 1.13-3.66 on 6 balls, 12 directions; the volleyball and the size-4 ball are refused).
+    Expected value: MuJoCo's."""
     from dataclasses import replace
 
     probs = [(n, p) for n, p in held_out_problems(lip_shear=True) if "sohe" not in n]
     probs = [(n, replace(p, gripper=replace(p.gripper, lip_reach=0.5e-3))) for n, p in probs]
     out = [r for r in run_campaign(probs) if r.ratio is not None]
-    assert len(out) >= 10
+    assert len(out) >= 12
     low = [(r.problem, r.direction, r.ratio) for r in out if r.ratio < 0.98]
     assert not low, low
 
