@@ -196,10 +196,24 @@ def plan_stu(problem: Problem) -> Plan:
     from graspopt.planning.stu.budget import TimeBudget
 
     budget = TimeBudget(problem.name, problem.task.plan_time_limit)  # refused past it: every plan ends in time
+    # the closing's vacuum (graspopt.mechanics.stu.lip): the pump's, through the open valve while the hand closes
+    # (the task's fixed vacuum where it sets one); the lips' reach follows from it
+    p_close = problem.task.vacuum if problem.task.vacuum is not None else problem.gripper.vacuum_max
+    plan = _plan_formed(problem, budget, p_close)
+    plan.details["formation"]["closing_vacuum_kpa"] = p_close / 1e3
+    return plan
+
+
+def _plan_formed(problem: Problem, budget, p_close: float) -> Plan:
+    """The plan whose closing seals the cups within the lips' reach at vacuum ``p_close`` [Pa]: re-planned with the
+    cups that did not seal left out (:data:`FORMATION_ROUNDS`)."""
+    from graspopt.mechanics.stu.lip import lip_reach
+
+    reach = lip_reach(problem.gripper, p_close)
     left_out: frozenset[str] = frozenset()
     for _ in range(FORMATION_ROUNDS):
         budget.check("a formation round")
-        plan = _plan_stu(problem, left_out, budget)
+        plan = _plan_stu(problem, left_out, budget, reach)
         new = frozenset(plan.details["formation"]["cups_unsealed"])
         if not new or plan.details["formation"].get("sealed_only"):  # (the formed reference certifies sealed cups)
             plan.details["cups_left_out"] = sorted(left_out)
@@ -209,14 +223,15 @@ def plan_stu(problem: Problem) -> Plan:
             break  # no cup seals
     raise Infeasible(
         f"{problem.name}: the grasp does not form: closing from the open hand, cups {', '.join(sorted(new))} do not "
-        f"come within the lip's reach ({problem.gripper.lip_reach * 1e3:g} mm) of the object",
+        f"come within the lip's reach ({reach * 1e3:.3g} mm at {p_close / 1e3:.4g} kPa) of the object",
         group="hold",
     )
 
 
-def _plan_stu(problem: Problem, left_out: frozenset[str], budget) -> Plan:
+def _plan_stu(problem: Problem, left_out: frozenset[str], budget, reach: float) -> Plan:
     """One round of :func:`plan_stu` with the cups ``left_out`` (URDF names) removed from the contact set; ``budget``
-    the plan's :class:`~graspopt.planning.stu.budget.TimeBudget`, checked between its steps."""
+    the plan's :class:`~graspopt.planning.stu.budget.TimeBudget`, checked between its steps; ``reach`` [m] the lips'
+    reach in the closing (:mod:`graspopt.mechanics.stu.lip`)."""
     from graspopt.kinematics.model import stu_model
     from graspopt.mechanics.stu import geometry as stu
     from graspopt.mechanics.stu.hold import formation_vacuum, successive_linearisation
@@ -243,11 +258,11 @@ def _plan_stu(problem: Problem, left_out: frozenset[str], budget) -> Plan:
     # (graspopt.mechanics.stu.formed_state); the geometric wrap stays the closed forms' shape
     from graspopt.mechanics.stu.formed_state import formed_reference
 
-    ref = formed_reference(grip, model, wrap, st, obj.kind, grip.lip_reach, sheared=task.lip_shear)
+    ref = formed_reference(grip, model, wrap, st, obj.kind, reach, sheared=task.lip_shear)
     if ref.st is None:
         raise Infeasible(
             f"{problem.name}: the grasp does not form: closing from the open hand to the wrap's wire length "
-            f"({ref.stroke * 1e3:.4g} mm), no cup comes within the lip's reach ({grip.lip_reach * 1e3:g} mm) of the object",
+            f"({ref.stroke * 1e3:.4g} mm), no cup comes within the lip's reach ({reach * 1e3:.3g} mm) of the object",
             group="hold",
         )
     geo_wrap, wrap, st = wrap, ref.wrap, ref.st

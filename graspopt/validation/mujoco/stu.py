@@ -34,6 +34,7 @@ from graspopt.validation.mujoco.stu_scene import (  # noqa: F401 - HandState, Sc
     HandState,
     Scene,
     build_scene,
+    closing_vacuum,
     lip_reach,
 )
 
@@ -82,6 +83,9 @@ def _settle(scene: Scene, wind_s: float, hold_s: float) -> dict[str, Any]:
             m.tendon_range[t, 0] = max(m.tendon_range[t, 0], l_start + a * (st.stroke - l_start))
         if open_start and i == n_wind + n_hold:
             d.eq_active[:] = 0  # the grasp has formed: the object's support goes
+            d.ctrl[:] = (
+                st.vacuum / closing_vacuum(st) if closing_vacuum(st) > 0 else 0.0
+            )  # the hold's vacuum from here on
         mujoco.mj_step(m, d)
     # the soft limit lets the wire stop short of the stroke by a few 10 µm under tension: wind the spool
     # on by the shortfall (a position-controlled spool reaching its set point), twice, up to the motor's limit
@@ -317,6 +321,18 @@ def hand_state_from_plan(problem: Any, plan: Any) -> HandState:
             extra={
                 "cup_model": val.get("cup_model", "point"),
                 "cup_radius": float(det["cup_radius_m"]),
+                # the planner's lip (graspopt.mechanics.stu.lip): its closing's vacuum, and a fixed reach where the
+                # gripper overrides the rule
+                **(
+                    {"closing_vacuum": float(det["formation"]["closing_vacuum_kpa"]) * 1e3}
+                    if "closing_vacuum_kpa" in det.get("formation", {})
+                    else {}
+                ),
+                **(
+                    {}
+                    if getattr(problem.gripper, "lip_reach", None) is None
+                    else {"fixed_lip_reach": float(problem.gripper.lip_reach)}
+                ),
                 "hold_q": dict(zip(names, [float(v) for v in si.get("hold_q", q)], strict=True)),
                 "tension_max": float(fs.get("tendon_tension_max_n", math.inf)),
             },

@@ -78,7 +78,17 @@ from graspopt.errors import InvalidInput
 from graspopt.kinematics.urdf import SKIN_THICKNESS as SKIN
 from graspopt.validation.mujoco.sim import GEOM_DEFAULT, OPTION
 
-__all__ = ["HandState", "Scene", "build_scene", "cup_points", "lip_reach", "SIDES", "RIM_POINTS", "OPEN_WIND_S"]
+__all__ = [
+    "HandState",
+    "Scene",
+    "build_scene",
+    "closing_vacuum",
+    "cup_points",
+    "lip_reach",
+    "SIDES",
+    "RIM_POINTS",
+    "OPEN_WIND_S",
+]
 
 SIDES = ("right", "left")
 _CUP_SPHERE = 0.002  # m: radius of the contact sphere under a cup frame (only its surface point matters)
@@ -102,9 +112,10 @@ REACH_SUFFIX = "_reach"
 #: ``--start open``: the lip's reach, the gap across which a cup seals, its compliance closing it. MuJoCo's
 #: adhesion acts on contacts within the geom margin, so each cup's reach twin gets ``margin = reach`` (detected
 #: within the reach; the pushing sphere has no margin, :data:`REACH_MODE`). The reach is the lip's deflection under its own seal
-#: force, ``P S / k_n`` (0.63 mm at 80 kPa on a 5 mm cup with the default 10 N/mm lip; 0.40 mm at the soccer
-#: ball's 51 kPa): a modelling rule from the plan's own lip, vacuum and cup, not a measurement
-#: (``extra["lip_reach"]`` [m] overrides it)
+#: force, ``P S / k_n`` at the closing's vacuum, the pump's (0.63 mm at 80 kPa on a 5 mm cup with the default
+#: 10 N/mm lip): the planner's own lip (:mod:`graspopt.mechanics.stu.lip`, one model for both closings; a
+#: gripper's fixed ``lip_reach_mm`` is passed on as ``extra["fixed_lip_reach"]``; ``extra["lip_reach"]`` [m]
+#: overrides both)
 
 
 @dataclass(frozen=True)
@@ -177,10 +188,25 @@ def _f(x: float) -> str:
 
 
 def lip_reach(state: HandState) -> float:
-    """The gap [m] a cup seals across from the open hand (module constants): ``P S / k_n`` or ``extra["lip_reach"]``."""
+    """The gap [m] a cup seals across from the open hand: the planner's lip (:class:`graspopt.mechanics.stu.lip.
+    CupLip`, ``P S / k_n`` at the plan's closing vacuum ``extra["closing_vacuum"]`` [Pa], else the state's, or the
+    plan's fixed reach) or ``extra["lip_reach"]``."""
+    from graspopt.mechanics.stu.lip import CupLip
+
     if "lip_reach" in state.extra:
         return float(state.extra["lip_reach"])
-    return state.vacuum * state.cup_area / state.lip[1] if state.lip[1] > 0 else 0.0
+    fixed = state.extra.get("fixed_lip_reach")
+    return CupLip(k_n=state.lip[1], cup_area=state.cup_area, fixed_reach=fixed).reach(closing_vacuum(state))
+
+
+def closing_vacuum(state: HandState) -> float:
+    """The cups' vacuum [Pa] while the hand closes from the open hand: the plan's closing's (the pump's,
+    ``extra["closing_vacuum"]``), never below the hold's; the hold's for ``start = "hold"``. The suction actuators'
+    gain is this vacuum; the settling turns them down to the hold's (``ctrl = vacuum / closing_vacuum``) when the
+    object's support goes."""
+    if state.extra.get("start", "hold") != "open":
+        return float(state.vacuum)
+    return max(float(state.extra.get("closing_vacuum", state.vacuum)), float(state.vacuum))
 
 
 def cup_points(name: str, rim_radius: float, rim_points: int = 0) -> list[tuple[str, tuple[float, float]]]:
@@ -353,10 +379,10 @@ def _compose(state: HandState, offsets: dict[str, float]) -> str:
         if ring and rim_points > 0:  # each rim point seals its share
             for gname, _ in cup_points(name, rr, rim_points):
                 ET.SubElement(act, "adhesion", name=f"{gname}_suction", body=f"{gname}_b", ctrlrange="0 1",
-                              gain=_f(state.vacuum * state.cup_area / rim_points))  # fmt: skip
+                              gain=_f(closing_vacuum(state) * state.cup_area / rim_points))  # fmt: skip
             continue
         ET.SubElement(act, "adhesion", name=f"{name}_suction", body=f"{name}_lip", ctrlrange="0 1",
-                      gain=_f(state.vacuum * state.cup_area))  # fmt: skip
+                      gain=_f(closing_vacuum(state) * state.cup_area))  # fmt: skip
     return ET.tostring(root, encoding="unicode")
 
 
