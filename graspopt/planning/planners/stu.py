@@ -120,6 +120,8 @@ from graspopt.io.problem import Problem
 from graspopt.planning.registry import register_planner
 from graspopt.planning.result import Plan, Timings
 from graspopt.planning.stu.formed import limit_aware_certificate as _limit_aware
+from graspopt.planning.stu.inputs import check_problem as _check
+from graspopt.planning.stu.inputs import load_directions
 from graspopt.planning.stu.references import paper_references
 
 __all__ = ["plan_stu", "load_directions", "GRAVITY", "paper_references"]
@@ -131,50 +133,6 @@ GRAVITY = G0  # m/s²
 SMALL_DISPLACEMENT_RAD = 0.1
 #: the slide of a cup on the object at which a direction's planned force ends [m] (the MuJoCo check's 1 mm)
 SLIP_M = 1e-3
-
-
-def load_directions(load_set: str, mode: str) -> tuple[np.ndarray, tuple[str, ...]]:
-    """Unit directions (K, 3) of a required force set in the hand frame, and their names.
-
-    ``"paper"``: F1 along the push's ejection direction (+z BOHE, -z SOHE) and F2 along +x.
-    """
-    if load_set == "paper":
-        f1 = [0.0, 0.0, 1.0] if mode == "bohe" else [0.0, 0.0, -1.0]
-        return np.array([f1, [1.0, 0.0, 0.0]]), ("F1", "F2")
-    if load_set == "pull-lateral":
-        d = [[0, 0, 1], [1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0]]
-        return np.array(d, dtype=float), ("+z", "+x", "-x", "+y", "-y")
-    if load_set == "all":
-        d = [[0, 0, 1], [0, 0, -1], [1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0]]
-        return np.array(d, dtype=float), ("+z", "-z", "+x", "-x", "+y", "-y")
-    raise InvalidInput(f"load_set = {load_set!r}: expected paper, pull-lateral or all", key="load_set")
-
-
-def _check(problem: Problem) -> None:
-    grip, obj, task = problem.gripper, problem.object, problem.task
-    src = problem.source or problem.name
-    for attr in ("radius", "friction", "mass"):
-        if not hasattr(obj, attr):
-            raise InvalidInput(
-                f"{src}: [object] kind = {obj.kind!r}: the STU planner needs a round object (kind 'cylinder' or "
-                "'sphere') with radius_mm, friction and mass_g",
-                key="object.kind",
-                value=obj.kind,
-            )
-    if task.vacuum is not None and task.vacuum > grip.vacuum_max:
-        raise InvalidInput(
-            f"{src}: [task] vacuum_kpa = {task.vacuum / 1e3:g}: expected <= the gripper's vacuum_max_kpa = "
-            f"{grip.vacuum_max / 1e3:g}",
-            key="vacuum_kpa",
-            value=task.vacuum / 1e3,
-        )
-    if task.normal_force > grip.tendon_force_max:
-        raise InvalidInput(
-            f"{src}: [task] normal_force_n = {task.normal_force:g}: expected <= the gripper's normal_force_max_n = "
-            f"{grip.tendon_force_max:g}",
-            key="normal_force_n",
-            value=task.normal_force,
-        )
 
 
 def _none(x: float) -> float | None:
