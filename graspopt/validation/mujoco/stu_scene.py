@@ -40,8 +40,7 @@ Start (``extra["start"]``, ``graspopt validate --start``):
 
 - ``"open"`` (the default of :func:`graspopt.validation.validate`): where the hardware starts. The hand is
   open (``q = 0``, straight boards), the object rests on a support (a weld) at the plan's centre, and the
-  cups' lips sit on the skin surface (the cup frames are on the board's mid-plane: half the board plus the
-  1.5 mm skin). Vacuum is on from the start; a cup seals when its lip comes within the lip's reach of the
+  cups' lips sit on the skin surface (the cup frames are on it, :mod:`graspopt.kinematics.urdf`). Vacuum is on from the start; a cup seals when its lip comes within the lip's reach of the
   object (:func:`lip_reach`: ``P S / k_n``, MuJoCo's adhesion acting on contacts within the geom margin: the
   margin is on a frictionless twin of each cup sphere, :data:`REACH_MODE`, so the sphere pushes only where it
   touches). The board (the URDF's box) and the skin (a box on the board's inner side)
@@ -300,10 +299,12 @@ def _compose(state: HandState, offsets: dict[str, float]) -> str:
                     ET.SubElement(lip, "joint", name=f"{name}_{ax}", type="hinge", axis=axis, stiffness=_f(k),
                                   damping=_f(2.0 * math.sqrt(k * inertia)), armature=_f(inertia))  # fmt: skip
             for gname, (x, y) in cup_points(name, rr if ring else 0.0, rim_points):
-                if open_start:  # the lip's face on the skin surface (the cup frame is on the board's mid-plane)
-                    z = thickness.get(name, 0.0) / 2 + SKIN - _CUP_SPHERE
-                else:  # touching the object at the plan's wrap
-                    z = -_CUP_SPHERE + offsets.get(gname, 0.0)
+                # the lip's face on the cup frame, which is on the skin surface (graspopt.kinematics.urdf: the cup
+                # frames lie on the skin's surface); at the hold start moved onto the object at the plan's wrap.
+                # (Before, the open start added half the board and the skin, as if the frame were on the board's
+                # mid-plane: the lips stood 1.85-2.0 mm proud of the skin, the tip-side cups 1.7 mm into the
+                # soccer ball at the open hand.)
+                z = -_CUP_SPHERE + (0.0 if open_start else offsets.get(gname, 0.0))
                 ghost = reach > 0 and reach_mode == "ghost"
                 reach_kw = {"margin": _f(reach), "gap": _f(reach)} if reach > 0 and not ghost else {}
                 holder = lip
