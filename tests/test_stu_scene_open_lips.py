@@ -1,0 +1,108 @@
+"""The MuJoCo scene's cup lips from the open hand against the planner's closing (issue 23 point 3).
+
+Expected values: the URDF's geometry (the cup frames lie on the skin surface, :mod:`graspopt.kinematics.urdf`;
+the skin a 1.5 mm box on the board's inner face) for the lip's rest position, and MuJoCo's own settled lips for
+the planner's stuck closing (the second method), never the planner's output alone.
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import graspopt
+from graspopt.io.problem import parse_problem
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _soccer(lip_shear: bool, required_n: float):
+    with open(ROOT / "problems" / "stu_soccer_ball.toml", "rb") as fh:
+        data = tomllib.load(fh)
+    data["task"].update(lip_shear=lip_shear, required_force_n=required_n)
+    return parse_problem(data, name="soccer")
+
+
+def _open_scene(prob, plan):
+    from graspopt.validation.mujoco.stu import hand_state_from_plan
+    from graspopt.validation.mujoco.stu_scene import build_scene
+
+    state = hand_state_from_plan(prob, plan)
+    state.extra["start"] = "open"
+    return build_scene(state)
+
+
+def test_open_start_lips_rest_on_the_skin_surface():
+    """At the open hand each cup sphere's apex along its cup frame's axis lies on the skin box's outer face (within
+    1 µm): before, it stood half the board and the skin (1.85-2.0 mm) proud of it."""
+    mujoco = pytest.importorskip("mujoco")
+    prob = _soccer(False, 2.0)
+    plan = graspopt.plan(prob)
+    sc = _open_scene(prob, plan)
+    m, d = sc.model, sc.data
+    mujoco.mj_forward(m, d)
+    checked = 0
+    for g in sc.cup_geoms:
+        name = m.geom(g).name
+        cup = next(c for c in sc.state.cups if name.startswith(c))
+        body = m.body(cup).id
+        axis = d.xmat[body].reshape(3, 3)[:, 2]  # the cup frame's +z: towards the object
+        apex = d.geom_xpos[g] + m.geom_size[g][0] * axis
+        skin = m.geom(f"{m.body(m.body_parentid[body]).name}_skin").id
+        rot = d.geom_xmat[skin].reshape(3, 3)
+        face = d.geom_xpos[skin] - m.geom_size[skin][1] * rot[:, 1]  # the skin box's -y face (the inner side)
+        assert abs(float(np.dot(apex - face, rot[:, 1]))) <= 1e-6, name
+        checked += 1
+    assert checked == len(sc.state.cups)
+
+
+@pytest.fixture(scope="module")
+def settled_soccer():
+    """The soccer ball (1.8 N x 1.5, lips stuck: plans at 80 kPa) closed from the open hand in MuJoCo:
+    ``(facts, {right cup: (shear_mj, normal_mj, shear_plan, normal_plan)})`` [N]."""
+    pytest.importorskip("mujoco")
+    from graspopt.validation.mujoco.stu import _settle
+
+    prob = _soccer(True, 1.8)
+    plan = graspopt.plan(prob)
+    pre = plan.details["formation"]["lip_preload_n"]
+    sc = _open_scene(prob, plan)
+    facts = _settle(sc, 0.3, 0.7)
+    m, d = sc.model, sc.data
+    kt, kn = sc.state.lip
+    out = {}
+    for cup in (c for c in sc.state.cups if c.startswith("right")):
+        t1, t2, n = (float(d.qpos[m.jnt_qposadr[m.joint(f"{cup}_{a}").id]]) for a in ("t1", "t2", "n"))
+        out[cup] = (kt * math.hypot(t1, t2), kn * n, math.hypot(pre[cup][0], pre[cup][1]), abs(pre[cup][2]))
+    return facts, out
+
+
+@pytest.mark.slow
+def test_stuck_lips_after_the_closing_agree_with_mujoco(settled_soccer):
+    """After the closing from the open hand MuJoCo's skin touches the ball as the planner's, and each right cup's
+    lip shear (MuJoCo's t1/t2 slides x k_t, against the planner's preload at the reference stroke, in-plane and out
+    of plane) agrees within 0.3 N (k_t x 0.09 mm, chosen: a ninth of the 2.6 N MuJoCo measured with its lips
+    standing 2 mm proud of the skin)."""
+    facts, cups = settled_soccer
+    assert facts["body_contacts"] > 0
+    for cup, (shear_mj, _, shear_pl, _) in cups.items():
+        assert abs(shear_mj - shear_pl) <= 0.3, (cup, shear_mj, shear_pl)
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(
+    strict=True,
+    reason="measured (issue 23 point 3): MuJoCo's lips are stretched 0.18-0.20 mm onto the ball (1.84-1.95 N, the "
+    "sphere's 0.166 mm hover at x = 6 mm plus the skin's 8 um), as the planner's own in-plane stuck closing "
+    "(1.64-1.88 N), but the preload the planner's hold takes (lip_preload_n, the 3D frames at the formed q) "
+    "pulls 0.64-1.06 N",
+)
+def test_stuck_lips_normal_pull_agrees_with_mujoco(settled_soccer):
+    """Each right cup's normal lip force (MuJoCo's n slide x k_n; the planner's preload) within 0.5 N (chosen)."""
+    _, cups = settled_soccer
+    for cup, (_, normal_mj, _, normal_pl) in cups.items():
+        assert abs(normal_mj - normal_pl) <= 0.5, (cup, normal_mj, normal_pl)
