@@ -245,7 +245,6 @@ def _compose(state: HandState, offsets: dict[str, float]) -> str:
     # the board and skin collide in both starts (the planner's statics have the skin in contact too,
     # graspopt.mechanics.stu.body)
     body_contact = bool(state.extra.get("body_contact", True))
-    thickness: dict[str, float] = {}  # each cup's board thickness (its segment's box)
     for g in wb.iter("geom"):
         g.set("contype", "0")
         g.set("conaffinity", "0")
@@ -257,8 +256,6 @@ def _compose(state: HandState, offsets: dict[str, float]) -> str:
         if box is None:
             continue
         hx, hy, hz = (float(v) for v in box.get("size").split())
-        for child in seg.findall("body"):
-            thickness[child.get("name", "")] = 2.0 * hy
         if body_contact:  # the board and, on its inner side (-y), the silicone skin collide with the object
             box.set("contype", "1")
             for k, v in contact.items():
