@@ -98,8 +98,10 @@ def test_stuck_lips_after_the_closing_agree_with_mujoco(settled_soccer):
     strict=True,
     reason="measured (issue 23 point 3): MuJoCo's lips are stretched 0.18-0.20 mm onto the ball (1.84-1.95 N, the "
     "sphere's 0.166 mm hover at x = 6 mm plus the skin's 8 um), as the planner's own in-plane stuck closing "
-    "(1.64-1.88 N), but the preload the planner's hold takes (lip_preload_n, the 3D frames at the formed q) "
-    "pulls 0.64-1.06 N",
+    "(1.64-1.66 N), but the preload the planner's hold takes (lip_preload_n) pulls 0.64-1.06 N: the formed q "
+    "clips onto q >= 0 the root joints the closing's soft limit penalty (1e3 N m/rad) let sit 1.49 mrad past it "
+    "in sum, which turns the distal finger inward (skin 0.117 mm into the ball, cups 0.07-0.11 mm off it); with "
+    "1e5 N m/rad the preload is 1.60-1.62 N, but that moves every STU plan (not done here)",
 )
 def test_stuck_lips_normal_pull_agrees_with_mujoco(settled_soccer):
     """Each right cup's normal lip force (MuJoCo's n slide x k_n; the planner's preload) within 0.5 N (chosen)."""
