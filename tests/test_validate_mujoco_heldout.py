@@ -25,10 +25,8 @@ def rows():
 @pytest.mark.xfail(
     strict=True,
     reason="measured (issue 23 point 3) with one lip in planner and MuJoCo, its reach P S / k_n at the closing's "
-    "80 kPa (0.63 mm): 3 BOHE balls planned, the size-3 soccer ball (95.1 mm) first slips at 0.438 (F1) / 0.409 "
-    "(F2) x the certificate (MuJoCo 4.56 / 0.98 N against 10.40 / 2.40 N), the handball 2.94 / 3.28, the "
-    "basketball 1.65 / 1.14; the same lip at a 0.5 mm reach in both passes (1.13-3.66, test below): the stuck "
-    "closing under-predicts the shear of lips that seal earlier",
+    "80 kPa (0.63 mm), the scene's lips on the skin surface: the 3 BOHE balls planned first slip at 2.05-4.74 x "
+    "the certificate, but only 3 of the 8 BOHE balls are planned with the lips stuck (5 refused: the last test)",
 )
 def test_open_start_first_slip_on_held_out_bohe_objects(rows):
     """The BOHE balls the planner plans (ring cups): before the one lip model (planner 0.5 mm, MuJoCo P S / k_n at
@@ -56,13 +54,9 @@ def test_open_start_first_slip_with_one_fixed_lip_reach():
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(
-    strict=True,
-    reason="measured (issue 23 point 3): the SOHE cylinders' F1 first slips at 0.928 (R 5.7 mm) and 0.931 (R 7.9 mm) "
-    "x the certificate from the open hand, with the one lip (lips at rest 0.931 / 0.934; 0.926-0.931 before it): MuJoCo's tip cups "
-    "land where the planner's closing does not put them (the first-touch angle), not a lip preload",
-)
 def test_open_start_first_slip_on_held_out_objects(rows):
+    """Every planned direction, BOHE and SOHE, with the lips stuck: measured after the scene's lips were put on the
+    skin surface, size-3 ball 2.16 / 2.78, basketball 2.05 / 2.44, SOHE F1 1.021 / 1.018."""
     low = [(r.problem, r.direction, r.ratio) for r in rows if r.ratio is not None and r.ratio < 0.98]
     assert not low, low
 
@@ -80,3 +74,16 @@ def test_open_start_first_slip_on_held_out_objects(rows):
 def test_every_held_out_object_is_planned(rows):
     refused = [r.problem for r in rows if r.ratio is None]
     assert not refused, refused
+
+
+@pytest.mark.slow
+def test_open_start_first_slip_with_the_lips_at_rest():
+    """The default model (``lip_shear = false``) on the same held-out objects from the open hand: MuJoCo's first
+    slip >= 0.98 x the certificate in every direction (measured after the scene's lips were put on the skin
+    surface: BOHE 1.36-3.11 over 16 directions, SOHE F1 0.983 / 1.023; before, with the lips 2 mm proud of the
+    skin, 5 F2 directions at 0.784-0.922). Expected value: MuJoCo's."""
+    out = run_campaign(held_out_problems(lip_shear=False))
+    planned = [r for r in out if r.ratio is not None]
+    assert len(planned) >= 16
+    low = [(r.problem, r.direction, r.ratio) for r in planned if r.ratio < 0.98]
+    assert not low, low
