@@ -102,9 +102,9 @@ def test_body_compressive_certificate_is_never_above_the_bilateral_one(melon):
     maps = statics_maps(hold.statics, dirs, g, ring=True)
     kw = dict(mu=prob.object.friction, cup_area=math.pi * prob.gripper.cup_radius**2, vacuum_max=80e3)
     for k in range(len(dirs)):
-        bi = StaticsSOCP.for_problem(StaticsProblem(maps, vacuum=60e3, stroke=s, states=(k,), **kw)).solve()
+        bi = StaticsSOCP.for_problem(StaticsProblem(maps, vacuum=75e3, stroke=s, states=(k,), **kw)).solve()
         uni = StaticsSOCP.for_problem(
-            StaticsProblem(maps, vacuum=60e3, stroke=s, states=(k,), body_compressive=True, **kw)
+            StaticsProblem(maps, vacuum=75e3, stroke=s, states=(k,), body_compressive=True, **kw)
         ).solve()
         assert uni.t <= bi.t * (1 + 1e-7)
         assert np.max(maps.state(s, uni.t, k)["wb"]) <= 1e-6

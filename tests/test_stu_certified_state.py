@@ -67,8 +67,11 @@ def test_certified_states_against_nonlinear_statics(case):
         t = d["first_slip_force_n"]
         s = slip[d["name"]].path.state_at(t)
         lin = maps.state(si["tendon_stroke"], t, k)  # the bilateral linear state (what the plan used to report)
-        nl = nonlinear_hold(sp["model"], sp["st"], sp["wrap"].center, si["tendon_stroke"], sp["gravity"],
-                            load=t * sp["directions"][k], start=hold, tol=RELINEARISE_HOLD_TOL, **sp["kw"])  # fmt: skip
+        nl = hold  # by load continuation in four steps (from the hold in one step the 43.7 N of the R_min silica
+        # gel's F1 is beyond the Newton iteration's reach)
+        for f in (0.25, 0.5, 0.75, 1.0):
+            nl = nonlinear_hold(sp["model"], sp["st"], sp["wrap"].center, si["tendon_stroke"], sp["gravity"],
+                                load=f * t * sp["directions"][k], start=nl, tol=RELINEARISE_HOLD_TOL, **sp["kw"])  # fmt: skip
         err_q = float(np.max(np.abs(q0 + s["dq"] - nl.q)))
         err_q_lin = float(np.max(np.abs(q0 + lin["dq"] - nl.q)))
         assert err_q <= 0.01, (name, d["name"], err_q)

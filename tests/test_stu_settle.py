@@ -55,11 +55,11 @@ def _active_set(st, d, gravity, s, t, mb, ring, it_max=60):
 
 
 def _margin(w, mu, PS, r):
-    """The least of the cups' ring cones at wrenches ``w`` (m, 6): friction with torsion and the rim (N, N m)."""
+    """The least of the cups' ring cones at wrenches ``w`` (m, 6) [N]: MuJoCo's elliptic cone of a condim-6 contact
+    with friction (mu, mu r, r/2), (f_t/mu)^2 + (tau_n/(mu r))^2 + (tau_t/(r/2))^2 <= (f_n + P S)^2."""
     pn = w[:, 2] + PS
-    fr = mu * pn - np.linalg.norm(np.c_[w[:, 0], w[:, 1], w[:, 5] / r], axis=1)
-    rim = 0.5 * r * pn - np.linalg.norm(w[:, 3:5], axis=1)
-    return float(min(fr.min(), rim.min()))
+    ell = np.linalg.norm(np.c_[w[:, 0] / mu, w[:, 1] / mu, w[:, 5] / (mu * r), w[:, 3] / (r / 2), w[:, 4] / (r / 2)], axis=1)
+    return float((pn - ell).min())
 
 
 @pytest.mark.parametrize(

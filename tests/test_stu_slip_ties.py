@@ -85,7 +85,8 @@ def _perturbed(cup: int, eps: float):
     return ts
 
 
-def _stepped(maps, stroke, vacuum, mu, cup_area, k, *, h, slip=1e-3, lost=10e-3, t_max=100.0, tangent=tangent_system):  # noqa: C901
+def _stepped(maps, stroke, vacuum, mu, cup_area, k, *, h, slip=1e-3, lost=10e-3, t_max=100.0, tangent=tangent_system,  # noqa: C901
+             ring_cone="pooled"):  # fmt: skip
     """The load along direction ``k`` at which a cup has slid ``slip`` [m] (or the object moved ``lost``), by load
     steps of ``h`` [N] and a return mapping on the sliding set at each step (module docstring). The same model as
     force_at_slip: a cup starts sliding along its friction wrench's direction at the step it first leaves its
@@ -96,10 +97,12 @@ def _stepped(maps, stroke, vacuum, mu, cup_area, k, *, h, slip=1e-3, lost=10e-3,
     nu = 6 if maps.moment_balance else 3
     M0, Aq, Au, kc = tangent(replace(st, locked=None), moment_balance=maps.moment_balance, ring=nw == 6)
     r, PS = st.cup_radius, vacuum * cup_area
-    fric = [0, 1, 5] if nw == 6 else [0, 1]
-    modes = {"friction": (fric, np.array([1.0, 1.0, 1.0 / r])[: len(fric)], mu)}
-    if nw == 6:
-        modes["rim"] = ([3, 4], np.ones(2), 0.5 * r)
+    if nw == 3:
+        modes = {"friction": ([0, 1], np.ones(2), mu)}
+    elif ring_cone == "pooled":  # MuJoCo's elliptic cone, friction (mu, mu r, r/2): |(f_t/mu, tau_n/(mu r), tau_t/(r/2))|
+        modes = {"friction": ([0, 1, 5, 3, 4], np.array([1.0, 1.0, 1.0 / r, 2 * mu / r, 2 * mu / r]), mu)}
+    else:  # friction with torsion, and the rim's bending apart
+        modes = {"friction": ([0, 1, 5], np.array([1.0, 1.0, 1.0 / r]), mu), "rim": ([3, 4], np.ones(2), 0.5 * r)}
     wref = np.zeros(m * nw) if st.w_ref is None else np.asarray(st.w_ref)[:, :nw].reshape(m * nw)
     n0 = nq + nu + 2
     G0 = np.zeros((m * nw, n0))  # w = wref + G x, x = (δq, u, λ, σ)

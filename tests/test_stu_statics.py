@@ -130,12 +130,12 @@ def test_ring_rim_limit_from_the_rim_pressure(soccer):
     check: the rim line pressure C/(2 pi r) + M cos(phi)/(pi r^2) of each cup (C = f_n + P S, M the
     bending moment of graspopt's state), integrated here on the rim (it carries force C and moment M),
     must stay >= 0 (the seal holds) in every state and touch 0 in the state that ends the certificate;
-    1 % more load opens some rim (negative pressure)."""
+    1 % more load opens some rim (negative pressure). The rim bound apart is the ``ring_cone = "separate"`` form."""
     _, st = soccer
     dirs, _ = load_directions("paper", "bohe")
     maps = statics_maps(st, dirs, np.array([0, 0, 0.42 * 9.80665]), moment_balance=True, ring=True)
     r, mu, P = 0.005, 2.0, 80e3
-    sol = StaticsSOCP.for_problem(StaticsProblem(maps, mu, S, 80e3, vacuum=P, stroke=3e-3)).solve()
+    sol = StaticsSOCP.for_problem(StaticsProblem(maps, mu, S, 80e3, vacuum=P, stroke=3e-3, ring_cone="separate")).solve()
     phi = np.linspace(0, 2 * np.pi, 20001)[:-1]
     dphi = phi[1] - phi[0]
 
@@ -161,9 +161,10 @@ def test_ring_rim_limit_from_the_rim_pressure(soccer):
 
 
 def test_certificate_states_respect_the_cup_limits(soccer):
-    """Every cup in every state of the soccer certificate, recomputed from the wrenches: friction and
-    torsion inside mu (f_n + P S), bending inside r (f_n + P S) / 2, wire tension in [0, T_max];
-    and in the worst direction one of them is active (the certificate ends at a limit)."""
+    """Every cup in every state of the soccer certificate, recomputed from the wrenches: inside MuJoCo's elliptic
+    cone of a condim-6 contact with friction (mu, mu r, r/2), (f_t/mu)^2 + (tau_n/(mu r))^2 + (tau_t/(r/2))^2 <=
+    (f_n + P S)^2 (the validation scene's contact), wire tension in [0, T_max]; and in the worst direction one of
+    them is active (the certificate ends at a limit)."""
     prob, _ = soccer
     plan = graspopt.plan(prob)
     dirs, _ = load_directions("paper", "bohe")
@@ -175,9 +176,10 @@ def test_certificate_states_respect_the_cup_limits(soccer):
         x = maps.state(s, t, k)
         w, lam = x["w"], x["lam"]
         C = w[:, 2] + P * S
-        fr = mu * C - np.sqrt(w[:, 0] ** 2 + w[:, 1] ** 2 + (w[:, 5] / r) ** 2)
-        rim = 0.5 * r * C - np.hypot(w[:, 3], w[:, 4])
-        assert fr.min() > -1e-7 and rim.min() > -1e-9 and lam.min() > -1e-9 and lam.max() < 40 + 1e-7
+        ell = np.sqrt((w[:, 0] / mu) ** 2 + (w[:, 1] / mu) ** 2 + (w[:, 5] / (mu * r)) ** 2
+                      + (w[:, 3] / (r / 2)) ** 2 + (w[:, 4] / (r / 2)) ** 2)  # fmt: skip
+        cone = C - ell
+        assert cone.min() > -1e-7 / mu and lam.min() > -1e-9 and lam.max() < 40 + 1e-7
         if k == 1:  # F2, the worst direction here
-            slack = [fr.min() / (mu * C.max()), rim.min() / (0.5 * r * C.max()), (40 - lam.max()) / 40]
+            slack = [cone.min() / C.max(), (40 - lam.max()) / 40]
     assert min(slack) < 1e-5

@@ -321,7 +321,7 @@ def _blocks(socp: Any) -> tuple[int, list[tuple[int, int]]]:
     start = socp.n_zero
     row = start + socp.n_nn
     S = socp.K + 1
-    sizes = [socp.nf] * (S * socp.m) + ([3] * (S * socp.m) if socp.ring else [])
+    sizes = [socp.nf] * (S * socp.m) + ([3] * (S * socp.m) if socp.rim else [])
     out = []
     for k in sizes:
         out.append((row, k))

@@ -11,13 +11,15 @@ from dataclasses import dataclass
 from graspopt.errors import InvalidInput
 from graspopt.io.schema import Spec, flag, quantity, spec, text
 
-__all__ = ["CylinderSpec", "SphereSpec", "HalfEnvelopingSpec", "LOAD_SETS", "CUP_MODELS"]
+__all__ = ["CylinderSpec", "SphereSpec", "HalfEnvelopingSpec", "LOAD_SETS", "CUP_MODELS", "RING_CONES"]
 
 #: required external force sets of the ``half-enveloping`` task (directions in the hand frame:
 #: z = approach axis palm → object, y across the fingers, x out of the finger plane)
 LOAD_SETS = ("paper", "pull-lateral", "all")
 #: suction-cup contact models of the statics SOCP (:mod:`graspopt.planning.stu.socp`)
 CUP_MODELS = ("ring", "point")
+#: the ring cup's cone forms (graspopt.mechanics.stu.cone), the default first
+RING_CONES = ("pooled", "separate")
 
 
 class _RoundObject(Spec):
@@ -95,6 +97,13 @@ class HalfEnvelopingSpec(Spec):
         choices=CUP_MODELS,
         default="ring",
         doc="ring: a cup's rim resists torsion and bending (Dex-Net 3.0 style); point: the paper's point cup",
+    )
+    ring_cone: str = text(
+        "ring_cone",
+        choices=RING_CONES,
+        default=RING_CONES[0],
+        doc="the ring cup's cone: pooled, friction, torsion and rim bending in one elliptic cone (MuJoCo's "
+        "condim-6 contact, the validation scene's); separate, rim bending bounded apart (up to 1.41x more load)",
     )
     plan_time_limit: float = quantity(
         "plan_time_limit_s",

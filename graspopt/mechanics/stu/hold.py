@@ -60,6 +60,7 @@ from typing import Any
 import numpy as np
 
 from graspopt.errors import Infeasible
+from graspopt.mechanics.stu.cone import DEFAULT_RING_CONE, cone_margins, cone_modes, vacuum_to_hold
 from graspopt.mechanics.stu.hold_eval import _evaluator
 from graspopt.mechanics.stu.hold_solve import BlockInverse, BroydenInverse, finger_blocks
 from graspopt.mechanics.stu.statics import FingerStatics
@@ -315,10 +316,14 @@ def _extrapolate(prev: list[HoldState]) -> HoldState:
     return replace(prev[-1], q=ex("q"), u=ex("u"), lam=ex("lam"))
 
 
-def cone_margin(hold: HoldState, mu: float, vacuum: float, cup_area: float) -> np.ndarray:
-    """Per cup, ``μ (f_n + P S) - ‖(f_t1, f_t2)‖`` [N] at ``hold`` (negative: the cup slides or lets go)."""
+def cone_margin(
+    hold: HoldState, mu: float, vacuum: float, cup_area: float, ring_cone: str = DEFAULT_RING_CONE
+) -> np.ndarray:
+    """Per cup, the margin of its whole cone at ``hold`` (:func:`graspopt.mechanics.stu.cone.cone_margins`: the point
+    cup's ``μ (f_n + P S) - ‖(f_t1, f_t2)‖`` [N]; the ring's with torsion and rim bending); negative: the cup slides,
+    tilts or lets go."""
     w = hold.w
-    return mu * (w[:, 2] + vacuum * cup_area) - np.linalg.norm(w[:, :2], axis=1)
+    return cone_margins(w, vacuum * cup_area, cone_modes(w.shape[1], hold.statics.cup_radius, mu, ring_cone))
 
 
 #: successive linearisation: at most this many re-linearisations, until the stroke changes by <= the tolerance [m]
@@ -464,12 +469,14 @@ def formation_vacuum(
     ring: bool = False,
     mode: str = "",
     locked: np.ndarray | None = None,
+    ring_cone: str = DEFAULT_RING_CONE,
 ) -> tuple[float, float]:
     """The least vacuum [Pa] with which the grasp can be formed, and the stroke [m] where it is needed.
 
     The grasp is formed by switching the vacuum on at the wrap and winding the spool to ``stroke``
-    (:func:`winding_path`); every state on the way must keep each cup inside its friction cone,
-    ``‖f_t‖ <= μ (f_n + P S)``, which bounds P from below (the statics do not depend on P: suction is
+    (:func:`winding_path`); every state on the way must keep each cup inside its cone (``‖f_t‖ <= μ (f_n + P S)``
+    for a point cup; the ring's with torsion and rim bending, :mod:`graspopt.mechanics.stu.cone`), which bounds P
+    from below (the statics do not depend on P: suction is
     internal to a cup). Raises :class:`Infeasible` (``"hold"``) when the wire is slack at the wrap's own
     length: the tendon does not hold that wrap (only the cups would), e.g. the paper's SOHE arc (eq. 4: root
     bend, straight tips) on a board whose distal part bends too (``wrap_sohe(shape="arc")``). ``locked``: a
@@ -491,6 +498,7 @@ def formation_vacuum(
             cause="slack_wrap",
         )
     path = winding_path(model, st0, center, stroke, gravity, first=first, **kw)
-    need = [float(np.max((np.linalg.norm(h.w[:, :2], axis=1) / mu - h.w[:, 2]) / cup_area)) for h in path]
+    modes = cone_modes(path[0].w.shape[1], st0.cup_radius, mu, ring_cone)
+    need = [vacuum_to_hold(h.w, cup_area, modes) for h in path]
     k = int(np.argmax(need))
     return need[k], path[k].stroke

@@ -234,7 +234,8 @@ def _plan_stu(problem: Problem, left_out: frozenset[str], budget, reach: float) 
     t_solve = time.perf_counter()
     sf, req = task.safety_factor, task.required_force
     common = dict(
-        mu=mu, cup_area=cup_area, vacuum_max=grip.vacuum_max, stroke_min=ref.stroke if task.lip_shear else 0.0
+        mu=mu, cup_area=cup_area, vacuum_max=grip.vacuum_max, stroke_min=ref.stroke if task.lip_shear else 0.0,
+        ring_cone=task.ring_cone,
     )
 
     socps: dict[str, StaticsSOCP] = {}  # one per structure: re-solved with new numbers (StaticsSOCP.update)
@@ -278,7 +279,8 @@ def _plan_stu(problem: Problem, left_out: frozenset[str], budget, reach: float) 
     budget.check("the winding's friction check")
     try:
         p_path, s_path = formation_vacuum(
-            model, st, wrap.center, stroke, gravity, mu, cup_area, mode=choice.mode, locked=nl.statics.locked, **kw
+            model, st, wrap.center, stroke, gravity, mu, cup_area, mode=choice.mode, locked=nl.statics.locked,
+            ring_cone=task.ring_cone, **kw,
         )
     except Infeasible as e:
         raise Infeasible(f"{problem.name}: {e}", group="hold") from None
@@ -316,7 +318,8 @@ def _plan_stu(problem: Problem, left_out: frozenset[str], budget, reach: float) 
         # a direction whose linear certificate puts a joint past its limit (the maps keep the hold's free joints free) is
         # certified by the nonlinear statics instead, the limits and wires as active sets (graspopt.planning.stu.formed)
         per_dir, cert_method = _limit_aware(model, st, wrap, maps, nl, stroke, gravity, dirs, per_dir, vacuum, mu,
-                                            cup_area, params.tension_max, kw, check=budget.check)  # fmt: skip
+                                            cup_area, params.tension_max, kw, check=budget.check,
+                                            ring_cone=task.ring_cone)  # fmt: skip
         # beyond the first slip: the load the grasp carries until a cup has slid SLIP_M (saturated cups sliding on
         # their cones); the first-slip force per_dir[k] stays the certificate (with the hold's joints at their limits
         # kept there); the same event-driven analysis, which releases a joint the load lifts off its limit, must
@@ -324,7 +327,8 @@ def _plan_stu(problem: Problem, left_out: frozenset[str], budget, reach: float) 
         slip = []
         for k in range(len(names)):
             budget.check(f"the slip analysis along {names[k]}")
-            slip.append(slip_with_body(maps, stroke, vacuum, mu, cup_area, k, 5.0 * max(per_dir[k], 1.0), slip=SLIP_M))
+            slip.append(slip_with_body(maps, stroke, vacuum, mu, cup_area, k, 5.0 * max(per_dir[k], 1.0), slip=SLIP_M,
+                                       ring_cone=task.ring_cone))  # fmt: skip
         first = [min(slip[k].first_slip, slip[k].force) for k in range(len(names))]
         # the certificate: no state past a joint limit (the nonlinear statics above) and none that needs a limit to pull
         # (the event-driven analysis releases such a joint): the smaller of the two per direction
@@ -469,6 +473,7 @@ def _plan_stu(problem: Problem, left_out: frozenset[str], budget, reach: float) 
         "tendon_stroke_mm": stroke * 1e3,
         "moment_balance": task.moment_balance,
         "cup_model": task.cup_model,
+        "ring_cone": task.ring_cone,
         "resistible_force_n": cert.t,
         "resistible_force_by_direction_n": dict(zip(names, per_dir, strict=True)),
         "slip_force_by_direction_n": {nm: d["planned_force_n"] for nm, d in zip(names, directions, strict=True)},

@@ -194,6 +194,7 @@ def nonlinear_first_slip(
     tension_max: float,
     start: Any = None,
     check: Any = None,
+    ring_cone: str = "pooled",
     **kw: Any,
 ) -> tuple[float, str]:
     """The largest load [N] along ``direction`` (3,) up to ``t_hi`` that the **nonlinear** statics hold at ``stroke``
@@ -218,7 +219,7 @@ def nonlinear_first_slip(
             h = nonlinear_hold(model, st0, center, stroke, gravity, load=t * d, start=state["h"], **kw)
         except Infeasible:
             return "no_state"
-        if np.min(cone_margin(h, mu, vacuum, cup_area)) < 0:
+        if np.min(cone_margin(h, mu, vacuum, cup_area, ring_cone)) < 0:
             return "friction_cone"
         if np.max(h.lam) > tension_max:
             return "tendon_max"
@@ -240,7 +241,7 @@ def nonlinear_first_slip(
 
 
 def limit_aware_certificate(model, st, wrap, maps, nl, stroke, gravity, dirs, per_dir, vacuum, mu, cup_area, t_max, kw,
-                            check=None):  # fmt: skip
+                            check=None, ring_cone="pooled"):  # fmt: skip
     """Per direction the certificate with the joints' limits kept: the linear one where its state keeps every joint
     within ``[0, q_max]``, else :func:`graspopt.planning.stu.formed.nonlinear_first_slip` (up to the linear value
     x 1.5; ``check`` the plan's time bound, before each nonlinear hold). Returns ``(per_dir, method per direction)``."""
@@ -258,7 +259,7 @@ def limit_aware_certificate(model, st, wrap, maps, nl, stroke, gravity, dirs, pe
             continue
         t_nl, why = nonlinear_first_slip(model, st, wrap.center, stroke, gravity, dirs[k], 3.0 * max(t, 0.1), mu=mu,
                                          vacuum=vacuum, cup_area=cup_area, tension_max=t_max, start=nl,
-                                         check=check, **kw)  # fmt: skip
+                                         check=check, ring_cone=ring_cone, **kw)  # fmt: skip
         out[k] = t_nl
         done[key] = (t_nl, why)
         how.append(f"nonlinear:{why}")

@@ -9,11 +9,12 @@ load direction, on the statics linearised at the hold state (:mod:`graspopt.mech
 Model (per cup c, components of its wrench ``w_c`` in the contact frame)::
 
     sticking   w_c = w_ref,c + K_c (A_c δq - U_c u)
-    sliding    w_c = w_ref,c + K_c (A_c δq - U_c u - σ_c ê_c),   e_c · (f_t1, f_t2, τ_n/r) = μ (f_n + P S)
+    sliding    w_c = w_ref,c + K_c (A_c δq - U_c u - σ_c ê_c),   e_c · (scale ∘ w_c[cone]) = μ (f_n + P S)
 
 ``σ_c >= 0`` is the cup's accumulated slide along the fixed direction ``e_c`` (the unit direction of its
-friction wrench ``(f_t1, f_t2, τ_n/r)`` when it saturated; ``ê_c`` the same as a displacement: the
-translations ``e_t1, e_t2`` and the twist ``e_τ / r``), so each stage is a square linear system and the
+scaled cone wrench when it saturated: ``(f_t1, f_t2, τ_n/r, (2μ/r) τ_t1, (2μ/r) τ_t2)`` in the ring's pooled cone,
+:mod:`graspopt.mechanics.stu.cone`; ``ê_c = scale ∘ e_c`` as a displacement, the associated flow: the
+translations ``e_t1, e_t2``, the twist ``e_τ / r`` and the rim's tilt), so each stage is a square linear system and the
 state is affine in the load between events. Events: a sticking cup reaches its cone (it starts sliding);
 a wire's tension reaches 0 (it goes slack: λ = 0 from there on, the spool stays locked);
 a joint resting on its lower limit (``statics.locked``: the finger cannot bend outward) would need the limit
@@ -23,8 +24,7 @@ body and limit events every point and limit at its bound is settled together (:m
 a cup's translational slide ``σ_c ‖(e_t1, e_t2)‖`` reaches ``slip`` (the end: this is the resistible force
 at that slip); the object's centre has moved ``lost`` from the hold (the engine's
 definition of a lost object, 10 mm; lateral loads on large objects end here, the fingers being compliant);
-a cup's net compression ``f_n + P S`` or, with the ring model, its rim bound
-``‖(τ_t1, τ_t2)‖ <= (r/2)(f_n + P S)`` fails (the cup lets go: the end); the stage's matrix is singular
+a cup's net compression ``f_n + P S`` falls below 0 (the cup lets go: the end); the stage's matrix is singular
 (every cup slides: gross slip, the end). Assumptions: fixed slide directions within a stage sequence,
 sliding cups do not stick again, the wire's tension limit is the motor's and not a limit here (a locked
 spool holds any tension), small displacements about the hold state.
@@ -62,6 +62,7 @@ from typing import Any
 
 import numpy as np
 
+from graspopt.mechanics.stu.cone import DEFAULT_RING_CONE, cone_modes
 from graspopt.mechanics.stu.statics import StaticsMaps, tangent_system
 from graspopt.planning.stu.crossings import cone_exit_row, cup_events, rise, rise_min
 from graspopt.planning.stu.settle import SETTLE_CANDIDATES_MAX, Complementarity
@@ -115,10 +116,6 @@ class SlipResult:
     path: SlipPath | None = field(default=None, compare=False)  # (not in ==: two analyses agree on their results)
 
 
-def _friction_components(nw: int) -> list[int]:
-    return [0, 1, 5] if nw == 6 else [0, 1]
-
-
 def force_at_slip(
     maps: StaticsMaps,
     stroke: float,
@@ -132,6 +129,7 @@ def force_at_slip(
     cap: float = 100.0,
     limits: bool = True,
     body_release: bool = False,
+    ring_cone: str = DEFAULT_RING_CONE,
     _choices: tuple[int, ...] = (),
     _bases: dict | None = None,
     _memo: dict | None = None,
@@ -159,9 +157,8 @@ def force_at_slip(
     r = st.cup_radius
     PS = vacuum * cup_area
     # slide modes: (components of w, their scale in the cone, the cone's coefficient on f_n + P S)
-    modes = {"friction": (_friction_components(nw), np.array([1.0, 1.0, 1.0 / r][: len(_friction_components(nw))]), mu)}
-    if ring:  # the rim: bending beyond (r/2)(f_n + P S) tilts the cup (MuJoCo: rolling friction r/2)
-        modes["rim"] = ([3, 4], np.array([1.0, 1.0]), 0.5 * r)
+    # (the ring's pooled cone holds the rim's bending too; "separate": a rim mode apart, graspopt.mechanics.stu.cone)
+    modes = {k: (list(c), sc, coef) for k, (c, sc, coef) in cone_modes(nw, r, mu, ring_cone).items()}
     # the cone events' order (mode, then cup) and their spec for the compiled crossings
     cone_keys = [(c, kind) for kind in modes for c in range(m)]
     mode_spec = tuple((tuple(comps), tuple(scale.tolist()), coef_n) for comps, scale, coef_n in modes.values())
@@ -536,6 +533,7 @@ def force_at_slip(
                                     cap=cap,
                                     limits=limits,
                                     body_release=body_release,
+                                    ring_cone=ring_cone,
                                     _choices=_choices[:branch] + (j,),
                                     _bases=bases,
                                     _memo=memo,

@@ -69,12 +69,13 @@ def plan_slip_forces(
     """
     det, si = plan.details, plan.si
     maps = plan_statics(problem, plan)["maps"]
+    cone = plan.values.get("ring_cone", problem.task.ring_cone)  # as the plan's task had it
     out = {}
     for k, d in enumerate(det["directions"]):
         cap = 5.0 * max(float(d["planned_force_n"]), 1.0)
         args = (maps, si["tendon_stroke"], si["vacuum_pa"], problem.object.friction, det["cup_area_m2"], k)
         if body == "bilateral":  # the linearised skin contacts kept (the statics SOCP's model)
-            out[d["name"]] = force_at_slip(*args, cap=cap, slip=slip, limits=limits)
+            out[d["name"]] = force_at_slip(*args, cap=cap, slip=slip, limits=limits, ring_cone=cone)
         else:
-            out[d["name"]] = slip_with_body(*args, cap, slip=slip, limits=limits)
+            out[d["name"]] = slip_with_body(*args, cap, slip=slip, limits=limits, ring_cone=cone)
     return out

@@ -5,8 +5,10 @@ The hand's cup wrenches are affine in the stroke ``s`` and the load ``t`` (finge
 ``p = P / P_max`` the scaled vacuum::
 
     per state j in {hold, load 1..K} and cup c, with w = w0 + s ws + t wt[j] (t = 0 in the hold state):
-      friction   ‖(f_t1, f_t2[, τ_n / r])‖ <= μ (f_n + P S)        (exact cone; rim compression f_n + P S)
-      rim        ‖(τ_t1, τ_t2)‖ <= (r / 2) (f_n + P S)             (ring model only: the rim stays sealed)
+      friction   ‖(f_t1, f_t2[, τ_n / r, (2μ/r) τ_t1, (2μ/r) τ_t2])‖ <= μ (f_n + P S)
+                                      (rim compression f_n + P S; the ring's pooled cone, MuJoCo's elliptic one)
+      rim        ‖(τ_t1, τ_t2)‖ <= (r / 2) (f_n + P S)   (``ring_cone = "separate"`` only: friction with torsion
+                                      ‖(f_t1, f_t2, τ_n / r)‖ <= μ (f_n + P S) and this bound apart)
       tendon     0 <= λ_f <= T_max                                   (the wire pulls, the motor's limit)
       body       w_b <= 0 per body point in contact                  (``body_compressive`` only: the skin is
                                                                      pushed, never pulled)
@@ -20,6 +22,7 @@ The ring model's limits (a cup of rim radius r): a bending moment M tilts the ri
 ``M <= r (f_n + P S) / 2``; friction on the rim at radius r bounds torsion by ``μ r (f_n + P S)``,
 combined elliptically with the tangential force as in Dex-Net 3.0's suction ring (Mahler et al., 2018),
 whose separate material limit ``π r κ`` on bending is :class:`graspopt.mechanics.contact.RingSuctionContact`.
+By default the three are pooled in one elliptic cone, the validation engine's (:mod:`graspopt.mechanics.stu.cone`).
 
 Clarabel data (the same compact standard form as :class:`graspopt.planning.socp.fast.FastSOCP`:
 ``min q'x  s.t.  A x + s = b, s ∈ K``, ``P = 0``): :meth:`StaticsSOCP.standard_form` returns
@@ -38,6 +41,7 @@ import numpy as np
 
 from graspopt._validate import nonneg, positive
 from graspopt.errors import Infeasible, InvalidInput, SolverFailed
+from graspopt.mechanics.stu.cone import DEFAULT_RING_CONE, RING_CONES
 from graspopt.mechanics.stu.statics import StaticsMaps
 
 __all__ = ["StaticsProblem", "StaticsSolution", "StaticsSOCP", "CvxpyStatics", "OBJECTIVES"]
@@ -72,6 +76,9 @@ class StaticsProblem:
     #: the least stroke [m] a chosen stroke may take (the closing's reference stroke where the lips stick where they
     #: sealed on the way there, ``lip_shear``: a shorter stroke is a closing that never sealed them so)
     stroke_min: float = 0.0
+    #: the ring cup's cone (:mod:`graspopt.mechanics.stu.cone`): ``"pooled"`` MuJoCo's one elliptic cone (the
+    #: default), ``"separate"`` friction and rim bending bounded apart
+    ring_cone: str = DEFAULT_RING_CONE
 
     def __post_init__(self) -> None:
         if self.objective not in OBJECTIVES:
@@ -88,6 +95,8 @@ class StaticsProblem:
                 )
             nonneg(v, k, unit, owner="StaticsProblem")
         positive(self.vacuum_max, "vacuum_max", "kPa", owner="StaticsProblem")
+        if self.ring_cone not in RING_CONES:
+            raise InvalidInput(f"ring_cone = {self.ring_cone!r}: expected one of {RING_CONES}", key="ring_cone")
         if self.states is None:
             object.__setattr__(self, "states", tuple(range(self.maps.directions.shape[0])))
 
@@ -141,18 +150,22 @@ class StaticsSOCP:
         settings: dict | None = None,
         solver: str | None = None,
         nb: int = 0,
+        ring_cone: str = DEFAULT_RING_CONE,
     ) -> None:
         self.solver = solver
         self.m, self.K, self.ring, self.objective = int(m), int(K), bool(ring), objective
+        self.ring_cone = ring_cone if self.ring else ""
+        self.rim = self.ring_cone == "separate"  # a separate rim cone per cup and state
         self.nb = int(nb)  # the finger body's contact points in the maps (each stays compressive in every state)
         # (default: chosen with min_vacuum, fixed with max_load)
         self.free_stroke = objective == "min_vacuum" if free_stroke is None else bool(free_stroke)
-        self.nf = 4 if ring else 3
+        # the cup cone's rows: μ(f_n + P S), f_t1, f_t2[, τ_n / r[, (2μ/r) τ_t1, (2μ/r) τ_t2 pooled]]
+        self.nf = 3 if not ring else (4 if self.rim else 6)
         self._settings = dict(settings or {})
         S = K + 1  # hold + loads
         self.n_zero = 1 if self.free_stroke else 2
         self.n_nn = 4 * S + 3 + S * self.nb  # tensions lo/hi per finger and state, s >= 0, p in [0, 1], body contacts
-        self.n_soc = S * m * self.nf + (S * m * 3 if ring else 0)
+        self.n_soc = S * m * self.nf + (S * m * 3 if self.rim else 0)
         self.n_rows = self.n_zero + self.n_nn + self.n_soc
         self._A = np.zeros((self.n_rows, 3))
         self._b = np.zeros(self.n_rows)
@@ -167,7 +180,7 @@ class StaticsSOCP:
             prob.objective == "min_vacuum" and not prob.fix_stroke
         )
         out = cls(prob.maps.statics.m, prob.K, ring=prob.maps.ring, objective=prob.objective, free_stroke=free,
-                  nb=_body_points(prob), **kw)  # fmt: skip
+                  nb=_body_points(prob), ring_cone=prob.ring_cone, **kw)  # fmt: skip
         out.update(prob)
         return out
 
@@ -226,8 +239,13 @@ class StaticsSOCP:
         if self.ring:
             fr[:, :, 3, 0], fr[:, :, 3, 2] = -wt[:, :, 5] / r, -mp.ws[None, :, 5] / r
             bf[:, :, 3] = mp.w0[None, :, 5] / r
+        if self.ring and not self.rim:  # pooled: the rim's bending in the same cone, (2μ/r) τ_t
+            kr = 2.0 * mu / r
+            for i, comp in enumerate((3, 4)):
+                fr[:, :, 4 + i, 0], fr[:, :, 4 + i, 2] = -kr * wt[:, :, comp], -kr * mp.ws[None, :, comp]
+                bf[:, :, 4 + i] = kr * mp.w0[None, :, comp]
         row += St * m * nf
-        if self.ring:
+        if self.rim:
             bn = A[row : row + St * m * 3].reshape(St, m, 3, 3)
             bb = b[row : row + St * m * 3].reshape(St, m, 3)
             h = 0.5 * r
@@ -253,24 +271,26 @@ class StaticsSOCP:
         cones = [clarabel.ZeroConeT(self.n_zero), clarabel.NonnegativeConeT(self.n_nn)]
         S = self.K + 1
         cones += [clarabel.SecondOrderConeT(self.nf)] * (S * self.m)
-        if self.ring:
+        if self.rim:
             cones += [clarabel.SecondOrderConeT(3)] * (S * self.m)
         return P, self._q.copy(), A, self._b.copy(), cones
 
     def update(self, prob: StaticsProblem) -> None:
         """Load the numbers of ``prob`` (same sizes); builds the solver on first use."""
         free = prob.stroke is None if prob.objective == "max_load" else not prob.fix_stroke
-        if (prob.maps.statics.m, prob.K, prob.maps.ring, prob.objective, free, _body_points(prob)) != (
+        cone = prob.ring_cone if prob.maps.ring else ""
+        if (prob.maps.statics.m, prob.K, prob.maps.ring, prob.objective, free, _body_points(prob), cone) != (
             self.m,
             self.K,
             self.ring,
             self.objective,
             self.free_stroke,
             self.nb,
+            self.ring_cone,
         ):
             raise InvalidInput(
-                f"StaticsSOCP built for m={self.m}, K={self.K}, ring={self.ring}, {self.objective}, {self.nb} body "
-                "points: build a new one",
+                f"StaticsSOCP built for m={self.m}, K={self.K}, ring={self.ring} ({self.ring_cone or 'point'} cone), "
+                f"{self.objective}, {self.nb} body points: build a new one",
                 key="problem",
             )
         self._fill(prob)
@@ -280,7 +300,7 @@ class StaticsSOCP:
 
             S, n = self.K + 1, self._A.shape[1]
             cones = [("zero", self.n_zero), ("nonneg", self.n_nn)] + [("soc", self.nf)] * (S * self.m)
-            if self.ring:
+            if self.rim:
                 cones += [("soc", 3)] * (S * self.m)
             indptr = np.arange(n + 1) * self.n_rows  # the dense pattern (zeros kept): updates never change it
             indices = np.tile(np.arange(self.n_rows), n)
@@ -331,6 +351,9 @@ class StaticsSOCP:
         S = self.K + 1
         o = self.n_zero + self.n_nn
         fr = z[o : o + S * self.m * self.nf].reshape(S, self.m, self.nf)[:, :, 0]
+        if self.rim:  # a binding rim cone binds the cup too
+            o += S * self.m * self.nf
+            fr = fr + z[o : o + S * self.m * 3].reshape(S, self.m, 3)[:, :, 0]
         ten = z[self.n_zero : self.n_zero + 4 * S].reshape(S, 4)
         return fr, ten
 
@@ -427,7 +450,10 @@ class CvxpyStatics:
                     mobj = mobj + tau
                     cons.append(w[c, 3:] == cp.multiply(kc[3:], R.T @ (st.J[c, 3:] @ dq - u[3:])))
                     body.append(w[c, 5] / r)
-                    cons.append(cp.SOC(0.5 * r * (w[c, 2] + pref * S * self.p), cp.hstack([w[c, 3], w[c, 4]])))
+                    if prob.ring_cone == "separate":
+                        cons.append(cp.SOC(0.5 * r * (w[c, 2] + pref * S * self.p), cp.hstack([w[c, 3], w[c, 4]])))
+                    else:  # pooled: (2μ/r) τ_t in the friction cone (graspopt.mechanics.stu.cone)
+                        body += [(2.0 / r) * self.mu * w[c, 3], (2.0 / r) * self.mu * w[c, 4]]
                 cons.append(cp.SOC(cap, cp.hstack(body)))
             ten = 1e3 * (st.D.T @ (st.q + dq) - self.s)  # mm
             cons += [fin / lever == 0, fobj == 0, ten == 0, lam >= 0, lam <= st.params.tension_max]

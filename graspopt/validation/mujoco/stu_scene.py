@@ -18,16 +18,12 @@ cup frame stays a body) plus the plan's actuation state:
   contact exists at t = 0 and suction (which acts through contacts) never starts.
 - **Ring cups** (``cup_model = "ring"``): the lip also carries three hinges with the rim's bending and
   torsion springs (``k_n r²/2``, ``k_n r²/2``, ``k_t r²``), and contacts get ``condim = 6`` with torsional
-  friction ``μ r`` and rolling friction ``r/2`` (the planner's ``|τ_n| <= μ r (f_n + P S)`` combined
-  with friction, and ``‖(τ_t1, τ_t2)‖ <= (r/2)(f_n + P S)``). MuJoCo pools all five in one elliptic
-  cone where the planner keeps the rim bound separate, so here the ring is at most √2 more conservative
-  than the plan where friction and bending are both near their bounds. The planner's form is the ring's
-  physics: a bending moment tilts the rim pressure without changing its sum, so the rim's friction
-  capacity μ(f_n + P S) does not depend on the bending while the seal holds (Dex-Net 3.0 bounds them
-  separately too). Measured with the contact-point slip below, the engine's pooled cone still first slips at
-  0.997-2.76x the plan's separate certificate on the shipped files (the 13-20 % shortfall once reported was
-  mostly the slip measure), but at 0.943x on one of 7 held-out objects (a 120 mm ball, F2, whose binding cup
-  is near both its friction and its rim bound: where the pooled cone bites). A rim of contact points (``extra["rim_points"]`` n > 0: n condim-3
+  friction ``μ r`` and rolling friction ``r/2``: MuJoCo's elliptic cone
+  ``(f_t/μ)² + (τ_n/(μ r))² + (τ_t/(r/2))² <= (f_n + P S)²``, the planner's default ring cone
+  (``ring_cone = "pooled"``, :mod:`graspopt.mechanics.stu.cone`): one cone form in both. The planner's
+  ``ring_cone = "separate"`` bounds the rim's bending apart (up to √2 more load where friction and bending are
+  both near their bounds); against this scene it certified a held-out 120.4 mm ball's F2 at 1/0.943 of the
+  engine's first slip, which is why it is not the default. A rim of contact points (``extra["rim_points"]`` n > 0: n condim-3
   spheres on the rim circle, each on its own normal spring ``k_n / n`` (n of them bend the rim by the plan's
   ``k_n r² / 2``) with its share ``P S / n`` of the suction) is the ring's literal geometry, kept as an option
   that is measured, not used: on the soccer ball's F2 from the plan's wrap it first slips at 0.60x the
