@@ -74,18 +74,21 @@ def _settle(scene: Scene, wind_s: float, hold_s: float) -> dict[str, Any]:
         return float(d.efc_force[: d.nefc][mask].sum())
 
     stalled = [False] * len(scene.tendons)
-    for i in range(n_wind + n_hold + (n_hold if open_start else 0)):
+    for i in range(n_wind + 2 * n_hold):
         a = min(1.0, (i + 1) / n_wind)
         for j, (t, l_start) in enumerate(zip(scene.tendons, l0, strict=True)):
             if open_start and wire_tension(t) >= t_max:  # the motor stalls at its limit; the spool holds
                 stalled[j] = True
                 continue
-            m.tendon_range[t, 0] = max(m.tendon_range[t, 0], l_start + a * (st.stroke - l_start))
-        if open_start and i == n_wind + n_hold:
+            target = l_start + a * (st.stroke - l_start)
+            # from the open hand the spool only winds; from the plan's reference it winds or unwinds to the stroke
+            m.tendon_range[t, 0] = max(m.tendon_range[t, 0], target) if open_start else target
+        if i == n_wind + n_hold:
             d.eq_active[:] = 0  # the grasp has formed: the object's support goes
-            d.ctrl[:] = (
-                st.vacuum / closing_vacuum(st) if closing_vacuum(st) > 0 else 0.0
-            )  # the hold's vacuum from here on
+            if open_start:
+                d.ctrl[:] = (
+                    st.vacuum / closing_vacuum(st) if closing_vacuum(st) > 0 else 0.0
+                )  # the hold's vacuum from here on
         mujoco.mj_step(m, d)
     # the soft limit lets the wire stop short of the stroke by a few 10 µm under tension: wind the spool
     # on by the shortfall (a position-controlled spool reaching its set point), twice, up to the motor's limit
@@ -131,7 +134,7 @@ def sealed_cups(scene: Scene) -> list[str]:
     """The cups with a contact within the lip's reach of the object (MuJoCo applies their suction)."""
     m, d, st = scene.model, scene.data, scene.state
     obj = m.geom("object").id
-    reach = lip_reach(st) if st.extra.get("start", "hold") == "open" else 0.0
+    reach = lip_reach(st)  # the lip reaches as far from either start
     cup_of = dict(zip(scene.cup_geoms, scene.cup_of_geom, strict=True))
     cup_of.update({r: cup_of[g] for r, g in scene.reach_geoms.items()})  # a twin carries its cup's reach
     out = set()
@@ -206,7 +209,7 @@ def simulate_directions(
     # with its finger, which is no slip)
     active = [g for g, c in zip(scene.cup_geoms, scene.cup_of_geom, strict=True) if state.cups[c] in sealed]
     active_set = set(active) | {r for r, g in scene.reach_geoms.items() if g in active}
-    reach = lip_reach(state) if state.extra.get("start", "hold") == "open" else 0.0
+    reach = lip_reach(state)
 
     def rel_cups() -> np.ndarray:
         R = d.xmat[ob].reshape(3, 3)

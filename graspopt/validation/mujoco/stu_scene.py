@@ -46,7 +46,10 @@ Start (``extra["start"]``, ``graspopt validate --start``):
   holds, then the shortfall windings. Reported: ``formation`` (``cups_planned``, ``cups_sealed``, the sealed
   cups' names), ``motor_stalled`` per finger, the body's contacts and its least distance (negative:
   penetration). Only the sealed cups' contact points enter the slip measures.
-- ``"hold"``: the plan's wrap, every planned cup 10 µm into the object, only cups colliding (below).
+- ``"hold"``: the plan's wrap, every planned cup 10 µm into the object, only cups colliding (below). The object
+  rests on the same support while the spool goes to the stroke and holds, then it is removed: without it a plan
+  whose stroke is a few µm short of the reference's wire length (the soccer ball's with the pooled ring cone, 6 µm)
+  dropped its ball before MuJoCo's soft wire limit had built the planned tension.
 
 Settling (``"hold"``): vacuum on at the wrap ``q_w``; the spool winds from ``Σ d q_w`` to the plan's stroke in
 ``wind_s``, holds, and is wound on twice by the wire's shortfall under the soft limit (tens of µm), so the
@@ -234,7 +237,7 @@ def _compose(state: HandState, offsets: dict[str, float]) -> str:
     else:  # a point with Coulomb friction (condim 3): a ring cup is then its rim, ``rim_points`` of them
         contact = dict(condim="3", friction=f"{_f(mu)} 0 0", **GEOM_DEFAULT)
     open_start = state.extra.get("start", "hold") == "open"
-    reach = lip_reach(state) if open_start else 0.0
+    reach = lip_reach(state)  # one lip from either start (graspopt.mechanics.stu.lip)
     reach_mode = str(state.extra.get("reach_mode", REACH_MODE))
     if reach_mode not in REACH_MODES:
         raise InvalidInput(f"reach_mode {reach_mode!r}: expected one of {', '.join(REACH_MODES)}", key="reach_mode")
@@ -351,9 +354,9 @@ def _compose(state: HandState, offsets: dict[str, float]) -> str:
         ET.SubElement(ob, "geom", name="object", type="cylinder", size=f"{_f(state.radius)} {_f(state.length / 2)}",
                       quat="0.7071067811865476 0 0.7071067811865476 0", mass=_f(state.mass),
                       contype="0", conaffinity="1", **contact)  # fmt: skip
-    if open_start:  # the object rests where the plan puts it (a support) until the grasp has formed
-        eq = ET.SubElement(root, "equality")
-        ET.SubElement(eq, "weld", name="support", body1="object", solref=GEOM_DEFAULT["solref"])
+    # the object rests where the plan puts it (a support) until the grasp has formed, from either start
+    eq = ET.SubElement(root, "equality")
+    ET.SubElement(eq, "weld", name="support", body1="object", solref=GEOM_DEFAULT["solref"])
     ten = ET.SubElement(root, "tendon")
     for side in SIDES:
         fx = ET.SubElement(
