@@ -58,7 +58,9 @@ def _margin(w, mu, PS, r):
     """The least of the cups' ring cones at wrenches ``w`` (m, 6) [N]: MuJoCo's elliptic cone of a condim-6 contact
     with friction (mu, mu r, r/2), (f_t/mu)^2 + (tau_n/(mu r))^2 + (tau_t/(r/2))^2 <= (f_n + P S)^2."""
     pn = w[:, 2] + PS
-    ell = np.linalg.norm(np.c_[w[:, 0] / mu, w[:, 1] / mu, w[:, 5] / (mu * r), w[:, 3] / (r / 2), w[:, 4] / (r / 2)], axis=1)
+    ell = np.linalg.norm(
+        np.c_[w[:, 0] / mu, w[:, 1] / mu, w[:, 5] / (mu * r), w[:, 3] / (r / 2), w[:, 4] / (r / 2)], axis=1
+    )
     return float((pn - ell).min())
 
 

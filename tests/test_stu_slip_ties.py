@@ -99,7 +99,9 @@ def _stepped(maps, stroke, vacuum, mu, cup_area, k, *, h, slip=1e-3, lost=10e-3,
     r, PS = st.cup_radius, vacuum * cup_area
     if nw == 3:
         modes = {"friction": ([0, 1], np.ones(2), mu)}
-    elif ring_cone == "pooled":  # MuJoCo's elliptic cone, friction (mu, mu r, r/2): |(f_t/mu, tau_n/(mu r), tau_t/(r/2))|
+    elif (
+        ring_cone == "pooled"
+    ):  # MuJoCo's elliptic cone, friction (mu, mu r, r/2): |(f_t/mu, tau_n/(mu r), tau_t/(r/2))|
         modes = {"friction": ([0, 1, 5, 3, 4], np.array([1.0, 1.0, 1.0 / r, 2 * mu / r, 2 * mu / r]), mu)}
     else:  # friction with torsion, and the rim's bending apart
         modes = {"friction": ([0, 1, 5], np.array([1.0, 1.0, 1.0 / r]), mu), "rim": ([3, 4], np.ones(2), 0.5 * r)}

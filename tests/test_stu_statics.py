@@ -135,7 +135,9 @@ def test_ring_rim_limit_from_the_rim_pressure(soccer):
     dirs, _ = load_directions("paper", "bohe")
     maps = statics_maps(st, dirs, np.array([0, 0, 0.42 * 9.80665]), moment_balance=True, ring=True)
     r, mu, P = 0.005, 2.0, 80e3
-    sol = StaticsSOCP.for_problem(StaticsProblem(maps, mu, S, 80e3, vacuum=P, stroke=3e-3, ring_cone="separate")).solve()
+    sol = StaticsSOCP.for_problem(
+        StaticsProblem(maps, mu, S, 80e3, vacuum=P, stroke=3e-3, ring_cone="separate")
+    ).solve()
     phi = np.linspace(0, 2 * np.pi, 20001)[:-1]
     dphi = phi[1] - phi[0]
 

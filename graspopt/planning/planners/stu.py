@@ -234,7 +234,10 @@ def _plan_stu(problem: Problem, left_out: frozenset[str], budget, reach: float) 
     t_solve = time.perf_counter()
     sf, req = task.safety_factor, task.required_force
     common = dict(
-        mu=mu, cup_area=cup_area, vacuum_max=grip.vacuum_max, stroke_min=ref.stroke if task.lip_shear else 0.0,
+        mu=mu,
+        cup_area=cup_area,
+        vacuum_max=grip.vacuum_max,
+        stroke_min=ref.stroke if task.lip_shear else 0.0,
         ring_cone=task.ring_cone,
     )
 
@@ -279,8 +282,17 @@ def _plan_stu(problem: Problem, left_out: frozenset[str], budget, reach: float) 
     budget.check("the winding's friction check")
     try:
         p_path, s_path = formation_vacuum(
-            model, st, wrap.center, stroke, gravity, mu, cup_area, mode=choice.mode, locked=nl.statics.locked,
-            ring_cone=task.ring_cone, **kw,
+            model,
+            st,
+            wrap.center,
+            stroke,
+            gravity,
+            mu,
+            cup_area,
+            mode=choice.mode,
+            locked=nl.statics.locked,
+            ring_cone=task.ring_cone,
+            **kw,
         )
     except Infeasible as e:
         raise Infeasible(f"{problem.name}: {e}", group="hold") from None

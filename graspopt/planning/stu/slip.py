@@ -148,7 +148,6 @@ def force_at_slip(
     """
     st = maps.statics
     nq, m, nw = st.nq, st.m, maps.nw
-    ring = nw == 6
     nu = 6 if maps.moment_balance else 3
     # the unlocked rows: which joints rest on their lower limit changes between stages (base_solution); the
     # system and the sticking systems' inverses are shared by the load directions of the same maps
