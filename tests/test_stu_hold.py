@@ -212,12 +212,12 @@ def test_winding_path_of_a_heavy_ball_is_found_and_is_an_equilibrium():
     data["object"].update(radius_mm=128.96, mass_g=785.9, friction=0.55)
     data["task"].update(cup_model="point", vacuum_kpa=55.9)
     prob = parse_problem(data, name="heavy ball")
-    # the planner's own verdict, not a solver failure: with the skin taking the squeeze (the formed reference) no
-    # stroke keeps every cup in its cone in the hold at 55.9 kPa (before the skin was in contact: the hold existed
-    # and was too weak, group "required_force")
-    with pytest.raises(Infeasible, match="does not hold the object") as e:
+    # the planner's own verdict, not a solver failure: at 55.9 kPa the hold from the formed reference exists and is
+    # too weak (measured: 0.283 N in F2 against 3 N, group "required_force"; with the closing's joint limits as soft
+    # penalties no stroke kept every cup in its cone, group "hold")
+    with pytest.raises(Infeasible, match="less than safety_factor x required") as e:
         graspopt.plan(prob)
-    assert e.value.group == "hold"
+    assert e.value.group == "required_force"
     model = stu_model(prob.gripper)
     wrap, st = statics_at_wrap(prob.gripper, prob.object.radius, "bohe", model)
     g = np.array([0.0, 0.0, 0.7859 * G])

@@ -1,6 +1,6 @@
 """The closing's energy and its minimiser (:mod:`graspopt.mechanics.stu.formation`, module docstring): the gaps of
 the finger's body and cup points to the object, and the equilibrium of the finger at a stroke with the skin's contact
-and the joints' limits as stiff penalties, optionally with sealed lips stuck at anchors
+as a stiff penalty and the joints' limits as hard constraints, optionally with sealed lips stuck at anchors
 (:mod:`graspopt.mechanics.stu.formation_stick`). Both closings, free and stuck, share it."""
 
 from __future__ import annotations
@@ -34,24 +34,99 @@ def _gaps(chain: FingerChain, q: np.ndarray, center: np.ndarray, radius: float, 
     return g, grad
 
 
-#: the skin's contact stiffness per sample point in the closing [N/m] and the joint limits' [N m/rad]: stiff penalties
-#: (a newton of contact force presses a point in by 1 µm), so that the equilibrium is the constrained one to about that
+#: the skin's contact stiffness per sample point in the closing [N/m]: a stiff penalty (a newton of contact force
+#: presses a point in by 1 µm), so that the equilibrium is the constrained one to about that. The joints' limits are
+#: hard constraints (:func:`_equilibrium`: no closing state is past one).
 PENALTY_N_PER_M = 1e6
-LIMIT_NM_PER_RAD = 1e3
 #: Newton iterations per stroke step, and the step's convergence on the joint angles [rad]
 NEWTON_MAX = 60
 NEWTON_TOL = 1e-9
+#: the largest joint step [rad] of one Newton iteration (the contact set changes within it)
+STEP_MAX = 0.05
+#: a joint this close to a limit [rad] is put on it (the stroke moves by ``d`` times that: below 1e-16 m)
+LIMIT_SNAP = 1e-14
+
+
+def _onto_stroke(q0: np.ndarray, s: float, lo: np.ndarray, hi: np.ndarray, d: float) -> np.ndarray:
+    """The point of ``{lo <= q <= hi, d Σ q = s}`` nearest ``q0``: ``clip(q0 + τ, lo, hi)`` with ``τ`` the root of
+    its stroke (monotone in ``τ``; bisection, then the last residual spread over the joints strictly inside).
+    A stroke beyond the box's range gives its nearest corner."""
+    target = s / d
+    if target <= lo.sum():
+        return lo.copy()
+    if target >= hi.sum():
+        return hi.copy()
+    a, b = float(lo.min() - q0.max()), float(hi.max() - q0.min())  # Σ clip(q0 + a) = Σ lo, Σ clip(q0 + b) = Σ hi
+    for _ in range(200):
+        m = 0.5 * (a + b)
+        if np.clip(q0 + m, lo, hi).sum() < target:
+            a = m
+        else:
+            b = m
+        if b - a <= 1e-15:
+            break
+    q = np.clip(q0 + 0.5 * (a + b), lo, hi)
+    inside = (q > lo) & (q < hi)
+    if inside.any():
+        q[inside] += (target - q.sum()) / inside.sum()
+        q = np.clip(q, lo, hi)
+    return q
+
+
+def _box_qp(H: np.ndarray, g: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+    """``min ½ pᵀHp + gᵀp`` on ``Σ p = 0`` and ``lo <= p <= hi`` (``lo <= 0 <= hi``) by a primal active set from
+    ``p = 0``: the joints at a bound are fixed there; the equality-constrained step of the free ones goes to the first
+    bound it meets (which joins the fixed set) and, once it is zero, the fixed joint whose multiplier has the wrong
+    sign (``g + Hp + λ`` < 0 at a lower bound, > 0 at an upper one: the energy falls as it leaves) is released.
+    ``H`` positive definite. Returns ``p`` (the last iterate if the active set did not settle)."""
+    n = g.size
+    p = np.zeros(n)
+    side = np.where(lo >= 0.0, -1, np.where(hi <= 0.0, 1, 0))  # -1 at the lower bound, +1 at the upper, 0 free
+    for _ in range(4 * n + 10):
+        free = np.flatnonzero(side == 0)
+        r = g + H @ p  # the model's gradient at p
+        step = np.zeros(n)
+        if free.size:
+            m = free.size
+            A = np.zeros((m + 1, m + 1))
+            A[:m, :m] = H[np.ix_(free, free)]
+            A[:m, m] = A[m, :m] = 1.0
+            sol = np.linalg.solve(A, np.concatenate([-r[free], [0.0]]))
+            step[free], lam = sol[:m], sol[m]
+        else:
+            lam = -float(np.mean(r))
+        if np.abs(step).max() > 1e-14 * (1.0 + np.abs(p).max()):
+            with np.errstate(divide="ignore", invalid="ignore"):
+                t = np.where(step < 0, (lo - p) / step, np.where(step > 0, (hi - p) / step, np.inf))
+            t[side != 0] = np.inf
+            j = int(np.argmin(t))
+            if t[j] >= 1.0:
+                p = p + step
+                continue
+            p = p + t[j] * step
+            p[j] = lo[j] if step[j] < 0 else hi[j]
+            side[j] = -1 if step[j] < 0 else 1
+            continue
+        mu = -(r + lam) * side  # the bound's multiplier: > 0 it holds the joint, < 0 release it
+        fixed = np.flatnonzero(side != 0)
+        if not fixed.size or mu[fixed].min() >= -1e-12 * (1.0 + np.abs(r).max()):
+            return p
+        side[fixed[int(np.argmin(mu[fixed]))]] = 0
+    return p
 
 
 def _equilibrium(
     chain: FingerChain, q0: np.ndarray, s: float, c: np.ndarray, radius: float, sphere: bool, springs: Any = None
 ):
-    """The closing's state at stroke ``s``: ``min ½ qᵀKq + ½ k_p Σ min(0, g_i)² + ½ k_l Σ (limit violations)²`` on
-    ``d Σ q = s`` by Gauss-Newton on its KKT system (the penalties stand for the constraints of the module
-    docstring), from ``q0``, with a backtracking line search on the energy. ``springs``: ``(cups (k,), anchors (k, 2),
-    stiffness (k, 2, 2))``, sealed lips stuck at their anchors (``+ ½ Σ (p - a)ᵀ K (p - a)``,
-    :mod:`graspopt.mechanics.stu.formation_stick`). Returns ``(q, converged)``."""
+    """The closing's state at stroke ``s``: ``min ½ qᵀKq + ½ k_p Σ min(0, g_i)²`` on ``d Σ q = s`` and the joints'
+    limits ``0 <= q <= upper`` (hard: every iterate within them), the skin's contact a penalty (module docstring),
+    from ``q0`` projected onto the constraints (:func:`_onto_stroke`). Each Gauss-Newton step is the quadratic model's
+    minimum on the constraints (:func:`_box_qp`: the joints at a limit fixed there, released where their multiplier
+    says so), with a backtracking line search on the energy (any step along it keeps the constraints: they are
+    linear). ``springs``: ``(cups (k,), anchors (k, 2), stiffness (k, 2, 2))``, sealed lips stuck at their anchors
+    (``+ ½ Σ (p - a)ᵀ K (p - a)``, :mod:`graspopt.mechanics.stu.formation_stick`). Returns ``(q, converged)``."""
     n, d = chain.n, chain.arm
+    lo_q, hi_q = np.zeros(n), np.asarray(chain.upper, dtype=float)
 
     def lips(q: np.ndarray, jac: bool):
         if springs is None or not len(springs[0]):
@@ -71,11 +146,10 @@ def _equilibrium(
         pp, _ = chain.points(q, seg, xi, jac=False)
         dd = pp - c
         pen = np.sum(np.minimum(np.sqrt(np.sum(dd * dd, axis=1) + x2) - radius, 0.0) ** 2)
-        lim = np.sum(np.minimum(q, 0.0) ** 2) + np.sum(np.maximum(q - chain.upper, 0.0) ** 2)
-        e = 0.5 * float(chain.k @ (q * q)) + 0.5 * PENALTY_N_PER_M * pen + 0.5 * LIMIT_NM_PER_RAD * lim
+        e = 0.5 * float(chain.k @ (q * q)) + 0.5 * PENALTY_N_PER_M * pen
         return e + lips(q, False)[0]
 
-    q = q0 + (s - d * q0.sum()) / (d * n)  # onto the stroke
+    q = _onto_stroke(np.asarray(q0, dtype=float), s, lo_q, hi_q, d)
     e_prev = None
     for _ in range(NEWTON_MAX):
         p, _ = chain.points(q, seg, xi, jac=False)
@@ -87,29 +161,24 @@ def _equilibrium(
         Ja = np.einsum("mi,min->mn", (pa - c) / dist[act][:, None], Ja)
         grad = chain.k * q + PENALTY_N_PER_M * (Ja.T @ ga)
         H = np.diag(chain.k) + PENALTY_N_PER_M * (Ja.T @ Ja)
-        lo, hi = q < 0, q > chain.upper
-        grad += LIMIT_NM_PER_RAD * (np.minimum(q, 0.0) + np.maximum(q - chain.upper, 0.0))
-        H[np.diag_indices(n)] += LIMIT_NM_PER_RAD * (lo | hi)
         _, gl, Hl = lips(q, True)
         if gl is not None:
             grad, H = grad + gl, H + Hl
-        # KKT of the stroke's equality: [H  d1; d1ᵀ 0] [dq; λ] = [-grad; s - d Σ q]
-        A = np.zeros((n + 1, n + 1))
-        A[:n, :n], A[:n, n], A[n, :n] = H, d, d
-        rhs = np.concatenate([-grad, [s - d * q.sum()]])
-        try:
-            dq = np.linalg.solve(A, rhs)[:n]
+        try:  # the step within the limits and on the stroke (q is on it: Σ dq = 0)
+            dq = _box_qp(H, grad, lo_q - q, hi_q - q)
         except np.linalg.LinAlgError:
             return q, False
         big = float(np.abs(dq).max())
-        if big > 0.05:
-            dq *= 0.05 / big
+        if big > STEP_MAX:
+            dq *= STEP_MAX / big
         e0, a = (energy(q) if e_prev is None else e_prev), 1.0
-        while a > 1e-4 and (e_prev := energy(q + a * dq)) > e0 + 1e-15:  # (the stroke row is linear: any a keeps it)
+        while a > 1e-4 and (e_prev := energy(q + a * dq)) > e0 + 1e-15:
             a *= 0.5
         if a <= 1e-4:
             e_prev = None  # (the last energy evaluated was not at the step taken)
-        q = q + a * dq
+        q = np.clip(q + a * dq, lo_q, hi_q)
+        q[q - lo_q < LIMIT_SNAP] = lo_q[q - lo_q < LIMIT_SNAP]  # (the steps onto a limit: exactly there)
+        q[hi_q - q < LIMIT_SNAP] = hi_q[hi_q - q < LIMIT_SNAP]
         if a * big <= NEWTON_TOL:
             return q, True
     return q, False

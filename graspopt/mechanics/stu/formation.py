@@ -30,10 +30,12 @@ spool winds; this module follows that closing and says which cups it brings onto
 
 Solution: the free finger (no contact) closes in proportion to its joints' compliance, ``q_j = λ d / k_j``; the
 first touch is where the smallest gap of that shape reaches zero (a bracketed root in s). From there the
-stroke advances in steps (``steps``), each state the energy minimum above with the contact and limit constraints as
-stiff penalties (:data:`PENALTY_N_PER_M`: 1 µm per newton), by Gauss-Newton on the stroke's KKT system and a line
-search on the energy, started from the previous state: a quasi-static continuation in the winding with the contact
-events (points landing on the surface) where the penalties become active. The contact rolls along the finger, so
+stroke advances in steps (``steps``), each state the energy minimum above with the contact constraints as a stiff
+penalty (:data:`PENALTY_N_PER_M`: 1 µm per newton) and the joint limits and the stroke as hard constraints, by
+Gauss-Newton steps that each minimise the quadratic model within the limits on the stroke (an active set: a joint at
+a limit stays there until its multiplier releases it) and a line search on the energy, started from the previous
+state: a quasi-static continuation in the winding with the contact events (points landing on the surface) where the
+penalties become active and the limit events where a joint comes onto its limit or leaves it. The contact rolls along the finger, so
 each cup's smallest gap between two steps is found by golden-section search (:data:`GOLDEN_STEPS`).
 
 :func:`formation` returns a :class:`Formation`: the first-touch stroke, per cup its smallest gap and the stroke at
@@ -53,7 +55,6 @@ from graspopt._roots import bracket_root
 from graspopt.errors import InvalidInput
 from graspopt.kinematics.urdf import SKIN_THICKNESS, STUGeometry
 from graspopt.mechanics.stu.closing_energy import (  # noqa: F401 (_gaps: also the tests')
-    LIMIT_NM_PER_RAD,
     NEWTON_MAX,
     NEWTON_TOL,
     PENALTY_N_PER_M,
@@ -61,7 +62,7 @@ from graspopt.mechanics.stu.closing_energy import (  # noqa: F401 (_gaps: also t
     _gaps,
 )
 
-__all__ = ["LIP_REACH_M", "FingerChain", "Formation", "formation", "body_clearance", "finger_chain"]
+__all__ = ["LIP_REACH_M", "FingerChain", "Formation", "formation", "body_clearance", "fine_owner", "finger_chain"]
 
 #: the gap [m] a free cup lip closes before it seals (chosen: small flat silicone cups compress by a few tenths of a
 #: millimetre to about 1 mm under vacuum; not measured here). With the harness's scene MuJoCo measured cups of
@@ -114,16 +115,29 @@ class FingerChain:
         return p, dp
 
 
+def fine_owner(n_fine: int, n_coarse: int) -> np.ndarray:
+    """(n_fine,) the coarse joint of a chain of ``n_coarse`` segments each fine joint of the same board's ``n_fine``
+    belongs to (the fine joints in its length; the closing's coarse turn is spread evenly over them,
+    :mod:`graspopt.mechanics.stu.formed_state`)."""
+    edges = np.linspace(0.0, n_fine, n_coarse + 1)
+    return np.minimum(np.searchsorted(edges, np.arange(n_fine) + 0.5) - 1, n_coarse - 1)
+
+
 def finger_chain(spec: Any, params: Any = None, max_segments: int | None = None) -> FingerChain:
     """The right finger of an ``STUHandSpec`` (or :class:`STUGeometry`) as a :class:`FingerChain`; ``params`` a
     :class:`~graspopt.mechanics.stu.statics.FingerParameters` (default: the spec's); ``max_segments``: at most this
-    many segments (a coarser chain of the same board, for the closing: :data:`FORMATION_SEGMENTS_MAX`)."""
+    many segments (a coarser chain of the same board, for the closing: :data:`FORMATION_SEGMENTS_MAX`; each coarse
+    joint's limit the number of fine joints it spans times their least limit, :func:`fine_owner`)."""
     from dataclasses import replace
 
     from graspopt.mechanics.stu.statics import FingerParameters
 
     geom = spec if isinstance(spec, STUGeometry) else STUGeometry.from_spec(spec)
+    upper = np.array(geom.joint_upper_limits())
     if max_segments is not None and geom.segments > max_segments:
+        owner = fine_owner(geom.segments, int(max_segments))
+        # a coarse joint's turn is spread evenly over the fine joints it spans: its limit keeps each within its own
+        upper = np.bincount(owner) * np.array([upper[owner == j].min() for j in range(int(max_segments))])
         geom = replace(geom, segments=int(max_segments))
     if params is None:
         params = FingerParameters() if isinstance(spec, STUGeometry) else FingerParameters.from_spec(spec)
@@ -148,7 +162,7 @@ def finger_chain(spec: Any, params: Any = None, max_segments: int | None = None)
         offset=h / 2.0 + SKIN_THICKNESS,
         k=params.finger_stiffness(N, L, geom.root_joints),
         arm=params.tendon_arm,
-        upper=np.array(geom.joint_upper_limits()),
+        upper=upper,
         cup_names=tuple(names),
         cup_seg=np.array(seg),
         cup_xi=np.array(xi),
@@ -276,12 +290,16 @@ def formation(
             states.append(q)
             gaps.append(record(q, s))
         # the contact rolls along the finger as it winds and passes each cup in a short part of the winding: each cup's
-        # smallest gap, bracketed by the steps, by golden-section search (each state solved from the step before)
+        # smallest gap, bracketed by the steps, by golden-section search (each state solved from the step before), one
+        # search per cup set (its two cups' gaps alike: the smaller of two cups' V-shaped gaps has two minima)
         G = np.array(gaps)
-        for i in sorted({int(np.argmin(G[:, j])) for j in range(m)}):
+        groups: dict[tuple[int, float], list[int]] = {}
+        for j in range(m):
+            i = int(np.argmin(G[:, j]))
+            groups.setdefault((i, round(float(G[i, j]), 12)), []).append(j)
+        for (i, _), cols in sorted(groups.items()):
             if not 0 < i < len(strokes) - 1:
                 continue
-            cols = [j for j in range(m) if int(np.argmin(G[:, j])) == i]
 
             def g_at(s: float, i=i, cols=cols) -> float:
                 j = i - 1 if s <= strokes[i] else i  # the predictor: the states of the steps, interpolated
@@ -331,8 +349,9 @@ def formation(
 #: the closing is followed on a chain of at most this many segments per finger (the same board; the shipped hands
 #: have 50; the planned vacuum is converged to 0.3 % from 25 to 200 segments)
 FORMATION_SEGMENTS_MAX = 50
-#: golden-section steps on each cup's smallest gap between two winding steps (the bracket shrinks by 0.618 per step)
-GOLDEN_STEPS = 6
+#: golden-section steps on each cup's smallest gap between two winding steps (the bracket shrinks by 0.618 per step:
+#: to 0.8 % of two steps; the melon's cups within 1 µm of a 200-step continuation's smallest gaps)
+GOLDEN_STEPS = 10
 
 
 def body_clearance(spec: Any, model: Any, q: np.ndarray, center: np.ndarray, radius: float, *, sphere: bool) -> float:

@@ -65,7 +65,7 @@ def formed_reference(
     (the named simplification of the plans before); ``None``: :data:`SHEARED_LIPS`."""
     from graspopt.kinematics.urdf import STUGeometry
     from graspopt.mechanics.stu.body import body_model
-    from graspopt.mechanics.stu.formation import formation
+    from graspopt.mechanics.stu.formation import fine_owner, formation
     from graspopt.mechanics.stu.statics import finger_statics
 
     geom = STUGeometry.from_spec(spec)
@@ -78,21 +78,16 @@ def formed_reference(
     sealed = {n for v in f.sealed(tuple(names)).values() for n in v}
     unsealed = tuple(n for n in names if n not in sealed)
     q = np.asarray(st.q, dtype=float).copy()
-    upper = np.asarray(geom.joint_upper_limits(), dtype=float)
 
     def expand(qc: np.ndarray) -> np.ndarray:
         """Both fingers' joints (the model's ``q``) of the closing's right finger ``qc`` (coarse or fine)."""
         qc = np.asarray(qc, dtype=float)
         n_fine = geom.segments
-        if (
-            qc.size != n_fine
-        ):  # the closing's coarser chain: each coarse joint's turn spread over the fine ones it spans
-            edges = np.linspace(0.0, n_fine, qc.size + 1)
-            owner = np.minimum(np.searchsorted(edges, np.arange(n_fine) + 0.5) - 1, qc.size - 1)
-            per = np.bincount(owner, minlength=qc.size)
-            qc = qc[owner] / per[owner]
-        # (the closing's limits are stiff penalties: a joint held by its lower limit sits a fraction of a mrad past it)
-        qc = np.clip(qc, 0.0, upper)
+        # the closing's coarser chain: each coarse joint's turn spread over the fine ones it spans
+        if qc.size != n_fine:
+            owner = fine_owner(n_fine, qc.size)
+            qc = qc[owner] / np.bincount(owner, minlength=qc.size)[owner]
+        # (within the joints' limits as it is: the closing's limits are hard, the coarse chain's those of its share)
         out = q.copy()
         for side in ("right", "left"):
             for j in range(n_fine):
