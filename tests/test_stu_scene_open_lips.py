@@ -94,17 +94,12 @@ def test_stuck_lips_after_the_closing_agree_with_mujoco(settled_soccer):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(
-    strict=True,
-    reason="measured (issue 23 point 3): MuJoCo's lips are stretched 0.18-0.20 mm onto the ball (1.84-1.95 N, the "
-    "sphere's 0.166 mm hover at x = 6 mm plus the skin's 8 um), as the planner's own in-plane stuck closing "
-    "(1.64-1.66 N), but the preload the planner's hold takes (lip_preload_n) pulls 0.64-1.06 N: the formed q "
-    "clips onto q >= 0 the root joints the closing's soft limit penalty (1e3 N m/rad) let sit 1.49 mrad past it "
-    "in sum, which turns the distal finger inward (skin 0.117 mm into the ball, cups 0.07-0.11 mm off it); with "
-    "1e5 N m/rad the preload is 1.60-1.62 N, but that moves every STU plan (not done here)",
-)
 def test_stuck_lips_normal_pull_agrees_with_mujoco(settled_soccer):
-    """Each right cup's normal lip force (MuJoCo's n slide x k_n; the planner's preload) within 0.5 N (chosen)."""
+    """Each right cup's normal lip force (MuJoCo's n slide x k_n; the planner's preload) within 0.5 N (chosen).
+
+    Measured: MuJoCo's lips stretched onto the ball pull 1.97 / 1.90 / 1.84 N (sets 0 / 1 / 2: across the sphere's
+    0.166 mm hover at x = 6 mm and the skin's press), the planner's preload 1.640 / 1.640 / 1.641 N (its in-plane
+    stuck closing's; the closing keeps every joint within its limits, so the formed reference is that state)."""
     _, cups = settled_soccer
     for cup, (_, normal_mj, _, normal_pl) in cups.items():
         assert abs(normal_mj - normal_pl) <= 0.5, (cup, normal_mj, normal_pl)
