@@ -175,8 +175,9 @@ def test_every_case_of_a_design_is_the_planners_certificate(tmp_path):
 
 
 def test_the_grasp_is_formed_from_the_open_hand_as_the_planner_forms_it(tmp_path):
-    """A design whose tip cups do not seal at R_min^BOHE closing from the open hand: the study holds 0 N there, as
-    graspopt.plan refuses the cylinder; with formation = "winding" (the named simplification) it would hold."""
+    """A design whose grasp at R_min^BOHE cannot be formed from the open hand (the winding from the formed reference
+    drags its cups unless the vacuum is 43.0 kPa, the study's 40 kPa): the study holds 0 N there, as graspopt.plan
+    refuses the cylinder; with formation = "winding" (the named simplification) it would hold (2.69 N)."""
     import dataclasses
 
     import graspopt
@@ -184,8 +185,8 @@ def test_the_grasp_is_formed_from_the_open_hand_as_the_planner_forms_it(tmp_path
     from graspopt.errors import Infeasible
 
     st = study_settings("stu-geometry", {"method": "statics"})
-    si = {"s": 0.02, "theta": 1.7, "length": 0.08, "l_end": 0.03, "root_bend_length": 0.007}
-    si |= {"cup_sets": 3.0, "cup_radius": 0.006, "cup_pitch": 0.016}
+    si = {"s": 0.035, "theta": 2.0, "length": 0.08, "l_end": 0.03, "root_bend_length": 0.007}
+    si |= {"cup_sets": 3.0, "cup_radius": 0.0045, "cup_pitch": 0.014}
     p = {k: np.array([v]) for k, v in si.items()}
     d = stu.closed_forms(p, [0.35], vacuum=st.vacuum, fn_max=st.fn_max, fn_max_sohe=st.fn_max_sohe)
     radius = float(d.r_min_bohe[0]) * (1 + 1e-6)
@@ -194,8 +195,8 @@ def test_the_grasp_is_formed_from_the_open_hand_as_the_planner_forms_it(tmp_path
     assert wound > 1.0 and formed == 0.0
     f = tmp_path / "rmin.toml"
     f.write_text(
-        '[gripper]\nkind = "stu-hand"\ns_mm = 20\ntheta_rad = 1.7\nlength_mm = 80\nl_end_mm = 30\n'
-        "root_bend_length_mm = 7\ncup_sets = 3\ncup_radius_mm = 6\ncup_pitch_mm = 16\n"
+        '[gripper]\nkind = "stu-hand"\ns_mm = 35\ntheta_rad = 2.0\nlength_mm = 80\nl_end_mm = 30\n'
+        "root_bend_length_mm = 7\ncup_sets = 3\ncup_radius_mm = 4.5\ncup_pitch_mm = 14\n"
         f'[object]\nkind = "cylinder"\nradius_mm = {radius * 1e3!r}\nmass_g = 0\nfriction = 0.35\n'
         '[task]\nkind = "half-enveloping"\nrequired_force_n = 0.001\nsafety_factor = 1\nvacuum_kpa = 40\n'
         "gravity = false\n"
