@@ -38,17 +38,23 @@ def test_stu_scene_draws_every_contact_on_the_object(tmp_path):
     assert sum("/graspopt/cones/" in p for p in objs) == n
     assert sum("/graspopt/frames/" in p for p in objs) == n
     assert any("/gripper/" in p for p in objs)  # Pinocchio's MeshcatVisualizer loaded the URDF visuals
-    # contact points (their transforms) lie on the object: |p - c| = R within the wrap's gap (independent of the
-    # planner: the sphere centre and radius come from the problem and the wrap, the points from Pinocchio FK)
+    # contact points (their transforms) lie on the object within the lips' reach (where the cups sealed), each at the
+    # closing's formed gap the plan reports: Pinocchio FK of the drawn frames against the closing's planar chain
+    # (the sphere centre and radius from the problem and the wrap)
     c = np.asarray(plan.si["object_center_m"])
-    pts = [
-        np.asarray(x["matrix"]).reshape(4, 4, order="F")[:3, 3]
+    drawn = {
+        x["path"].rsplit("/", 1)[-1]: np.asarray(x["matrix"]).reshape(4, 4, order="F")[:3, 3]
         for x in cmds
         if x["type"] == "set_transform" and "/graspopt/contacts/" in x["path"]
-    ]
-    # in the finger plane (y, z), where the wrap's gap is defined (the a/b cups sit +-x off the plane)
-    d = np.abs(np.linalg.norm(np.array(pts)[:, 1:] - c[1:], axis=1) - problem.object.radius)
-    assert len(pts) == n and d.max() <= plan.residuals["wrap_gap_m"] + 1e-9
+    }
+    names = [ct["name"] for ct in plan.details["contacts"]]
+    pts = np.array([drawn[k] for k in sorted(drawn)])
+    gaps = np.linalg.norm(pts - c, axis=1) - problem.object.radius
+    formed = plan.details["formation"]
+    want = np.array([formed["cup_gap_final_mm"][k] for k in names]) * 1e-3
+    assert len(pts) == n
+    assert np.all(gaps >= 0.0) and np.all(gaps <= formed["lip_reach_mm"] * 1e-3)
+    np.testing.assert_allclose(np.sort(gaps), np.sort(want), rtol=0, atol=1e-9)
     # the legend: plan values in file units (the vacuum in kPa, as the problem file writes pressures)
     assert "vacuum_kpa" in gs.html and f"{plan.values['vacuum_kpa']:.4g}" in gs.html
 
