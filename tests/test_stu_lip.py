@@ -54,7 +54,7 @@ def test_planner_and_scene_close_with_the_same_lip():
 @pytest.mark.xfail(
     strict=True,
     reason="measured (issue 23 point 3): with lip_shear = true and the lips' reach P S / k_n the shipped soccer "
-    "ball is refused at its 1.5 x 2 N (F2 2.79 N at 80 kPa; 2.83 N with the 0.5 mm reach) and the melon at "
+    "ball is refused at its 1.5 x 2 N (F2 2.81 N at 80 kPa) and the melon at "
     "1.5 x 2 N (min-vacuum statics infeasible up to 80 kPa). (MuJoCo's open start leaving the skin off the ball was "
     "its lips standing 2 mm proud of the skin, fixed: tests/test_stu_scene_open_lips.py; the refusals are the "
     "planner's own)",
