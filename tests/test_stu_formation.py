@@ -140,3 +140,39 @@ def test_no_plan_has_the_body_inside_the_object(melon):
     hold configuration) is at least -0.05 mm (the issue's bound)."""
     _, plan = melon
     assert plan.details["min_body_clearance_mm"] >= -0.05
+
+
+@pytest.mark.parametrize(("R", "sphere", "stroke"), [(0.11, True, 1.9446e-3), (0.085, False, 3e-3)])
+def test_closing_state_is_the_bound_constrained_minimum(R, sphere, stroke):
+    """The closing's state at a stroke (the joint limits hard) against a second method, SciPy's trust-constr on the
+    same energy with the limits as bounds and the stroke as a linear equality: the same joints on q = 0, the joints
+    within 1e-6 rad, the energy no higher (1e-9 relative); the stroke holds to 1e-15 m and no joint is past a limit."""
+    from scipy.optimize import Bounds, LinearConstraint, minimize
+
+    from graspopt.mechanics.stu.closing_energy import PENALTY_N_PER_M, _equilibrium
+    from graspopt.mechanics.stu.formation import FORMATION_SEGMENTS_MAX, _free_shape
+
+    chain = finger_chain(SPEC, None, FORMATION_SEGMENTS_MAX)
+    c = np.array([0.0, wrap_bohe(SPEC, R).center[2]])
+    seg = np.concatenate([chain.body_seg, chain.cup_seg])
+    xi = np.concatenate([chain.body_xi, chain.cup_xi])
+    x2 = np.concatenate([np.zeros(chain.body_seg.size), chain.cup_x**2 if sphere else np.zeros(chain.cup_seg.size)])
+
+    def energy(q):
+        p, J = chain.points(q, seg, xi)
+        d = p - c
+        dist = np.sqrt(np.sum(d * d, axis=1) + x2)
+        g = np.minimum(dist - R, 0.0)
+        grad = chain.k * q + PENALTY_N_PER_M * np.einsum("m,mi,min->n", g, d / dist[:, None], J)
+        return 0.5 * chain.k @ (q * q) + 0.5 * PENALTY_N_PER_M * g @ g, grad
+
+    q0 = stroke * _free_shape(chain)
+    q, ok = _equilibrium(chain, q0, stroke, c, R, sphere)
+    assert ok and np.all(q >= 0.0) and np.all(q <= chain.upper)
+    assert chain.arm * q.sum() == pytest.approx(stroke, abs=1e-15)
+    ref = minimize(lambda x: energy(x), q0, jac=True, method="trust-constr", bounds=Bounds(0.0, chain.upper),
+                   constraints=[LinearConstraint(chain.arm * np.ones((1, chain.n)), stroke, stroke)],
+                   options={"maxiter": 5000, "gtol": 1e-12, "xtol": 1e-14})  # fmt: skip
+    assert np.abs(ref.x - q).max() <= 1e-6
+    assert np.array_equal(q == 0.0, ref.x < 1e-7)
+    assert energy(q)[0] <= ref.fun * (1 + 1e-9)
