@@ -22,15 +22,10 @@ def rows():
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(
-    strict=True,
-    reason="measured (issue 23 point 3) with one lip in planner and MuJoCo, its reach P S / k_n at the closing's "
-    "80 kPa (0.63 mm), the scene's lips on the skin surface: the 3 BOHE balls planned first slip at 2.05-4.74 x "
-    "the certificate, but only 3 of the 8 BOHE balls are planned with the lips stuck (5 refused: the last test)",
-)
 def test_open_start_first_slip_on_held_out_bohe_objects(rows):
-    """The BOHE balls the planner plans (ring cups): before the one lip model (planner 0.5 mm, MuJoCo P S / k_n at
-    the hold's vacuum) measured 1.13-2.77 over 6 objects, 12 directions."""
+    """The BOHE balls the planner plans (ring cups), one lip in planner and MuJoCo (reach P S / k_n at the closing's
+    80 kPa, 0.63 mm): measured 1.90-4.78 over 4 balls (size-3 2.16 / 2.82, handball F1 held to the cap / F2 4.78,
+    basketball 2.04 / 2.46, seeded R 118.7 mm 1.90 / 2.46), 7 directions with a first slip."""
     bohe = [r for r in rows if r.ratio is not None and "sohe" not in r.problem]
     assert len(bohe) >= 6
     low = [(r.problem, r.direction, r.ratio) for r in bohe if r.ratio < 0.98]
@@ -56,7 +51,7 @@ def test_open_start_first_slip_with_one_fixed_lip_reach():
 @pytest.mark.slow
 def test_open_start_first_slip_on_held_out_objects(rows):
     """Every planned direction, BOHE and SOHE, with the lips stuck: measured after the scene's lips were put on the
-    skin surface, size-3 ball 2.16 / 2.78, basketball 2.05 / 2.44, SOHE F1 1.021 / 1.018."""
+    skin surface, size-3 ball 2.16 / 2.82, basketball 2.04 / 2.46, SOHE F1 1.021 / 1.018."""
     low = [(r.problem, r.direction, r.ratio) for r in rows if r.ratio is not None and r.ratio < 0.98]
     assert not low, low
 
@@ -64,8 +59,8 @@ def test_open_start_first_slip_on_held_out_objects(rows):
 @pytest.mark.slow
 @pytest.mark.xfail(
     strict=True,
-    reason="measured with the one lip (reach 0.63 mm at the closing's 80 kPa): 5 of 8 BOHE objects refused with the "
-    "lips stuck (volleyball, size-4 soccer ball, the seeded R 76.7, 118.7, 101.5 mm balls); before it (0.5 mm): the "
+    reason="measured with the one lip (reach 0.63 mm at the closing's 80 kPa): 4 of 8 BOHE objects refused with the "
+    "lips stuck (volleyball, size-4 soccer ball, the seeded R 76.7, 101.5 mm balls); before it (0.5 mm): the "
     "volleyball (104.7 mm, 270 g) and the size-4 soccer ball (103.1 mm, 370 g) refused at 1.5 x 1.6 N (F2 1.42 and 2.17 N at 80 kPa), where MuJoCo from the open hand holds the plans of "
     "the lips-at-rest model to 2.57 N and 3.11 N at 63.6 and 57.4 kPa. Not located; the volleyball's tip "
     "cups' rim bending preload takes 0.0105 of their 0.0128 N m bound; on the 110 mm ball MuJoCo's tip rims carry "
