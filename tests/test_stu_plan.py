@@ -60,15 +60,18 @@ def _own_limits(prob, plan, maps, names):
 
 
 def _cone_slack(prob, plan, x):
-    """Least slack of every cup limit in state x (friction+torsion, rim, wire in [0, T_max]), relative."""
+    """Least slack of every cup limit in state x, relative: the ring cup inside MuJoCo's elliptic cone of a condim-6
+    contact with friction (mu, mu r, r/2), (f_t/mu)^2 + (tau_n/(mu r))^2 + (tau_t/(r/2))^2 <= (f_n + P S)^2, the
+    validation scene's; the wire in [0, T_max]."""
     P, r, mu = plan.si["vacuum_pa"], prob.gripper.cup_radius, prob.object.friction
     S = math.pi * r**2
     w, lam = x["w"], x["lam"]
     C = w[:, 2] + P * S
-    fr = (mu * C - np.sqrt(w[:, 0] ** 2 + w[:, 1] ** 2 + (w[:, 5] / r) ** 2)) / (mu * C.max())
-    rim = (0.5 * r * C - np.hypot(w[:, 3], w[:, 4])) / (0.5 * r * C.max())
+    ell = np.sqrt((w[:, 0] / mu) ** 2 + (w[:, 1] / mu) ** 2 + (w[:, 5] / (mu * r)) ** 2
+                  + (w[:, 3] / (r / 2)) ** 2 + (w[:, 4] / (r / 2)) ** 2)  # fmt: skip
+    cone = (C - ell) / C.max()
     T = prob.gripper.tendon_tension_max  # N: the motor's limit
-    return min(fr.min(), rim.min(), lam.min() / T, (T - lam.max()) / T)
+    return min(cone.min(), lam.min() / T, (T - lam.max()) / T)
 
 
 @pytest.mark.parametrize("n_sets", [2, 3, 4])

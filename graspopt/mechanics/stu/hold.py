@@ -413,8 +413,11 @@ def successive_linearisation(
         g = s_new - stroke
         _log.debug("relinearisation %d: stroke %.9g mm -> %.9g mm, %d body points", it, stroke * 1e3, s_new * 1e3,
                    0 if hold.statics.body is None else hold.statics.body.nb)  # fmt: skip
-        if abs(g) <= RELINEARISE_TOL_M or (it >= RELINEARISE_FLAT_AFTER and abs(g) <= RELINEARISE_FLAT_TOL_M):
+        if abs(g) <= RELINEARISE_TOL_M:
             return LinearisedState(maps=maps, hold=hold, vacuum=v_new, stroke=s_new, iterations=it)
+        if it >= RELINEARISE_FLAT_AFTER and abs(g) <= RELINEARISE_FLAT_TOL_M:  # a flat optimum: settled at the maps'
+            # own stroke (where they hold), the vacuum chosen again there (``jump``: as at a jump of the choice)
+            return LinearisedState(maps=maps, hold=hold, vacuum=v_new, stroke=stroke, iterations=it, jump=True)
         here = (stroke, g, maps, hold, v_new, s_new)
         if g > 0 and (lo is None or stroke > lo[0]):
             lo, side = here, (1 if side == 1 else 0) + 1
