@@ -333,9 +333,11 @@ def test_acceptance_every_direction_holds_at_0_9(campaign_rows):
 @pytest.mark.slow
 @pytest.mark.xfail(
     strict=True,
-    reason="issue 23 point 3 on held-out objects: the 120.4 mm, 227 g, mu 0.51 ball's F2 first slips at 0.943 x "
-    "its certificate (2.829 N against 3.000 N): its binding cup sits near both its friction (0.97) and rim (0.86) "
-    "bounds, where MuJoCo's pooled ring cone bites; 13 of the first 14 held-out directions pass (0.989-1.82)",
+    reason="issue 23 point 3 on held-out objects: measured with the rim bound apart from friction (now "
+    "ring_cone = 'separate') and the soft-limit closing, the 120.4 mm, 227 g, mu 0.51 ball's F2 first slipped at "
+    "0.943 x its certificate (2.829 N against 3.000 N), its binding cup near both bounds, where MuJoCo's pooled "
+    "cone bites; the planner's default is now that pooled cone, with which this ball is refused (not drawn), and "
+    "the 26-object campaign from the plan's reference has not been re-run (an XPASS here is that re-measurement)",
 )
 def test_first_slip_on_held_out_objects(campaign_rows):
     """Issue 23 point 3 on the 26 held-out objects (other radii, masses, frictions; BOHE ring and SOHE point
