@@ -74,8 +74,9 @@ def test_every_held_out_object_is_planned(rows):
 @pytest.mark.slow
 def test_open_start_first_slip_with_the_lips_at_rest():
     """The default model (``lip_shear = false``) on the same held-out objects from the open hand: MuJoCo's first
-    slip >= 0.98 x the certificate in every direction (measured with the pooled ring cone, MuJoCo's, in the
-    planner: BOHE 1.37-3.42 over 16 directions, SOHE F1 0.983 / 1.023, the 1 mm slide 0.995-1.68 x plan; with the
+    slip >= 0.98 x the certificate in every direction (measured with the pooled ring cone, MuJoCo's, and the
+    closing's hard joint limits: BOHE 1.17-3.60 over 16 directions, SOHE F1 0.983 / 1.023, F2 1.48 / 1.54, the
+    1 mm slide 0.995-1.63 x plan; with the pooled cone and the soft-limit closing: BOHE 1.37-3.42; with the
     separate rim bound after the scene's lips were put on the skin surface: BOHE 1.36-3.11; before that, with
     the lips 2 mm proud of the skin, 5 F2 directions at 0.784-0.922). Expected value: MuJoCo's."""
     out = run_campaign(held_out_problems(lip_shear=False))
