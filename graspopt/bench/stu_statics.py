@@ -62,7 +62,7 @@ class _DPP:
         for _ in range(S * fast.m):
             cons.append(cp.SOC(e[r], e[r + 1 : r + fast.nf]))
             r += fast.nf
-        if fast.ring:
+        if fast.rim:  # the separate rim cones (ring_cone = "separate")
             for _ in range(S * fast.m):
                 cons.append(cp.SOC(e[r], e[r + 1 : r + 3]))
                 r += 3
