@@ -123,9 +123,10 @@ def test_default_log_path(tmp_path, capsys, monkeypatch):
 
 def test_run_fragile_over_modbus_against_the_emulator(tmp_path, capsys):
     """A fragile grasp with the fingers on the emulated AZ drives and the pressure from the emulated I/O module,
-    whose plant is the sushi rice piece on the plan's block law; the emulator runs 2.5x faster than real time, the driver samples on the
-    device clock (io_rate) every 2 ms of wall time, i.e. ~200 Hz of emulated time (the detector holds from
-    100 Hz, issue 3, so a machine twice as slow still samples fast enough)."""
+    whose plant is the sushi rice piece on the plan's block law; the emulator runs 1.5x faster than real time, the driver samples on the
+    device clock (io_rate) every 2 ms of wall time, i.e. ~330 Hz of emulated time (the detector holds from
+    100 Hz, issue 3, so a host three times as slow still samples fast enough: at 2.5x a loaded 2-core host once
+    ran past the CP without detecting it)."""
     pytest.importorskip("pymodbus")
     from graspopt.execution.modbus_emulator import ModbusEmulator
     from graspopt.execution.sim import FragileObjectPlant
@@ -136,7 +137,7 @@ def test_run_fragile_over_modbus_against_the_emulator(tmp_path, capsys):
     obj = graspopt.load_problem(P / "sushi_rice.toml").object.to_object()
     plant = FragileObjectPlant(obj, gap=3e-3, law=PLAN_LAW)
     log = tmp_path / "modbus.csv"
-    with ModbusEmulator(plant, time_scale=2.5, fluid_p0=0.0) as emu:
+    with ModbusEmulator(plant, time_scale=1.5, fluid_p0=0.0) as emu:
         # (a 2 s request timeout: on a loaded host the emulator's thread may answer late; this test is about the
         # grasp, the timeouts have their own tests)
         url = f"{emu.url}?period=0.002&io_rate=1000&timeout=2"
