@@ -290,12 +290,6 @@ def _plan_case(tmp_path, p: dict, i: int, radius: float, mu: float) -> float:
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(
-    strict=True,
-    reason="measured after the pooled ring cone and the hard-limit closing (issue 23): on one of the 12 sampled "
-    "designs the statics SOCP stops with InsufficientProgress in the compiled IPM, its refined retry and Clarabel "
-    "(SolverFailed); not located",
-)
 def test_the_study_is_the_planner_on_sampled_designs(tmp_path):
     """12 feasible grid points of the default study, every size: the study's holding equals graspopt.plan's
     resistible force on that cylinder (1e-6 relative; 0 N exactly where the planner refuses the object)."""

@@ -59,14 +59,7 @@ def _check(case, x, n=4, tol=1e-4, step=1e-5):
     return J
 
 
-_B_FAILS = pytest.mark.xfail(
-    strict=True,
-    reason="measured after the pooled ring cone and the hard-limit closing (issue 23): at design B the R_min case's "
-    "theta column differs from central differences by 6.9e-3 against 3.4e-3 allowed (1e-4 of 33.5); not located",
-)
-
-
-@pytest.mark.parametrize("x", [A, pytest.param(B, marks=[pytest.mark.slow, _B_FAILS])], ids=["A", "B"])
+@pytest.mark.parametrize("x", [A, pytest.param(B, marks=pytest.mark.slow)], ids=["A", "B"])
 def test_bohe_rmin_gradient_against_finite_differences(x):
     """(B in the slow set: each re-solved difference closes the hand from the open hand again, about 7 s a design.)"""
     J = _check("bohe_rmin", x)

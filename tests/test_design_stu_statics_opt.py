@@ -34,10 +34,11 @@ L_ENDS = (0.0171, 0.0187, 0.0203, 0.0219)
 @pytest.mark.slow
 @pytest.mark.xfail(
     strict=True,
-    reason="finding (issue 26 point 3): on the formed reference with the skin in contact IPOPT stops at its iteration "
-    "limit (30 and 60 tried; primal infeasibility 1e-3 to 7e-2 N): the binding R_max case is not smooth in theta "
-    "(a 5e-3 N jump at theta 2.1, l_end 20.3 mm) and the NLP's stroke (0.505 mm, 0.21121 N) is not the study's "
-    "(0.20806 N), 1.5e-2 apart against the 1e-3 margin, so the point is not verified",
+    reason="finding (issue 26 point 3): IPOPT's first solve converges (26 iterations: theta 2.0, l_end 18.87 mm, size "
+    "ratio 40.24 against the grid's 37.17), but the study's stroke (the successive linearisation's fixed point) holds "
+    "2.4 % less at R_max than the NLP's best stroke (0.1833 against 0.1877 N, below the 0.1876 N kept); the second "
+    "solve, asking R_max for that much more, ends verified (ratio 37.47 at 30 iterations, 37.58 at 60) but at "
+    "IPOPT's iteration limit both times",
 )
 def test_statics_optimum_is_no_worse_than_the_grid_around_it():
     from graspopt.design.stu.geometry import closed_forms
@@ -74,11 +75,6 @@ def test_statics_optimum_is_no_worse_than_the_grid_around_it():
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(
-    strict=True,
-    reason="measured after the pooled ring cone and the hard-limit closing (issue 23): the full-statics NLP's "
-    "optimum comes back 'not-verified' (its re-scored holding does not confirm it); not located",
-)
 def test_statics_study_optimises_on_the_full_statics(tmp_path):
     """``method = "statics"``: the study's optimised design comes from the full-statics NLP; its reported holding
     forces are StaticsHolding's on that design (recomputed here), and it is no worse than the best grid point.

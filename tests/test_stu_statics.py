@@ -185,3 +185,61 @@ def test_certificate_states_respect_the_cup_limits(soccer):
         if k == 1:  # F2, the worst direction here
             slack = [cone.min() / C.max(), (40 - lam.max()) / 40]
     assert min(slack) < 1e-5
+
+
+#: a design of the default geometry study (the 12-point sample of tests/test_design_stu_statics.py, design 11) on a
+#: cylinder at its R_max: the first free-stroke choice of its successive linearisation stalled the compiled IPM and
+#: Clarabel while the stroke was the SOCP's variable in metres
+_STALLED_DESIGN = """[gripper]
+kind = "stu-hand"
+s_mm = 30.0
+length_mm = 90.0
+l_end_mm = 24.0
+root_bend_length_mm = 7.0
+cup_radius_mm = 4.0
+cup_pitch_mm = 8.0
+theta_rad = 1.6
+cup_sets = 6
+[object]
+kind = "cylinder"
+radius_mm = 87.48592027439986
+mass_g = 0
+friction = 0.35
+[task]
+kind = "half-enveloping"
+required_force_n = 0.001
+safety_factor = 1
+vacuum_kpa = 40
+gravity = false
+"""
+
+
+def test_free_stroke_choice_is_the_full_cvxpy_statics_on_a_badly_scaled_design(tmp_path, monkeypatch):
+    """Every statics SOCP the planner solves on that design answers (no SolverFailed), and each free-stroke choice
+    is cvxpy's full statics (independent: no elimination) within 1e-6 of the force and 1e-5 of the stroke."""
+    from graspopt.errors import Infeasible
+
+    seen = []
+    solve = StaticsSOCP.solve
+
+    def recorded(self):
+        sol = solve(self)
+        seen.append(sol)
+        return sol
+
+    monkeypatch.setattr(StaticsSOCP, "solve", recorded)
+    f = tmp_path / "design11_rmax.toml"
+    f.write_text(_STALLED_DESIGN)
+    try:
+        graspopt.plan(graspopt.load_problem(f))
+    except Infeasible:
+        pass  # the planner may refuse the object; it must not fail to solve
+    free = [s for s in seen if s.problem.objective == "max_load" and s.problem.stroke is None]
+    # the successive linearisation's choices, each at a hold state with the skin in contact (2-20 points) and the
+    # cups' wrenches already acting (measured: the two within 1e-8 of the force and 2e-9 of the stroke)
+    assert len(free) >= 2
+    assert all(s.problem.maps.wb0 is not None for s in free)
+    for sol in free:
+        t, _, stroke = CvxpyStatics(sol.problem).solve()
+        assert sol.t == pytest.approx(t, rel=1e-6, abs=1e-9)
+        assert sol.stroke == pytest.approx(stroke, rel=1e-5)

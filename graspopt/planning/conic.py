@@ -209,7 +209,11 @@ class IPMBackend(_Backend):
         self.n_fallbacks += 1
         log.debug("ipm stopped with %s after %d iterations: re-solving with Clarabel", _STATUS[code], it)
         if self._fallback is None:
-            self._fallback = ClarabelBackend(self.n, self.indptr, self.indices, self.cones, {})
+            # with iterative refinement (off in the direct back-end for speed): the fallback is for data the IPM
+            # could not solve, where Clarabel without it can stall too (InsufficientProgress)
+            self._fallback = ClarabelBackend(
+                self.n, self.indptr, self.indices, self.cones, {"iterative_refinement_enable": True}
+            )
         self._fallback.load(self.data, self.b, self.q)
         res = self._fallback.solve()
         res.fallback = True

@@ -24,7 +24,7 @@ The stroke is a decision variable of the optimisation (one per case) rather than
 linearisation: ``max_s H(x, s)`` is the best grasp state whose certificate is taken at its own hold state. ``H``
 has a kink at that optimum (the SOCP's active cones change with ``s``), so the optimisation does not use ``H``
 itself but the SOCP's cones as constraints: with the SOCP ``min cᵀy s.t. A y + σ = b, σ ∈ K`` (its standard
-form, :meth:`StaticsSOCP.standard_form`, ``y = (t, P / P_max, s)``), :meth:`CaseHold.constraints` gives
+form, :meth:`StaticsSOCP.standard_form`, ``y = (t, P / P_max, s / STROKE_UNIT)``), :meth:`CaseHold.constraints` gives
 ``g(x, s, t) >= 0`` iff ``σ = b - A y ∈ K`` at the hold state of ``(x, s)``: smooth, and ``H(x, s) >= t`` exactly
 where it holds.
 
@@ -66,9 +66,14 @@ __all__ = ["CaseHold", "DESIGN_ORDER", "STATE_STEP", "DESIGN_STEP", "case_radius
 DESIGN_ORDER = ("s", "theta", "length", "l_end", "root_bend_length", "cup_radius", "cup_pitch")
 #: central-difference steps: the state (q [rad], u [m, rad], λ [N]) and the design (relative to the value). The
 #: skin's contact law is stiff in the state: at 1e-7 the residual's curvature puts 1.6e-4 of a column's scale into
-#: the Jacobian (design B at R_min, cup pitch; 6e-3 at 1e-6), at 1e-8 2e-7
+#: the Jacobian (design B at R_min, cup pitch; 6e-3 at 1e-6), at 1e-8 2e-7. The residual at a fixed state is as
+#: curved in the design (the hard-limit closing's reference moves the skin's contacts): design B at R_min, θ column,
+#: the object's force row's central difference is 2.8e-3 of its value off at a relative step 1e-5, 6.5e-5 at 1e-6
+#: and the stiff hold amplifies that to 1.7 % of the constraint's θ derivative (2e-3 of the column's scale, against
+#: the finite-difference test's 1e-4); at 1e-7 the constraints' column is within 5e-6 of central differences that
+#: re-solve the hold (2e-6 of 0.398 in that row)
 STATE_STEP = 1e-8
-DESIGN_STEP = 1e-6
+DESIGN_STEP = 1e-7
 _TOL = 1e-10  # the hold states are solved this tight (the residual's scaled norm)
 
 
@@ -227,7 +232,9 @@ class CaseHold:
         return _cone_rows(socp, b - A @ self._y(t, s))
 
     def _y(self, t: float, s: float) -> np.ndarray:
-        return np.array([t, self.settings.vacuum / self.vmax, max(float(s), 0.0)])
+        from graspopt.planning.stu.socp import STROKE_UNIT
+
+        return np.array([t, self.settings.vacuum / self.vmax, max(float(s), 0.0) / STROKE_UNIT])
 
     def _dsigma(self, x: dict[str, float], s: float, t: float, free: tuple[str, ...], state: Any = None) -> np.ndarray:
         """``dσ/d(x, s, t)`` (rows of the SOCP's standard form, columns ``DESIGN_ORDER + (s, t)``) at ``y = (t, p, s)``

@@ -22,7 +22,9 @@ The hold states are those of the study's model: from the formed reference with t
 Every optimised design is re-scored by :class:`~graspopt.design.stu.statics.StaticsHolding` (the study's model: its
 own successive linearisation for the stroke and the formation check) at the radii of
 :func:`~graspopt.design.stu.hold_grad.case_radius`; the report keeps a solve only if the re-scored design is
-feasible, holds ``>= H`` and beats its start.
+feasible, holds ``>= H`` and beats its start. Where the re-score holds less than ``H`` because its stroke is not
+the NLP's, the NLP is solved again from its optimum with that case's requirement raised by the gap
+(:data:`ROUNDS`; the report's ``rounds`` and ``stroke_gaps``).
 """
 
 from __future__ import annotations
@@ -38,7 +40,7 @@ from graspopt.design.stu.geometry import feasibility_rows
 from graspopt.design.stu.hold_grad import DESIGN_ORDER, CaseHold, case_radius
 from graspopt.errors import GraspOptError
 
-__all__ = ["optimise_statics", "start_stroke", "rescore", "CASES", "MAX_ITER"]
+__all__ = ["optimise_statics", "start_stroke", "rescore", "CASES", "MAX_ITER", "ROUNDS"]
 
 log = logging.getLogger(__name__)
 
@@ -50,6 +52,11 @@ MAX_ITER = 100
 #: point) is not the NLP's (the best stroke at its own hold state); they differed by 1.7e-4 of the force on a
 #: BOHE R_max case (0.34850 against 0.34856 N)
 HOLD_MARGIN = 1e-3
+#: NLP solves at most per optimisation: where the re-scored design holds less than ``H`` (the study's stroke, the
+#: successive linearisation's fixed point, is not the best stroke at the hold state it produces: 0.1833 N at the
+#: study's stroke against 0.1877 N at the NLP's, 2.4 %, on design (θ 2.0, l_end 18.9 mm) at R_max), the NLP is
+#: solved again from its optimum asking that case for ``H`` times that gap
+ROUNDS = 3
 _MODES = {"bohe_rmax": "bohe", "bohe_rmin": "bohe", "sohe": "sohe"}
 
 
@@ -243,21 +250,6 @@ def optimise_statics(
     lbx = [bounds[k][0] / scale[i] for i, k in enumerate(DESIGN_ORDER)] + [1e-6, 0.0, 0.0, 0.0]
     lbx += [hold_min * (1 + HOLD_MARGIN)] * 3
     ubx = [bounds[k][1] / scale[i] for i, k in enumerate(DESIGN_ORDER)] + [math.pi - 1e-6] + [ca.inf] * 6
-    ts = time.perf_counter()
-    sol = solver(x0=x0, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
-    stats = solver.stats()
-    xo = np.array(sol["x"]).ravel()
-    si = {k: float(xo[i]) * scale[i] for i, k in enumerate(DESIGN_ORDER)}
-    d = closed_forms(
-        {**{k: np.array([val]) for k, val in si.items()}, "cup_sets": np.array([float(n)])},
-        [mu],
-        vacuum=settings.vacuum,
-        fn_max=settings.fn_max,
-        fn_max_sohe=settings.fn_max_sohe,
-        k_end=settings.k_end,
-        k_pitch=settings.k_pitch,
-        k_seal=settings.k_seal,
-    )
     d_start = closed_forms(
         {**{k: np.array([val]) for k, val in start.items()}, "cup_sets": np.array([float(n)])},
         [mu],
@@ -265,10 +257,40 @@ def optimise_statics(
         fn_max=settings.fn_max,
         fn_max_sohe=settings.fn_max_sohe,
     )
-    got = rescore(settings, mus, si, n)
-    at_nlp = {c: ch.value(si, float(sk) * 1e-3) for c, ch, sk in zip(CASES, chs, xo[8:11], strict=True)}
-    ratio, start_ratio = float(d.size_ratio[0]), float(d_start.size_ratio[0])
-    good = bool(d.feasible[0]) and got["holding_force_n"] >= hold_min and ratio >= start_ratio * (1 - 1e-9)
+    start_ratio = float(d_start.size_ratio[0])
+    ts = time.perf_counter()
+    gaps = [1.0, 1.0, 1.0]  # per case: the NLP's force at its stroke over the re-score's at the study's stroke
+    for rounds in range(1, ROUNDS + 1):
+        sol = solver(x0=x0, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
+        stats = solver.stats()
+        xo = np.array(sol["x"]).ravel()
+        si = {k: float(xo[i]) * scale[i] for i, k in enumerate(DESIGN_ORDER)}
+        d = closed_forms(
+            {**{k: np.array([val]) for k, val in si.items()}, "cup_sets": np.array([float(n)])},
+            [mu],
+            vacuum=settings.vacuum,
+            fn_max=settings.fn_max,
+            fn_max_sohe=settings.fn_max_sohe,
+            k_end=settings.k_end,
+            k_pitch=settings.k_pitch,
+            k_seal=settings.k_seal,
+        )
+        got = rescore(settings, mus, si, n)
+        at_nlp = {c: ch.value(si, float(sk) * 1e-3) for c, ch, sk in zip(CASES, chs, xo[8:11], strict=True)}
+        ratio = float(d.size_ratio[0])
+        good = bool(d.feasible[0]) and got["holding_force_n"] >= hold_min and ratio >= start_ratio * (1 - 1e-9)
+        short = [c for c in CASES if got[c] < hold_min]
+        if good or not bool(d.feasible[0]) or not stats.get("success") or not short:
+            break
+        # the study's stroke (the successive linearisation's fixed point) holds less than the NLP's best stroke:
+        # ask the NLP for that much more on the short cases, from where it stopped
+        for k, c in enumerate(CASES):
+            if c in short and got[c] > 0.0:
+                gaps[k] = max(gaps[k], at_nlp[c] / got[c])
+                lbx[11 + k] = hold_min * (1 + HOLD_MARGIN) * gaps[k]
+        x0 = xo.tolist()
+        log.info("statics NLP round %d: re-scored %s short of %.4g N; again with gaps %s", rounds, short, hold_min,
+                 np.round(gaps, 4))  # fmt: skip
     return {
         "cup_sets": n,
         "ipopt_status": stats.get("return_status"),
@@ -289,4 +311,6 @@ def optimise_statics(
         "hold_min_n": hold_min,
         "free": list(free),
         "verified": good,
+        "rounds": rounds,
+        "stroke_gaps": dict(zip(CASES, gaps, strict=True)),
     }

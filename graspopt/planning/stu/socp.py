@@ -1,8 +1,9 @@
 """The STU statics SOCP: one actuation state (spool stroke, vacuum) against every load direction.
 
 The hand's cup wrenches are affine in the stroke ``s`` and the load ``t`` (finger statics,
-:mod:`graspopt.mechanics.stu.statics`), so the conic program has three variables ``x = (t, p, s)``,
-``p = P / P_max`` the scaled vacuum::
+:mod:`graspopt.mechanics.stu.statics`), so the conic program has three variables ``x = (t, p, s / STROKE_UNIT)``,
+``p = P / P_max`` the scaled vacuum and the stroke in millimetres (:data:`STROKE_UNIT`: in metres its column is
+four orders above the others, and the IPM and Clarabel stalled on a design study's R_max cylinder)::
 
     per state j in {hold, load 1..K} and cup c, with w = w0 + s ws + t wt[j] (t = 0 in the hold state):
       friction   ‖(f_t1, f_t2[, τ_n / r, (2μ/r) τ_t1, (2μ/r) τ_t2])‖ <= μ (f_n + P S)
@@ -44,9 +45,14 @@ from graspopt.errors import Infeasible, InvalidInput, SolverFailed
 from graspopt.mechanics.stu.cone import DEFAULT_RING_CONE, RING_CONES
 from graspopt.mechanics.stu.statics import StaticsMaps
 
-__all__ = ["StaticsProblem", "StaticsSolution", "StaticsSOCP", "CvxpyStatics", "OBJECTIVES"]
+__all__ = ["StaticsProblem", "StaticsSolution", "StaticsSOCP", "CvxpyStatics", "OBJECTIVES", "STROKE_UNIT"]
 
 OBJECTIVES = ("max_load", "min_vacuum")
+
+#: [m] the unit of the SOCP's stroke variable (``x[2]``): 1 mm, so that the stroke's column (N per unit) is of the
+#: order of the load's and the vacuum's (in metres it is 1e4-1e5 N/m against 1 N/N; the compiled IPM then stopped
+#: with a numerical error and Clarabel, without iterative refinement, with InsufficientProgress; scaled, 8 iterations)
+STROKE_UNIT = 1.0e-3
 
 
 @dataclass(frozen=True)
@@ -194,16 +200,12 @@ class StaticsSOCP:
         pref, r, m = prob.vacuum_max, mp.statics.cup_radius, self.m
         if self.objective == "max_load":
             A[0, 1], b[0] = 1.0, prob.vacuum / pref
-            row = 1
-            if not self.free_stroke:
-                A[1, 2], b[1] = 1.0, prob.stroke
-                row = 2
         else:
             A[0, 0], b[0] = 1.0, prob.force
-            row = 1
-            if not self.free_stroke:
-                A[1, 2], b[1] = 1.0, prob.stroke
-                row = 2
+        row = 1
+        if not self.free_stroke:
+            A[1, 2], b[1] = 1.0, prob.stroke / STROKE_UNIT
+            row = 2
         St = self.K + 1  # hold, then the selected loads
         sel = list(prob.states)
         lt = np.zeros((St, 2))
@@ -217,7 +219,8 @@ class StaticsSOCP:
         bt = b[row : row + 4 * St].reshape(St, 2, 2)
         bt[:, :, 0], bt[:, :, 1] = mp.lam0[None, :], T - mp.lam0[None, :]
         row += 4 * St
-        A[row, 2], b[row] = -1.0, -prob.stroke_min  # s >= stroke_min (>= 0)
+        A[row, 2], b[row] = -1.0, -prob.stroke_min / STROKE_UNIT  # s >= stroke_min (>= 0)
+        stroke_rows = [row] + ([1] if not self.free_stroke else [])  # rows already in the variable's unit
         A[row + 1, 1] = -1.0  # p >= 0
         A[row + 2, 1], b[row + 2] = 1.0, 1.0  # p <= 1
         row += 3
@@ -256,6 +259,10 @@ class StaticsSOCP:
                 bb[:, :, 1 + i] = mp.w0[None, :, comp]
             row += St * m * 3
         assert row == self.n_rows  # noqa: S101 - structural invariant of this class
+        # the stroke column was written per metre: per STROKE_UNIT (the variable's unit), but the rows set above
+        keep = A[stroke_rows, 2].copy()
+        A[:, 2] *= STROKE_UNIT
+        A[stroke_rows, 2] = keep
 
     def standard_form(self) -> tuple[Any, np.ndarray, Any, np.ndarray, list]:
         """``(P, q, A, b, cones)`` exactly as handed to ``clarabel.DefaultSolver`` (P = 0, A CSC, dense pattern)."""
@@ -335,7 +342,7 @@ class StaticsSOCP:
         z = np.asarray(sol.z)
         t = float(x[0]) if prob.objective == "max_load" else prob.force
         vacuum = prob.vacuum if prob.objective == "max_load" else float(x[1]) * prob.vacuum_max
-        stroke = float(x[2]) if self.free_stroke else prob.stroke
+        stroke = float(x[2]) * STROKE_UNIT if self.free_stroke else prob.stroke
         return StaticsSolution(
             t=t,
             vacuum=vacuum,
@@ -392,7 +399,9 @@ class StaticsSOCP:
 
 
 class CvxpyStatics:
-    """Reference: the full linear statics (δq, u, λ, w as cvxpy variables) with the same cones.
+    """Reference: the full linear statics (δq, u, λ, w as cvxpy variables) with the same cones, at any linearisation
+    point: the cup wrenches already acting there (``w_ref``), the joints held on their limit, the skin's points in
+    contact.
 
     No elimination: the finger, tendon, contact and object equations of
     :mod:`graspopt.mechanics.stu.statics` are written out as equality constraints, so this is an
@@ -427,6 +436,9 @@ class CvxpyStatics:
         # scaling for the solver: joint and object displacements in mrad / mm, finger rows per 50 mm
         # of lever (so every row is about a newton)
         lever = 0.05
+        wref = np.zeros((m, nw)) if st.w_ref is None else np.asarray(st.w_ref)[:, :nw]  # the hold's cup wrenches
+        locked = np.zeros(nq, dtype=bool) if st.locked is None else np.asarray(st.locked, dtype=bool)
+        skin = st.body if st.body is not None and st.body.nb else None  # the skin's points in contact
         for j in [None, *prob.states]:
             dq_s, lam, w = cp.Variable(nq), cp.Variable(2), cp.Variable((m, nw))
             dq = 1e-3 * dq_s
@@ -440,7 +452,7 @@ class CvxpyStatics:
                 fin = fin + st.J[c, :3].T @ f
                 fobj = fobj + f
                 rel = R.T @ (st.J[c, :3] @ dq - u[:3] + _skew(st.r[c]) @ u[3:])
-                cons.append(w[c, :3] == cp.multiply(kc[:3], rel))
+                cons.append(w[c, :3] == wref[c, :3] + cp.multiply(kc[:3], rel))
                 mobj = mobj + _skew(st.r[c]) @ f
                 cap = self.mu * (w[c, 2] + pref * S * self.p)
                 body = [w[c, 0], w[c, 1]]
@@ -448,15 +460,27 @@ class CvxpyStatics:
                     tau = R @ w[c, 3:]
                     fin = fin + st.J[c, 3:].T @ tau
                     mobj = mobj + tau
-                    cons.append(w[c, 3:] == cp.multiply(kc[3:], R.T @ (st.J[c, 3:] @ dq - u[3:])))
+                    rot = R.T @ (st.J[c, 3:] @ dq - u[3:])
+                    cons.append(w[c, 3:] == wref[c, 3:] + cp.multiply(kc[3:], rot))
                     body.append(w[c, 5] / r)
                     if prob.ring_cone == "separate":
                         cons.append(cp.SOC(0.5 * r * (w[c, 2] + pref * S * self.p), cp.hstack([w[c, 3], w[c, 4]])))
                     else:  # pooled: (2μ/r) τ_t in the friction cone (graspopt.mechanics.stu.cone)
                         body += [(2.0 / r) * self.mu * w[c, 3], (2.0 / r) * self.mu * w[c, 4]]
                 cons.append(cp.SOC(cap, cp.hstack(body)))
+            if skin is not None:  # one-component contacts along the object's normal (graspopt.mechanics.stu.body)
+                wb = cp.Variable(skin.nb)
+                cons.append(wb == skin.w_ref + cp.multiply(skin.k, skin.a @ dq - skin.U @ u))
+                fin = fin + skin.a.T @ wb
+                fobj = fobj + skin.U[:, :3].T @ wb
+                mobj = mobj + skin.U[:, 3:].T @ wb
+                if prob.body_compressive:
+                    cons.append(wb <= 0)
             ten = 1e3 * (st.D.T @ (st.q + dq) - self.s)  # mm
-            cons += [fin / lever == 0, fobj == 0, ten == 0, lam >= 0, lam <= st.params.tension_max]
+            free_q = np.flatnonzero(~locked)
+            cons += [fin[free_q] / lever == 0, fobj == 0, ten == 0, lam >= 0, lam <= st.params.tension_max]
+            if locked.any():  # a joint at its lower limit stays there (its reaction takes the equilibrium row)
+                cons.append(1e3 * (st.q[locked] + dq[locked]) == 0)
             if mp.moment_balance:
                 cons.append(mobj == 0)
         self.prob_cp = cp.Problem(obj, cons)
