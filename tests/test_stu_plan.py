@@ -169,8 +169,9 @@ def test_sohe_pen_does_better_with_a_thinner_root(monkeypatch):
     assert w.q.sum() / 2 > math.pi  # one finger's total turn [rad]
     thick, thin = plan(0.7e-3).values, plan(0.4e-3).values
     # the uniform board: its state needs the motor's whole 40 N (within 0.1 %), and with the joints' limits kept its
-    # F1 certificate (the nonlinear statics' load continuation, to where no state is found) is the required 1.5 x 2 N
-    # within round-off (measured 2.94 and 3.00 N at strokes 1e-11 m apart): planned at that limit, or refused
+    # F1 certificate (the nonlinear statics' bisection, ended where Newton's method finds no state) straddles the
+    # required 1.5 x 2 N by round-off (measured 2.58 and 3.52 N at strokes 1e-11 m apart: the SOCP's stroke in
+    # metres or in millimetres): planned at the motor's limit, or refused
     try:
         uniform = plan(1.0e-3).values
     except Infeasible as e:

@@ -175,9 +175,7 @@ def certified_limit_check(q0: np.ndarray, upper: np.ndarray, paths: dict[Any, tu
     return {**_limit_report(worst, where, lam_min, body_hold, body_max), "limit_states": "slip_path"}
 
 
-#: the load continuation of :func:`nonlinear_first_slip`: its first step [fraction of the cap ``t_hi``], and the
-#: smallest step it refines a failed step to (``t_hi / 2**BISECT_STEPS``); a step grows by 1.5 after a success
-FIRST_STEP = 0.125
+#: bisection steps of :func:`nonlinear_first_slip` (the bracket halves per step)
 BISECT_STEPS = 10
 
 
@@ -202,14 +200,9 @@ def nonlinear_first_slip(
     """The largest load [N] along ``direction`` (3,) up to ``t_hi`` that the **nonlinear** statics hold at ``stroke``
     with every cup sticking inside its cone, each wire within ``[0, tension_max]`` and each joint within its limits
     (:func:`graspopt.mechanics.stu.hold.nonlinear_hold`: the joints' lower limits and the one-sided wires as its
-    active sets), by load continuation from the hold ``start``: each load from the last state reached on the path, a
-    failed step halved until it is ``t_hi / 2**BISECT_STEPS`` (``check(where)`` before each hold: the plan's time
-    bound, :class:`graspopt.planning.stu.budget.TimeBudget`); and what ends it (``"friction_cone"``, ``"tendon_max"``,
-    ``"no_state"`` where the statics have no solution near the last state, ``"cap"`` at ``t_hi``).
-
-    A bisection over the load (before) started each hold from whichever state it had reached last, often far from the
-    load asked for, so Newton's method failed where the path itself still holds: on a 1 mm pen finger a stroke
-    1e-11 m apart gave 2.58 and 3.52 N.
+    active sets), by bisection from the hold ``start`` (``check(where)`` before each hold: the plan's time bound,
+    :class:`graspopt.planning.stu.budget.TimeBudget`); and what ends it (``"friction_cone"``, ``"tendon_max"``,
+    ``"no_state"`` where the statics have no solution, ``"cap"`` at ``t_hi``).
 
     For a direction whose linear certificate puts a joint past its limit: the linear maps keep the hold's free joints
     free, so the state they certify is not the hand's (issue 23, point 5)."""
@@ -230,22 +223,21 @@ def nonlinear_first_slip(
             return "friction_cone"
         if np.max(h.lam) > tension_max:
             return "tendon_max"
-        state["h"] = h  # the path's last state: the next load starts here
+        state["h"] = h
         return None
 
-    lo, step, why = 0.0, FIRST_STEP * t_hi, "cap"
-    smallest = t_hi / 2**BISECT_STEPS
-    while lo < t_hi:
-        t = min(lo + step, t_hi)
-        w = holds(t)
+    why = holds(t_hi)
+    if why is None:
+        return t_hi, "cap"
+    lo, hi = 0.0, t_hi
+    for _ in range(BISECT_STEPS):
+        mid = 0.5 * (lo + hi)
+        w = holds(mid)
         if w is None:
-            lo, step = t, 1.5 * step
-            continue
-        why = w
-        if step <= smallest:
-            break
-        step *= 0.5
-    return (t_hi, "cap") if lo >= t_hi else (lo, why)
+            lo = mid
+        else:
+            hi, why = mid, w
+    return lo, why
 
 
 def limit_aware_certificate(model, st, wrap, maps, nl, stroke, gravity, dirs, per_dir, vacuum, mu, cup_area, t_max, kw,

@@ -94,6 +94,9 @@ _PENETRATION = 1e-5  # m: initial overlap of every cup (measured-facts: pads mus
 #: contact points on a ring cup's rim (module docstring): the bending bound of 8 points is (r/2) N about the
 #: axes through two of them and (r/2) N / cos 22.5° between, never below the planner's (r/2)(f_n + P S)
 RIM_POINTS = 8
+#: [kg] the engine's mass of an object below it (a weightless one): inertia only, its weight cancelled (chosen: the
+#: quasi-static ramp's result does not depend on the object's inertia)
+WEIGHTLESS_MASS_KG = 1.0e-3
 #: ``--start open``: the spool winds its whole stroke over at least this long [s] (then the object's support
 #: is removed and the grasp holds as long again before the shortfall windings); chosen, the settled state is
 #: static (massless fingers), so only the transient depends on it
@@ -345,14 +348,19 @@ def _compose(state: HandState, offsets: dict[str, float]) -> str:
             j.set("solreflimit", "0.002 1")
             j.set("solimplimit", "0.99 0.999 0.001")
     c = state.center
-    ob = ET.SubElement(wb, "body", name="object", pos=f"{_f(c[0])} {_f(c[1])} {_f(c[2])}")
+    # a weightless object (mass 0: the paper's load tests, whose F1 includes the weight) still needs inertia in the
+    # engine: WEIGHTLESS_MASS_KG, its weight cancelled (gravcomp), so the loads are the plan's
+    weightless = state.mass < WEIGHTLESS_MASS_KG
+    mass = WEIGHTLESS_MASS_KG if weightless else state.mass
+    ob = ET.SubElement(wb, "body", name="object", pos=f"{_f(c[0])} {_f(c[1])} {_f(c[2])}",
+                       **({"gravcomp": "1"} if weightless else {}))  # fmt: skip
     ET.SubElement(ob, "freejoint", name="object_free")
     if state.shape == "sphere":
-        ET.SubElement(ob, "geom", name="object", type="sphere", size=_f(state.radius), mass=_f(state.mass),
+        ET.SubElement(ob, "geom", name="object", type="sphere", size=_f(state.radius), mass=_f(mass),
                       contype="0", conaffinity="1", **contact)  # fmt: skip
     else:  # cylinder along x
         ET.SubElement(ob, "geom", name="object", type="cylinder", size=f"{_f(state.radius)} {_f(state.length / 2)}",
-                      quat="0.7071067811865476 0 0.7071067811865476 0", mass=_f(state.mass),
+                      quat="0.7071067811865476 0 0.7071067811865476 0", mass=_f(mass),
                       contype="0", conaffinity="1", **contact)  # fmt: skip
     # the object rests where the plan puts it (a support) until the grasp has formed, from either start
     eq = ET.SubElement(root, "equality")

@@ -1,0 +1,48 @@
+"""Issue 23 point 3 on the shipped files of the paper's load tests (``problems/stu_paper_sohe8_*.toml``): MuJoCo's
+first slip from the open hand against the plan's certificate, along F1 (the pull out of the hand), where the
+certificate is the nonlinear statics' (the linear state puts a joint past its limit). The expected value is MuJoCo's
+(an independent engine with its own closing), never the planner's. About 2 minutes per file: slow."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+import graspopt
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _f1(material: str):
+    from graspopt.validation import validate
+
+    prob = graspopt.load_problem(ROOT / "problems" / f"stu_paper_sohe8_{material}.toml")
+    plan = graspopt.plan(prob)
+    (d,) = [d for d in plan.details["directions"] if d["name"] == "F1"]
+    assert d["certificate_method"].startswith("nonlinear")  # the case this file checks
+    return validate(prob, plan, directions=["F1"]).directions[0]
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(
+    strict=True,
+    reason="finding (issue 23 point 3): the 8 mm SOHE object, polyethylene (mu 0.5): MuJoCo first slips at 11.61 N "
+    "against the nonlinear certificate 12.26 N (0.947 x); lost at 12.18 N, 0.991 x the planned 12.30 N",
+)
+def test_sohe8_polyethylene_f1_first_slip_is_not_below_its_certificate():
+    d = _f1("polyethylene")
+    assert d.first_slip_ratio >= 0.98, d
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(
+    strict=True,
+    reason="finding (issue 23 point 3): the 8 mm SOHE object, silica gel (mu 0.9): MuJoCo first slips at 6.38 N "
+    "against the nonlinear certificate 8.82 N (0.72 x; lost at 12.41 N); the nonlinear statics keep every cup inside "
+    "its cone (margin >= 2.2 N) up to where the wire goes slack, and their certificate depends on how the load path "
+    "is followed (a bisection from the hold 8.82 N, small load steps 16.22 N), MuJoCo's first slip does not",
+)
+def test_sohe8_silica_gel_f1_first_slip_is_not_below_its_certificate():
+    d = _f1("silica_gel")
+    assert d.first_slip_ratio >= 0.98, d
