@@ -60,6 +60,41 @@ def test_open_start_lips_rest_on_the_skin_surface():
     assert checked == len(sc.state.cups)
 
 
+def test_skin_and_board_are_coulomb_contacts_without_the_cups_rolling_friction():
+    """The soccer ball's ring cups are condim-6 contacts (torsional mu r, rolling r/2: the ring's cone); the board
+    and skin touching the ball are MuJoCo condim-3 contacts with the ball's friction (a skin has no rim): checked on
+    MuJoCo's own contact list with one skin box pressed into the ball."""
+    mujoco = pytest.importorskip("mujoco")
+    prob = _soccer(False, 2.0)
+    plan = graspopt.plan(prob)
+    sc = _open_scene(prob, plan)
+    m, d = sc.model, sc.data
+    mu = prob.object.friction
+    skins = [g for g in range(m.ngeom) if m.geom(g).name.endswith("_skin")]
+    assert skins
+    ball = m.geom("object").id
+    # move the ball onto the first skin box: 0.5 mm into its inner face
+    mujoco.mj_forward(m, d)
+    skin = skins[len(skins) // 2]
+    rot = d.geom_xmat[skin].reshape(3, 3)
+    face = d.geom_xpos[skin] - m.geom_size[skin][1] * rot[:, 1]
+    r = prob.object.radius
+    adr = m.jnt_qposadr[m.joint("object_free").id]
+    d.qpos[adr : adr + 3] = face - (r - 0.5e-3) * rot[:, 1]
+    d.eq_active[m.eq("support").id] = 0
+    mujoco.mj_forward(m, d)
+    pairs = [d.contact[i] for i in range(d.ncon) if ball in (d.contact[i].geom1, d.contact[i].geom2)]
+    on_skin = [c for c in pairs if skin in (c.geom1, c.geom2)]
+    assert on_skin, [(m.geom(c.geom1).name, m.geom(c.geom2).name) for c in pairs]
+    for c in on_skin:
+        assert c.dim == 3
+        assert c.friction[0] == pytest.approx(mu, rel=1e-12)
+        assert c.friction[2] <= 1e-5 and c.friction[3] <= 1e-5  # no torsional or rolling friction (MuJoCo's floor)
+    assert plan.values["cup_model"] == "ring"
+    cup = sc.cup_geoms[0]
+    assert int(m.geom_condim[cup]) == 6
+
+
 @pytest.fixture(scope="module")
 def settled_soccer():
     """The soccer ball (1.2 N x 1.5, lips stuck: plans at 79.0 kPa with the pooled ring cone, which refuses 1.4 N)

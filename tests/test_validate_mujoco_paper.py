@@ -36,13 +36,8 @@ def test_sohe8_polyethylene_f1_first_slip_is_not_below_its_certificate():
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(
-    strict=True,
-    reason="finding (issue 23 point 3): the 8 mm SOHE object, silica gel (mu 0.9): MuJoCo first slips at 6.38 N "
-    "against the nonlinear certificate 8.82 N (0.72 x; lost at 12.41 N); the nonlinear statics keep every cup inside "
-    "its cone (margin >= 2.2 N) up to where the wire goes slack, and their certificate depends on how the load path "
-    "is followed (a bisection from the hold 8.82 N, small load steps 16.22 N), MuJoCo's first slip does not",
-)
 def test_sohe8_silica_gel_f1_first_slip_is_not_below_its_certificate():
+    """Silica gel (mu 0.9): measured 9.30 N against the certificate 8.82 N (1.054 x; lost at 12.47 N); with the
+    skin frictionless in MuJoCo too (``body_friction = 0``, the planner's skin) 8.51 N (0.965 x)."""
     d = _f1("silica_gel")
     assert d.first_slip_ratio >= 0.98, d

@@ -186,7 +186,7 @@ def validate(
     state = hand_state_from_plan(problem, plan)
     state.extra["start"] = start
     # scene options (graspopt.validation.mujoco.stu_scene)
-    for key in ("rim_points", "lip_reach", "body_contact", "reach_mode"):
+    for key in ("rim_points", "lip_reach", "body_contact", "body_friction", "reach_mode"):
         if key in options:
             state.extra[key] = options.pop(key)
     dirs = plan_directions(plan)

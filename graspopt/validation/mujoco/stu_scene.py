@@ -247,6 +247,12 @@ def _compose(state: HandState, offsets: dict[str, float]) -> str:
     # the board and skin collide in both starts (the planner's statics have the skin in contact too,
     # graspopt.mechanics.stu.body)
     body_contact = bool(state.extra.get("body_contact", True))
+    # the board and skin are Coulomb point contacts (condim 3) with the object's friction, or
+    # ``extra["body_friction"]`` (0: frictionless, condim 1; an experiment, not the default): never the ring cup's
+    # torsional and rolling friction (the object geom's, for the cups), which a skin does not have. ``priority``: a
+    # contact takes the higher-priority geom's condim and friction (MuJoCo otherwise takes the larger of the two)
+    mu_body = float(state.extra.get("body_friction", mu))
+    body_kw = dict(condim="3" if mu_body > 0.0 else "1", friction=f"{_f(mu_body)} 0 0", priority="1", **GEOM_DEFAULT)
     for g in wb.iter("geom"):
         g.set("contype", "0")
         g.set("conaffinity", "0")
@@ -260,12 +266,12 @@ def _compose(state: HandState, offsets: dict[str, float]) -> str:
         hx, hy, hz = (float(v) for v in box.get("size").split())
         if body_contact:  # the board and, on its inner side (-y), the silicone skin collide with the object
             box.set("contype", "1")
-            for k, v in contact.items():
+            for k, v in body_kw.items():
                 box.set(k, v)
             zc = box.get("pos", "0 0 0").split()[2]
             ET.SubElement(seg, "geom", name=f"{sname}_skin", type="box", size=f"{_f(hx)} {_f(SKIN / 2)} {_f(hz)}",
                           pos=f"0 {_f(-(hy + SKIN / 2))} {zc}", mass="0", contype="1", conaffinity="0",
-                          **contact)  # fmt: skip
+                          **body_kw)  # fmt: skip
     cups = set(state.cups)
     found = set()
     for b in list(wb.iter("body")):
