@@ -331,18 +331,11 @@ def test_acceptance_every_direction_holds_at_0_9(campaign_rows):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(
-    strict=True,
-    reason="issue 23 point 3 on held-out objects: measured with the rim bound apart from friction (now "
-    "ring_cone = 'separate') and the soft-limit closing, the 120.4 mm, 227 g, mu 0.51 ball's F2 first slipped at "
-    "0.943 x its certificate (2.829 N against 3.000 N), its binding cup near both bounds, where MuJoCo's pooled "
-    "cone bites; the planner's default is now that pooled cone, with which this ball is refused (not drawn), and "
-    "the 26-object campaign from the plan's reference has not been re-run (an XPASS here is that re-measurement)",
-)
 def test_first_slip_on_held_out_objects(campaign_rows):
     """Issue 23 point 3 on the 26 held-out objects (other radii, masses, frictions; BOHE ring and SOHE point
-    cups) and the shipped files: MuJoCo's first slip >= 0.98 x the certificate in every direction. Not met
-    on one of them yet: a finding."""
+    cups) and the shipped files: MuJoCo's first slip >= 0.98 x the certificate in every direction. Measured on the
+    pooled ring cone, the hard-limit closing and the condim-3 skin (61 directions, 29 objects): 1.026 / 1.260 /
+    1.383 / 1.769 / 2.876 (min / quartiles / max), the least the SOHE F1 of 4.4-4.6 mm cylinders."""
     low = [r for r in campaign_rows if r[6] is None or r[6] < 0.98]
     assert not low, low
 
