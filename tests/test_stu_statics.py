@@ -18,7 +18,8 @@ import pytest
 import graspopt
 from graspopt.mechanics.stu.statics import FingerParameters, statics_at_wrap, statics_maps
 from graspopt.planning.planners.stu import load_directions
-from graspopt.planning.stu.socp import CvxpyStatics, StaticsProblem, StaticsSOCP
+from graspopt.planning.stu.socp import StaticsProblem, StaticsSOCP
+from graspopt.planning.stu.socp_reference import CvxpyStatics
 
 ROOT = Path(__file__).resolve().parents[1]
 S = math.pi * 0.005**2

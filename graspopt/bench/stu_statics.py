@@ -76,7 +76,8 @@ class _DPP:
 
 
 def _measure(m: int, radius: float, quick: bool) -> list[BenchRow]:
-    from graspopt.planning.stu.socp import CvxpyStatics, StaticsProblem, StaticsSOCP
+    from graspopt.planning.stu.socp import StaticsProblem, StaticsSOCP
+    from graspopt.planning.stu.socp_reference import CvxpyStatics
 
     make_maps = _setup(radius)
     maps = make_maps()

@@ -39,6 +39,9 @@ __all__ = ["ConicResult", "SOLVERS", "make_backend", "default_solver"]
 log = logging.getLogger(__name__)
 
 SOLVERS = ("ipm", "clarabel", "qoco")
+#: Clarabel's statuses that are an answer (a solution or a certificate of infeasibility)
+_ANSWERS = ("Solved", "AlmostSolved", "PrimalInfeasible", "DualInfeasible", "AlmostPrimalInfeasible",
+            "AlmostDualInfeasible")  # fmt: skip
 Cones = Sequence[tuple[str, int]]
 
 
@@ -151,8 +154,19 @@ class ClarabelBackend(_Backend):
         self._sync()
         t0 = time.perf_counter()
         sol = self._solver.solve()
+        status = str(sol.status)
+        if status not in _ANSWERS and not self.settings.get("iterative_refinement_enable", False):
+            # no answer from the in-place update (its equilibration is the first data's) without refinement: the
+            # same data once more, set up afresh with iterative refinement (measured: the STU statics bench's
+            # re-solves stopped with InsufficientProgress, each solved so)
+            log.debug("clarabel stopped with %s: set up again with iterative refinement", status)
+            self.settings["iterative_refinement_enable"] = True
+            self._solver = None
+            self._sync()
+            sol = self._solver.solve()
+            status = str(sol.status)
         dt = time.perf_counter() - t0
-        return ConicResult(str(sol.status), np.asarray(sol.x), np.asarray(sol.z), int(sol.iterations), self.name, dt)
+        return ConicResult(status, np.asarray(sol.x), np.asarray(sol.z), int(sol.iterations), self.name, dt)
 
 
 class IPMBackend(_Backend):
