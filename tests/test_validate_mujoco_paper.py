@@ -25,12 +25,10 @@ def _f1(material: str):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(
-    strict=True,
-    reason="finding (issue 23 point 3): the 8 mm SOHE object, polyethylene (mu 0.5): MuJoCo first slips at 11.61 N "
-    "against the nonlinear certificate 12.26 N (0.947 x); lost at 12.18 N, 0.991 x the planned 12.30 N",
-)
 def test_sohe8_polyethylene_f1_first_slip_is_not_below_its_certificate():
+    """Polyethylene (mu 0.5): measured 9.92 N against the certificate 10.08 N (0.984 x; lost at 12.18 N). With small
+    load steps instead of the bisection the certificate was 12.26 N and MuJoCo, its ramp's fast phase then reaching
+    9.8 N, first slipped at 11.61 N (0.947 x): near the loss the first slip depends on the ramp."""
     d = _f1("polyethylene")
     assert d.first_slip_ratio >= 0.98, d
 
