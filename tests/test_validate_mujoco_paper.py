@@ -1,7 +1,8 @@
-"""Issue 23 point 3 on the shipped files of the paper's load tests (``problems/stu_paper_sohe8_*.toml``): MuJoCo's
-first slip from the open hand against the plan's certificate, along F1 (the pull out of the hand), where the
-certificate is the nonlinear statics' (the linear state puts a joint past its limit). The expected value is MuJoCo's
-(an independent engine with its own closing), never the planner's. About 2 minutes per file: slow."""
+"""Issue 23 point 3 on the shipped files of the paper's load tests (``problems/stu_paper_*.toml``): MuJoCo's first
+slip from the open hand against the plan's certificate: the SOHE 8 mm object along F1 (the pull out of the hand),
+where the certificate is the nonlinear statics' (the linear state puts a joint past its limit), and the R_min
+cylinder along F2. The expected value is MuJoCo's
+(an independent engine with its own closing), never the planner's. About 2 minutes per SOHE file: slow."""
 
 from __future__ import annotations
 
@@ -38,4 +39,19 @@ def test_sohe8_silica_gel_f1_first_slip_is_not_below_its_certificate():
     """Silica gel (mu 0.9): measured 9.30 N against the certificate 8.82 N (1.054 x; lost at 12.47 N); with the
     skin frictionless in MuJoCo too (``body_friction = 0``, the planner's skin) 8.51 N (0.965 x)."""
     d = _f1("silica_gel")
+    assert d.first_slip_ratio >= 0.98, d
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(
+    strict=True,
+    reason="finding (issue 23 point 3): the R_min cylinder (74.5 mm), A4 paper (mu 0.4), from the open hand, all 16 "
+    "cups sealed: MuJoCo first slips at 7.69 N against the certificate 8.93 N along F2 (0.861 x) and at 15.72 N "
+    "against 18.60 N along F1 (0.845 x); its 1 mm slide is 1.41 and 1.17 x the plan. About 20 minutes",
+)
+def test_rmin_a4_paper_f2_first_slip_is_not_below_its_certificate():
+    from graspopt.validation import validate
+
+    prob = graspopt.load_problem(ROOT / "problems" / "stu_paper_rmin_a4_paper.toml")
+    d = validate(prob, graspopt.plan(prob), directions=["F2"]).directions[0]
     assert d.first_slip_ratio >= 0.98, d
