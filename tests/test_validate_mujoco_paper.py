@@ -46,8 +46,12 @@ def test_sohe8_silica_gel_f1_first_slip_is_not_below_its_certificate():
 @pytest.mark.xfail(
     strict=True,
     reason="finding (issue 23 point 3): the R_min cylinder (74.5 mm), A4 paper (mu 0.4), from the open hand, all 16 "
-    "cups sealed: MuJoCo first slips at 7.69 N against the certificate 8.93 N along F2 (0.861 x) and at 15.72 N "
-    "against 18.60 N along F1 (0.845 x); its 1 mm slide is 1.41 and 1.17 x the plan. About 20 minutes",
+    "cups sealed: MuJoCo first slips at 7.39-7.69 N against the certificate 8.93 N along F2 (0.83-0.86 x) and at "
+    "15.72 N against 18.60 N along F1 (0.845 x); its 1 mm slide is 1.41 and 1.17 x the plan. Diagnosed: no cup is "
+    "within 60 % of its cone at that load; the engine's creep (cups sliding 11 um/s inside their cones, unloaded) "
+    "passes the 0.1 mm test. With stiffer friction (impratio 1e4 / 1e5 / 1e6, hold start) F2 first slips at "
+    "1.73 / 1.29 / 0.81 x: not converged; at >= 1e5 the settled cups sit on their cones (the lips sheared by the "
+    "winding), at 1e6 the grasp is lost at 7.25 N. About 20 minutes",
 )
 def test_rmin_a4_paper_f2_first_slip_is_not_below_its_certificate():
     from graspopt.validation import validate

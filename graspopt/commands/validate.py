@@ -87,12 +87,16 @@ def run(args) -> int:
         if d.get("resistible_force_n") is not None:
             fs = "-" if d["sim_first_slip_n"] is None else f"{d['sim_first_slip_n']:.4g} N"
             fr = "-" if d["first_slip_ratio"] is None else f"{d['first_slip_ratio']:.3f}"
-            lines.append(f"        first slip: certificate {d['resistible_force_n']:.4g} N, MuJoCo {fs}, ratio {fr}")
+            crept = d.get("first_slip_creep_mm")
+            cr = "" if crept is None else f"; the unloaded grasp's creep alone {crept:.3g} mm by then"
+            lines.append(
+                f"        first slip: certificate {d['resistible_force_n']:.4g} N, MuJoCo {fs}, ratio {fr}{cr}"
+            )
     t = data["settled"]
     lines.append(
         f"settled: wire tension {', '.join(f'{x:.4g}' for x in t.get('tension_n', []))} N "
         f"(plan {t.get('planned_tendon_tension_n') or float('nan'):.4g} N), cups touching {t.get('cups_touching')}/"
-        f"{t.get('cups')}"
+        f"{t.get('cups')}, unloaded cup creep {1e3 * (t.get('cup_creep_mm_per_s') or 0.0):.3g} µm/s"
     )
     gaps = t.get("hold_q_cup_distance_mm")
     if gaps:
@@ -109,6 +113,8 @@ def run(args) -> int:
             elif d["ratio"] < res.hold_factor:
                 weak.append(f"{d['name']} at {d['ratio']:.3f} x plan")
             elif d.get("first_slip_ratio") is not None and d["first_slip_ratio"] < res.first_slip_factor:
-                weak.append(f"{d['name']} first slip at {d['first_slip_ratio']:.3f} x certificate")
+                crept = d.get("first_slip_creep_mm")
+                cr = "" if crept is None else f" (the unloaded grasp's creep alone {crept:.3g} mm by then)"
+                weak.append(f"{d['name']} first slip at {d['first_slip_ratio']:.3f} x certificate{cr}")
         stderr(f"graspopt validate: {res.problem}: not ok: {', '.join(weak) or 'see the directions'}")
     return 0 if res.ok else 1

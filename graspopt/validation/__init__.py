@@ -129,6 +129,7 @@ class Validation:
                     "resistible_force_n": d.resistible_force_n,
                     "sim_first_slip_n": d.sim_first_slip_n,
                     "first_slip_ratio": d.first_slip_ratio,
+                    "first_slip_creep_mm": d.first_slip_creep_mm,
                     "planned_force_n": d.planned_force_n,
                     "sim_slip_force_n": d.sim_slip_force_n,
                     "ratio": d.ratio,
@@ -186,7 +187,7 @@ def validate(
     state = hand_state_from_plan(problem, plan)
     state.extra["start"] = start
     # scene options (graspopt.validation.mujoco.stu_scene)
-    for key in ("rim_points", "lip_reach", "body_contact", "body_friction", "reach_mode"):
+    for key in ("rim_points", "lip_reach", "body_contact", "body_friction", "reach_mode", "impratio"):
         if key in options:
             state.extra[key] = options.pop(key)
     dirs = plan_directions(plan)

@@ -13,6 +13,17 @@ measure once counted that as slip (the pen's cups "moved" 0.02 mm at 0.69 N of i
 the contact-point measure and MuJoCo's noslip friction a sticking contact does not move, so the figure
 hardly depends on the threshold: the pen's F1 first slips at 3.989 / 4.023 / 4.118 N at 0.02 / 0.1 / 0.3 mm
 (0.990 / 0.998 / 1.021 of its certificate).
+
+**Creep.** MuJoCo's friction is a soft constraint: a contact inside its cone still slides, at a rate
+proportional to its friction force over ``impratio``, and the noslip pass meant to remove that slip hardly
+converges on the hand's 50-link fingers. Each run measures it: the sealed cups' contact-point slip with no
+load over :data:`CREEP_S` after settling (``facts["cup_creep_mm_per_s"]``), and per direction the slip that creep
+alone gives in the time the ramp took to its first slip (``first_slip_creep_mm``). Where that is near
+``first_slip_mm`` the first slip is the engine's creep, not a cone: on the paper's R_min cylinder (A4 paper,
+16 cups, 160 contacts) the cups crept 11 µm/s at 3-7 % of their cones, and F2 first slipped at 0.93x (hold
+start) the certificate with no cup within 60 % of its cone. ``impratio`` is a scene option
+(``extra["impratio"]``, :func:`graspopt.validation.validate`'s ``impratio=``) for that check; it is not converged
+there either (module ``stu_scene``).
 """
 
 from __future__ import annotations
@@ -50,6 +61,9 @@ __all__ = [
 ]
 
 log = logging.getLogger(__name__)
+
+#: [s] the unloaded hold after settling over which the cups' creep is measured (``facts["cup_creep_mm_per_s"]``)
+CREEP_S = 0.2
 
 
 def _settle(scene: Scene, wind_s: float, hold_s: float) -> dict[str, Any]:
@@ -162,6 +176,10 @@ class DirectionResult:
     resistible_force_n: float | None = None
     #: the load at which a cup first moved ``first_slip_mm`` against the object in MuJoCo [N] (None: not reached)
     sim_first_slip_n: float | None = None
+    #: how far the unloaded grasp's cups creep in the time the ramp took to its first slip [mm]: MuJoCo's soft
+    #: friction slides a contact inside its cone at a rate proportional to its friction force (module docstring);
+    #: near ``first_slip_mm`` the first slip is the creep's, not a cone's (None: no first slip)
+    first_slip_creep_mm: float | None = None
 
     @property
     def first_slip_ratio(self) -> float | None:
@@ -227,6 +245,8 @@ def simulate_directions(
 
     def reset() -> None:
         first[0] = None
+        first_t[0] = None
+        steps[0] = 0
         mujoco.mj_copyData(d, m, snap)
         m.tendon_range[:, 0] = lock
 
@@ -249,17 +269,30 @@ def simulate_directions(
     nrm_o = nrm @ R_o
 
     def contact_slip() -> float:
+        if not active:
+            return 0.0
         Rg = d.geom_xmat[active].reshape(-1, 3, 3)
         p = d.geom_xpos[active] + np.einsum("kij,kj->ki", Rg, lp_g)
         rel = (p - d.xpos[ob]) @ d.xmat[ob].reshape(3, 3) - lp_o
         tang = rel - np.sum(rel * nrm_o, axis=1, keepdims=True) * nrm_o
         return float(np.max(np.linalg.norm(tang, axis=1)))
 
+    # the settled grasp's creep: the cups' contact-point slip with no load over CREEP_S, from the settled state
+    for _ in range(int(round(CREEP_S / m.opt.timestep))):
+        mujoco.mj_step(m, d)
+    creep = contact_slip() / CREEP_S  # [m/s]
+    facts["cup_creep_mm_per_s"] = creep * 1e3
+    mujoco.mj_copyData(d, m, snap)
+    steps = [0]  # the current ramp's steps (check() runs once per step)
+    first_t: list[float | None] = [None]
+
     def check() -> tuple[str | None, float]:
+        steps[0] += 1
         delta = rel_cups() - rel0
         slip = float(np.max(np.linalg.norm(delta, axis=1)))
         if first[0] is None and contact_slip() > first_slip_mm * 1e-3:
             first[0] = float(np.linalg.norm(d.xfrc_applied[ob, :3]))
+            first_t[0] = steps[0] * float(m.opt.timestep)
         if np.linalg.norm(d.xpos[ob] - c0) > lost_mm * 1e-3 or touching() == 0:
             return "lost", slip
         return ("slip" if slip > slip_mm * 1e-3 else None), slip
@@ -278,8 +311,12 @@ def simulate_directions(
             m, d, ob, u, check=check, cap=cap, rate=rate, fast_until=fast_fraction * lowest, reset=reset
         )
         fs = first[0] if first[0] is not None else (r.force if r.status != "held" else None)
+        t_first = first_t[0] if first_t[0] is not None else (r.sim_s if fs is not None else None)
+        crept = None if t_first is None else creep * t_first * 1e3
         out.append(
-            DirectionResult(name, tuple(float(x) for x in u), planned, r.force, r.status, r.sim_s, resistible, fs)
+            DirectionResult(
+                name, tuple(float(x) for x in u), planned, r.force, r.status, r.sim_s, resistible, fs, crept
+            )
         )
         log.info(
             "%s: planned %.4g N, MuJoCo %s at %.4g N (%.1f s simulated)", name, planned, r.status, r.force, r.sim_s

@@ -229,6 +229,13 @@ def _compose(state: HandState, offsets: dict[str, float]) -> str:
         root.remove(el)
     root.insert(1, ET.fromstring(f"<option {' '.join(f'{k}={v!r}' for k, v in OPTION.items())}/>"))
     root.find("option").set("gravity", f"0 0 {_f(state.gravity)}")
+    if (
+        "impratio" in state.extra
+    ):  # the friction's stiffness against the normal's (graspopt.validation.mujoco.stu: creep)
+        ip = state.extra["impratio"]
+        if isinstance(ip, bool) or not isinstance(ip, (int, float)) or not (math.isfinite(ip) and ip >= 1.0):
+            raise InvalidInput(f"impratio = {ip!r}: expected a number >= 1", key="impratio", value=ip)
+        root.find("option").set("impratio", _f(float(ip)))
     wb = root.find("worldbody")
     kt, kn = state.lip
     lip_mass = 0.01  # kg of armature per slide: keeps sqrt(k/m) * dt < 1 at k_n = 10 N/mm
