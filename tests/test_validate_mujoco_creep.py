@@ -6,7 +6,8 @@ Expected values from MuJoCo's constraint model, not from this code: a sticking c
 friction force times the friction rows' regulariser, which is the normal's divided by ``impratio`` (MuJoCo
 documentation, "Computation: soft constraints"; ``impratio``), so ten times the ``impratio`` gives a tenth of the
 creep where the noslip pass does not remove it. Measured (hold start, 0.2 s unloaded): fountain pen 0.73 / 0.090
-µm/s at 100 / 1000 (0.124), soccer ball 2.18 / 0.32 (0.148), the paper's R_min A4 cylinder 11.3 / 1.66 (0.147).
+µm/s at 100 / 1000 (0.124), soccer ball 2.18 / 0.32 (0.148), the paper's R_min A4 cylinder with 1 g of inertia
+11.3 / 1.66 (0.147).
 """
 
 from __future__ import annotations

@@ -94,9 +94,15 @@ _PENETRATION = 1e-5  # m: initial overlap of every cup (measured-facts: pads mus
 #: contact points on a ring cup's rim (module docstring): the bending bound of 8 points is (r/2) N about the
 #: axes through two of them and (r/2) N / cos 22.5° between, never below the planner's (r/2)(f_n + P S)
 RIM_POINTS = 8
-#: [kg] the engine's mass of an object below it (a weightless one): inertia only, its weight cancelled (chosen: the
-#: quasi-static ramp's result does not depend on the object's inertia)
-WEIGHTLESS_MASS_KG = 1.0e-3
+#: [kg] the engine's mass of an object below it (a weightless one: the paper's load tests, whose F1 includes the
+#: weight): inertia only, its weight cancelled (gravcomp). Chosen, the mass of a light object of the paper's sizes,
+#: by what MuJoCo does with it on the paper's R_min A4 cylinder from the plan's wrap: at 1 g (the former value) the
+#: settled state hung on the friction's stiffness (cups at 2-9 % of their cones at ``impratio`` 10⁴, on them at
+#: 10⁵; F2's first slip 0.93 / 1.73 / 1.29 / 0.81x its certificate at 10² / 10⁴ / 10⁵ / 10⁶, creep 11 µm/s at 10²);
+#: at 50 g still (cups at 13-18 % at 10², up to 97 % at 10⁵); at 300 g it is one state at 10², 10⁴ and 10⁵ (cups at
+#: 16-20 %), and F2 first slips at 1.56x (1.60x at 50 g). From the open hand the closing still differs with it
+#: (cups at 19-61 % of their cones at 10², 3-58 % at 10⁵)
+WEIGHTLESS_MASS_KG = 0.3
 #: ``--start open``: the spool winds its whole stroke over at least this long [s] (then the object's support
 #: is removed and the grasp holds as long again before the shortfall windings); chosen, the settled state is
 #: static (massless fingers), so only the transient depends on it
