@@ -367,10 +367,11 @@ def _compose(state: HandState, offsets: dict[str, float]) -> str:
             j.set("solreflimit", "0.002 1")
             j.set("solimplimit", "0.99 0.999 0.001")
     c = state.center
-    # a weightless object (mass 0: the paper's load tests, whose F1 includes the weight) still needs inertia in the
-    # engine: WEIGHTLESS_MASS_KG, its weight cancelled (gravcomp), so the loads are the plan's
-    weightless = state.mass < WEIGHTLESS_MASS_KG
-    mass = WEIGHTLESS_MASS_KG if weightless else state.mass
+    # a weightless object (no gravity in the task, or mass 0: the paper's load tests, whose F1 includes the weight)
+    # still needs inertia in the engine: at least WEIGHTLESS_MASS_KG, its weight cancelled (gravcomp), so the loads
+    # are the plan's. An object with weight keeps its own mass, however light (the 9 g pen)
+    weightless = state.gravity == 0.0 or state.mass <= 0.0
+    mass = max(state.mass, WEIGHTLESS_MASS_KG) if weightless else state.mass
     ob = ET.SubElement(wb, "body", name="object", pos=f"{_f(c[0])} {_f(c[1])} {_f(c[2])}",
                        **({"gravcomp": "1"} if weightless else {}))  # fmt: skip
     ET.SubElement(ob, "freejoint", name="object_free")
