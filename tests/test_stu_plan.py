@@ -469,3 +469,16 @@ def test_small_displacement_flag(fname):
     assert max(dq) <= 0.1
     assert plan.details["hold_joint_displacement_max_rad"] == pytest.approx(max(dq), abs=1e-6)
     assert plan.details["small_displacement_ok"] is bool(max(dq) <= 0.1)
+
+
+def test_no_load_is_planned_past_a_certificate_with_no_nonlinear_state_beyond():
+    """The 8 mm SOHE silica-gel cylinder along F1: the nonlinear statics find no state past the certificate (the
+    object is pulled out of the grasp). MuJoCo (an independent engine, from the open hand) loses it at 12.32 N,
+    its first slip there; the linearised slip analysis carried it to 16.22 N. So the plan's 1 mm figure must stay
+    within ``graspopt validate``'s 0.9 x of that loss, and is the certificate itself (the plan's own bound)."""
+    prob = graspopt.load_problem(ROOT / "problems" / "stu_paper_sohe8_silica_gel.toml")
+    (d,) = [d for d in graspopt.plan(prob).details["directions"] if d["name"] == "F1"]
+    assert d["certificate_method"] == "nonlinear:no_state"
+    assert d["slip_end"] == "no_state"
+    assert d["planned_force_n"] <= 12.32 / 0.9
+    assert d["planned_force_n"] == pytest.approx(d["first_slip_force_n"], rel=1e-12)

@@ -168,5 +168,5 @@ def test_high_friction_plans_end(mu, tmp_path):
     plan = graspopt.plan(prob)
     assert plan.values["resistible_force_n"] == pytest.approx(1.5 * 2.0, rel=1e-6)
     for d in plan.details["directions"]:
-        assert d["slip_end"] in ("slip", "lost", "let_go", "gross_slip", "cap", "limit_cycle", "stage_cap")
+        assert d["slip_end"] in ("slip", "lost", "let_go", "gross_slip", "cap", "limit_cycle", "stage_cap", "no_state")
         assert d["planned_force_n"] >= d["first_slip_force_n"] * (1 - 1e-9)

@@ -40,10 +40,12 @@ def test_sohe8_polyethylene_f1_first_slip_is_not_below_its_certificate():
 def test_sohe8_silica_gel_f1_first_slip_is_not_below_its_certificate():
     """Silica gel (mu 0.9): measured (300 g of inertia) lost at 12.32 N, the first slip there, against the
     certificate 8.82 N (1.396 x); with 1 g 9.30 N (1.054 x), and with the skin frictionless in MuJoCo too
-    (``body_friction = 0``, the planner's skin) 8.51 N (0.965 x). The plan's 1 mm slide (16.22 N) is above the
-    loss (0.76 x): ``graspopt validate`` reports it not ok."""
+    (``body_friction = 0``, the planner's skin) 8.51 N (0.965 x). The linear slip analysis' 1 mm slide (16.22 N,
+    past 5.4 mm of elastic motion) was above the loss (0.76 x); the plan now claims no load past a certificate
+    beyond which its nonlinear statics have no state, so both of ``graspopt validate``'s checks hold."""
     d = _f1("silica_gel")
     assert d.first_slip_ratio >= 0.98, d
+    assert d.ratio >= 0.9, d
 
 
 @pytest.mark.slow

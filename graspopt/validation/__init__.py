@@ -205,7 +205,13 @@ def validate(
     from graspopt.planning.stu.slip_plan import plan_slip_forces
 
     slip = plan_slip_forces(problem, plan, slip=float(options.get("slip_mm", 1.0)) * 1e-3)
-    model = {d[0]: slip[d[0]].force for d in dirs}
+    # as the plan: no load past a certificate beyond which the nonlinear statics have no state
+    bound = {
+        d["name"]: float(d["first_slip_force_n"])
+        for d in plan.details.get("directions", [])
+        if d.get("certificate_method") == "nonlinear:no_state"
+    }
+    model = {d[0]: min(slip[d[0]].force, bound.get(d[0], math.inf)) for d in dirs}
     facts["planned_tendon_tension_n"] = plan.values.get("tendon_tension_n")
     facts["planned_vacuum_kpa"] = plan.values.get("vacuum_kpa")
     facts["cup_model"] = plan.values.get("cup_model")

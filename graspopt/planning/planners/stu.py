@@ -76,7 +76,8 @@ Plan interface (read by ``graspopt validate``, the runner and the studies; SI un
       it at which a cup has slid 1 mm at the plan state: :mod:`graspopt.planning.stu.slip`, saturated
       cups sliding on their cones while the others take the load; what ``graspopt validate`` checks),
       first_slip_force_n (the certificate: that direction's own limit with every cup sticking), slip_end
-      (what ended the slip analysis: slip, lost, let_go, gross_slip, cap), elastic_displacement_mm (the object centre's
+      (what ended the slip analysis: slip, lost, let_go, gross_slip, cap, limit_cycle; ``no_state`` where the
+      nonlinear statics have no state past the certificate, which is then the planned force too), elastic_displacement_mm (the object centre's
       elastic motion at the first-slip force, predicted by the compliant model: not slip), tendon_tension_n (the
       larger wire tension there); both in the slip analysis' own state at that force}``.
     - ``finger_statics``: ``joint_names``, ``joint_stiffness_nm_per_rad`` (per joint, spring reference 0
@@ -428,15 +429,20 @@ def _plan_stu(problem: Problem, left_out: frozenset[str], budget, reach: float) 
     directions = []
     for k, nm in enumerate(names):
         x = certified(k, per_dir[k])
+        # the load at 1 mm of slide is the linearised analysis' (small displacements about the hold); where the
+        # nonlinear statics have no state past the certificate (the object pulled out of the grasp: the 8 mm SOHE
+        # cylinder's F1, which the linear path carries 5.4 mm elastically to 16.2 N, MuJoCo loses at 12.3 N), the
+        # plan claims no load beyond the certificate either: its own model holds nothing there
+        no_state = cert_method[k] == "nonlinear:no_state"
         directions.append(
             {
                 "name": nm,
                 "direction": dirs[k].tolist(),
-                "planned_force_n": max(slip[k].force, per_dir[k]),
+                "planned_force_n": per_dir[k] if no_state else max(slip[k].force, per_dir[k]),
                 "first_slip_force_n": per_dir[k],
                 "certificate_method": cert_method[k],
                 "first_slip_with_limit_release_n": first[k],
-                "slip_end": slip[k].reason,
+                "slip_end": "no_state" if no_state else slip[k].reason,
                 # the skin's contacts in the analysis: "released" (a point the load lifts off leaves the system,
                 # the body points' and joint limits' complementarity solved at each of their events), "none"
                 "body_contacts": slip[k].body,
