@@ -97,3 +97,21 @@ def test_open_start_first_slip_with_the_lips_at_rest():
     assert len(planned) >= 16
     low = [(r.problem, r.direction, r.ratio) for r in planned if r.ratio < 0.98]
     assert not low, low
+
+
+@pytest.mark.slow
+def test_the_paper_load_test_on_held_out_cylinders():
+    """The paper's load test (a weightless cylinder, BOHE, F1 and F2 at its centre, 80 kPa; the engine's 300 g of
+    inertia) on seeded cylinders between R_min and the tip cups' reach with frictions 0.25-1: MuJoCo's first slip
+    from the open hand >= 0.98 x the plan's certificate in every planned direction, and every cylinder planned.
+    Expected value: MuJoCo's."""
+    from graspopt.validation.mujoco.stu_heldout import paper_test_problems
+
+    out = run_campaign(paper_test_problems(), rate=0.3)
+    for r in out:
+        print(r)
+    assert not [r.problem for r in out if r.ratio is None and r.status.startswith("refused")]
+    planned = [r for r in out if r.ratio is not None]
+    assert len(planned) >= 6
+    low = [(r.problem, r.direction, r.ratio) for r in planned if r.ratio < 0.98]
+    assert not low, low

@@ -21,7 +21,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["HELD_OUT", "HeldOutRow", "held_out_problems", "run_campaign"]
+__all__ = ["HELD_OUT", "HeldOutRow", "held_out_problems", "paper_test_problems", "run_campaign"]
 
 log = logging.getLogger(__name__)
 
@@ -39,6 +39,16 @@ HELD_OUT: tuple[tuple[str, float, float, float], ...] = (
 BOHE_REQUIRED_N = 1.6
 #: seeded draws from the schema's ranges (seeds no other campaign uses): BOHE spheres, SOHE cylinders
 SEEDS = {"bohe": (2027, 3), "sohe": (2028, 2)}
+#: the paper's load test on held-out cylinders (:func:`paper_test_problems`): a seed no other campaign uses, the draws
+CYLINDER_SEED = (2029, 4)
+#: [mm] above R_min^BOHE and below the largest radius the tip cups reach (the paper's files sit 0.5 mm inside both)
+CYLINDER_MARGIN_MM = 2.0
+#: friction of the paper's four surfaces on the silica-gel skin as the shipped files choose them (0.3-0.9), widened
+#: to the range silicone rubber spans on smooth polymers and papers (about 0.25 to 1: Persson, Tribol. Lett. 62:34,
+#: 2016; the shipped files' sources)
+CYLINDER_MU = (0.25, 1.0)
+#: [N] the held-out cylinders' required force (a token, as the design study's best-design check's)
+PAPER_TEST_REQUIRED_N = 0.05
 
 
 @dataclass(frozen=True)
@@ -95,6 +105,34 @@ def held_out_problems(root: str = ".", lip_shear: bool | None = None) -> list[tu
     return out
 
 
+def paper_test_problems(root: str = ".") -> list[tuple[str, Any]]:
+    """``(name, Problem)``: the paper's load test (the shipped ``stu_paper_rmin_polyethylene.toml``: a weightless
+    cylinder, BOHE, the paper's F1/F2 at its centre, 80 kPa) on :data:`CYLINDER_SEED` cylinders drawn uniformly
+    between R_min^BOHE and the largest radius the tip cups reach (:data:`CYLINDER_MARGIN_MM` inside each) with a
+    friction uniform in :data:`CYLINDER_MU`: radii and frictions none of the shipped files has."""
+    from graspopt.io.problem import parse_problem
+    from graspopt.kinematics.wrap import bohe_skin_r_max
+    from graspopt.mechanics.stu import geometry as stu
+
+    with open(f"{root}/problems/stu_paper_rmin_polyethylene.toml", "rb") as fh:
+        base = tomllib.load(fh)
+    prob = parse_problem(copy.deepcopy(base), name="base")
+    hand = stu.HandGeometry.from_spec(prob.gripper)
+    lo = stu.r_min_bohe(hand) * 1e3 + CYLINDER_MARGIN_MM
+    hi = bohe_skin_r_max(prob.gripper) * 1e3 - CYLINDER_MARGIN_MM
+    rng = np.random.default_rng(CYLINDER_SEED[0])
+    out = []
+    for _ in range(CYLINDER_SEED[1]):
+        r_mm, mu = float(rng.uniform(lo, hi)), float(rng.uniform(*CYLINDER_MU))
+        data = copy.deepcopy(base)
+        data["object"].update(radius_mm=round(r_mm, 2), friction=round(mu, 3))
+        # a token requirement below the file's 0.5 N: the test measures the limit (F2 at R 153 mm, mu 0.28 is 0.49 N)
+        data["task"]["required_force_n"] = PAPER_TEST_REQUIRED_N
+        data["name"] = f"held-out paper test R={r_mm:.1f} mm mu={mu:.2f}"
+        out.append((data["name"], parse_problem(data, name=data["name"])))
+    return out
+
+
 def run_campaign(problems: list[tuple[str, Any]], rate: float = 1.0, start: str = "open") -> list[HeldOutRow]:
     """Plan and validate each problem (module docstring); one row per direction, or one refused row."""
     import graspopt
@@ -120,7 +158,11 @@ def run_campaign(problems: list[tuple[str, Any]], rate: float = 1.0, start: str 
 if __name__ == "__main__":  # pragma: no cover - a measurement script
     import sys
 
-    shear = None if len(sys.argv) < 2 else sys.argv[1] != "0"  # argument 1/0: every task's lip_shear on/off
-    for item in held_out_problems(lip_shear=shear):
+    if sys.argv[1:] == ["paper"]:  # the paper's load test on held-out cylinders
+        items = paper_test_problems()
+    else:
+        shear = None if len(sys.argv) < 2 else sys.argv[1] != "0"  # argument 1/0: every task's lip_shear on/off
+        items = held_out_problems(lip_shear=shear)
+    for item in items:
         for row in run_campaign([item]):
             print(row, flush=True)
