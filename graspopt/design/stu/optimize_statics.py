@@ -238,19 +238,6 @@ def optimise_statics(
     }
     opts.update({f"ipopt.{k}": v for k, v in (ipopt_options or {}).items()})
     solver = ca.nlpsol("stu_design_statics", "ipopt", nlp, opts)
-    # the later rounds start from the last optimum with its multipliers: only the short cases' force bounds moved
-    # (by the stroke gap, a few per cent), so the interior point need not be pushed back to the centre
-    warm = {
-        **opts,
-        "ipopt.warm_start_init_point": "yes",
-        "ipopt.warm_start_bound_push": 1e-6,
-        "ipopt.warm_start_bound_frac": 1e-6,
-        "ipopt.warm_start_slack_bound_push": 1e-6,
-        "ipopt.warm_start_slack_bound_frac": 1e-6,
-        "ipopt.warm_start_mult_bound_push": 1e-6,
-        "ipopt.mu_init": 1e-4,
-    }
-    warm_solver = ca.nlpsol("stu_design_statics_warm", "ipopt", nlp, warm)
     d0 = closed_forms(
         {**{k: np.array([val]) for k, val in start.items()}, "cup_sets": np.array([float(n)])},
         [mu],
@@ -273,11 +260,9 @@ def optimise_statics(
     start_ratio = float(d_start.size_ratio[0])
     ts = time.perf_counter()
     gaps = [1.0, 1.0, 1.0]  # per case: the NLP's force at its stroke over the re-score's at the study's stroke
-    lam: dict[str, Any] = {}
     for rounds in range(1, ROUNDS + 1):
-        run = warm_solver if lam else solver
-        sol = run(x0=x0, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg, **lam)
-        stats = run.stats()
+        sol = solver(x0=x0, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
+        stats = solver.stats()
         xo = np.array(sol["x"]).ravel()
         si = {k: float(xo[i]) * scale[i] for i, k in enumerate(DESIGN_ORDER)}
         d = closed_forms(
@@ -304,7 +289,6 @@ def optimise_statics(
                 gaps[k] = max(gaps[k], at_nlp[c] / got[c])
                 lbx[11 + k] = hold_min * (1 + HOLD_MARGIN) * gaps[k]
         x0 = xo.tolist()
-        lam = {"lam_x0": sol["lam_x"], "lam_g0": sol["lam_g"]}
         log.info("statics NLP round %d: re-scored %s short of %.4g N; again with gaps %s", rounds, short, hold_min,
                  np.round(gaps, 4))  # fmt: skip
     return {
