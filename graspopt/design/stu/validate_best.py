@@ -8,8 +8,9 @@ uses), a problem is built (:func:`design_problem`):
 
 - ``[gripper]``: the ``stu-hand`` of the design's parameters, the pump limit ``max(80 kPa, the study's vacuum)``,
   the study's ``normal_force_max_n``;
-- ``[object]``: a cylinder of that radius, 100 mm long, ``friction = mu``, :data:`TEST_MASS_G` of mass and no
-  weight (``gravity = false``: the study's holding force has none; MuJoCo needs a mass for the free body);
+- ``[object]``: a cylinder of that radius, 100 mm long, ``friction = mu``, weightless as the paper's load-test files
+  (:data:`TEST_MASS_G` = 0 and ``gravity = false``: the study's holding force has none; the MuJoCo scene gives a
+  weightless object its inertia, :data:`graspopt.validation.mujoco.stu_scene.WEIGHTLESS_MASS_KG`);
 - ``[task]``: ``half-enveloping``, the ``paper`` load set (F1 and F2), the study's vacuum fixed, a token
   required force (:data:`TOKEN_REQUIRED_N` at safety factor 1, as the paper's load-test problems' 0.5 N but
   below the 0.13-0.27 N the planner certifies at R_max for the shipped studies' best designs: the check measures
@@ -61,8 +62,8 @@ CASES = (
     ("bohe_rmin", "bohe", "r_min_bohe_mm", "hold_bohe_min_n", 1 + 1e-6),
     ("sohe", "sohe", "r_sohe_mm", "hold_sohe_n", 1 + 1e-4),
 )
-#: [g] the object's mass in the engine (weightless in the plan and the engine: ``gravity = false``); chosen
-TEST_MASS_G = 50.0
+#: [g] the object's mass: weightless, as the paper's load-test files (the engine's scene sets its inertia)
+TEST_MASS_G = 0.0
 #: processes the checks run in (at most one per check)
 WORKERS = 2
 #: [N] the plans' required force (a token: the validation compares MuJoCo with the plan's own certificate)
