@@ -22,9 +22,10 @@ alone gives in the time the ramp took to its first slip (``first_slip_creep_mm``
 ``first_slip_mm`` the first slip is the engine's creep, not a cone: on the paper's R_min cylinder (A4 paper,
 16 cups, 160 contacts), weightless and then given 1 g of inertia, the cups crept 11 µm/s at 3-7 % of their
 cones and F2 first slipped at 0.93x (hold start) the certificate with no cup within 60 % of its cone
-(:data:`~graspopt.validation.mujoco.stu_scene.WEIGHTLESS_MASS_KG` says why 300 g now). ``impratio`` is a scene
-option (``extra["impratio"]``, :func:`graspopt.validation.validate`'s ``impratio=``) for checking that a result
-does not hang on the friction's softness: the creep falls tenfold per decade of it.
+(:data:`~graspopt.validation.mujoco.stu_scene.WEIGHTLESS_MASS_KG` says why 300 g). The hand's scene runs at
+``impratio`` 10⁴ (:data:`~graspopt.validation.mujoco.stu_scene.IMPRATIO`: at 100 a long ramp's creep alone reached the
+0.1 mm test); it is a scene option (``extra["impratio"]``, :func:`graspopt.validation.validate`'s ``impratio=``)
+for checking that a result does not hang on the friction's softness: the creep falls tenfold per decade of it.
 """
 
 from __future__ import annotations

@@ -103,6 +103,16 @@ RIM_POINTS = 8
 #: 16-20 %), and F2 first slips at 1.56x (1.60x at 50 g). From the open hand the closing still differs with it
 #: (cups at 19-61 % of their cones at 10², 3-58 % at 10⁵)
 WEIGHTLESS_MASS_KG = 0.3
+#: MuJoCo's ``impratio`` in the hand's scene (the friction rows' stiffness against the normal's), over the shared
+#: settings' 100 (:data:`graspopt.validation.mujoco.sim.OPTION`, the seven-pad ball's, where 100 noslip iterations
+#: stop the soft friction's creep). On the hand's 50-link fingers noslip removes about a fifth of it, and at 100 the
+#: sealed cups of a settled grasp creep 2-5 µm/s inside their cones: over a long ramp that alone reaches the 0.1 mm
+#: first-slip test (the paper's R_min silica-gel cylinder, F1 at 0.3 N/s: 0.096 mm of creep by a "first slip" at
+#: 0.950 x its certificate). The creep falls as 1/impratio; at 10⁴ (0.19 µm/s) the same F1 first slips at 1.468 x
+#: and its 1 mm slide is the same (72.55 N at 100, 72.61 N at 10⁴); the R_min A4 cylinder's F2 first slips at 1.47 x
+#: at both; on the held-out balls 16 of 20 first slips agree within 1.2 % between 10⁴ and 10⁵, all within 5.9 %.
+#: ``extra["impratio"]`` overrides it
+IMPRATIO = 1.0e4
 #: ``--start open``: the spool winds its whole stroke over at least this long [s] (then the object's support
 #: is removed and the grasp holds as long again before the shortfall windings); chosen, the settled state is
 #: static (massless fingers), so only the transient depends on it
@@ -235,13 +245,11 @@ def _compose(state: HandState, offsets: dict[str, float]) -> str:
         root.remove(el)
     root.insert(1, ET.fromstring(f"<option {' '.join(f'{k}={v!r}' for k, v in OPTION.items())}/>"))
     root.find("option").set("gravity", f"0 0 {_f(state.gravity)}")
-    if (
-        "impratio" in state.extra
-    ):  # the friction's stiffness against the normal's (graspopt.validation.mujoco.stu: creep)
-        ip = state.extra["impratio"]
-        if isinstance(ip, bool) or not isinstance(ip, (int, float)) or not (math.isfinite(ip) and ip >= 1.0):
-            raise InvalidInput(f"impratio = {ip!r}: expected a number >= 1", key="impratio", value=ip)
-        root.find("option").set("impratio", _f(float(ip)))
+    # the friction's stiffness against the normal's (IMPRATIO; graspopt.validation.mujoco.stu: creep)
+    ip = state.extra.get("impratio", IMPRATIO)
+    if isinstance(ip, bool) or not isinstance(ip, (int, float)) or not (math.isfinite(ip) and ip >= 1.0):
+        raise InvalidInput(f"impratio = {ip!r}: expected a number >= 1", key="impratio", value=ip)
+    root.find("option").set("impratio", _f(float(ip)))
     wb = root.find("worldbody")
     kt, kn = state.lip
     lip_mass = 0.01  # kg of armature per slide: keeps sqrt(k/m) * dt < 1 at k_n = 10 N/mm
