@@ -68,3 +68,18 @@ def test_rmin_a4_paper_f2_first_slip_is_not_below_its_certificate():
     prob = graspopt.load_problem(ROOT / "problems" / "stu_paper_rmin_a4_paper.toml")
     d = validate(prob, graspopt.plan(prob), directions=["F2"]).directions[0]
     assert d.first_slip_ratio >= 0.98, d
+
+
+@pytest.mark.slow
+def test_rmin_silica_gel_f1_first_slip_is_not_below_its_certificate():
+    """The R_min cylinder, silica gel (mu 0.8), F1 (the pull, 0.3 N/s to 66 N), from the open hand: measured at the
+    scene's ``impratio`` 10⁴ first slip 66.51 N against the nonlinear certificate 45.31 N (1.468 x), the 1 mm slide
+    72.61 N (1.60 x the plan, the certificate: ``slip_end = no_state``). At ``impratio`` 100 the same ramp's creep
+    alone came to 0.096 mm of the 0.1 mm test by a "first slip" at 43.05 N (0.950 x), the 1 mm slide 72.55 N:
+    ``graspopt.validation.mujoco.stu_scene.IMPRATIO``. About 9 minutes."""
+    from graspopt.validation import validate
+
+    prob = graspopt.load_problem(ROOT / "problems" / "stu_paper_rmin_silica_gel.toml")
+    d = validate(prob, graspopt.plan(prob), directions=["F1"]).directions[0]
+    assert d.first_slip_ratio >= 0.98, d
+    assert d.ratio >= 0.9, d
