@@ -40,7 +40,8 @@ BOHE_REQUIRED_N = 1.6
 #: seeded draws from the schema's ranges (seeds no other campaign uses): BOHE spheres, SOHE cylinders
 SEEDS = {"bohe": (2027, 3), "sohe": (2028, 2)}
 #: the paper's load test on held-out cylinders (:func:`paper_test_problems`): a seed no other campaign uses, the draws
-CYLINDER_SEED = (2029, 4)
+#: (one per stratum of equal width across the radius range, so that R_min's end is covered as well as R_max's)
+CYLINDER_SEED = (2029, 6)
 #: [mm] above R_min^BOHE and below the largest radius the tip cups reach (the paper's files sit 0.5 mm inside both)
 CYLINDER_MARGIN_MM = 2.0
 #: friction of the paper's four surfaces on the silica-gel skin as the shipped files choose them (0.3-0.9), widened
@@ -107,9 +108,10 @@ def held_out_problems(root: str = ".", lip_shear: bool | None = None) -> list[tu
 
 def paper_test_problems(root: str = ".") -> list[tuple[str, Any]]:
     """``(name, Problem)``: the paper's load test (the shipped ``stu_paper_rmin_polyethylene.toml``: a weightless
-    cylinder, BOHE, the paper's F1/F2 at its centre, 80 kPa) on :data:`CYLINDER_SEED` cylinders drawn uniformly
-    between R_min^BOHE and the largest radius the tip cups reach (:data:`CYLINDER_MARGIN_MM` inside each) with a
-    friction uniform in :data:`CYLINDER_MU`: radii and frictions none of the shipped files has."""
+    cylinder, BOHE, the paper's F1/F2 at its centre, 80 kPa) on :data:`CYLINDER_SEED` cylinders, one drawn
+    uniformly in each of as many equal strata between R_min^BOHE and the largest radius the tip cups reach
+    (:data:`CYLINDER_MARGIN_MM` inside each), with a friction uniform in :data:`CYLINDER_MU`: radii and frictions
+    none of the shipped files has."""
     from graspopt.io.problem import parse_problem
     from graspopt.kinematics.wrap import bohe_skin_r_max
     from graspopt.mechanics.stu import geometry as stu
@@ -122,8 +124,10 @@ def paper_test_problems(root: str = ".") -> list[tuple[str, Any]]:
     hi = bohe_skin_r_max(prob.gripper) * 1e3 - CYLINDER_MARGIN_MM
     rng = np.random.default_rng(CYLINDER_SEED[0])
     out = []
-    for _ in range(CYLINDER_SEED[1]):
-        r_mm, mu = float(rng.uniform(lo, hi)), float(rng.uniform(*CYLINDER_MU))
+    n = CYLINDER_SEED[1]
+    for i in range(n):
+        r_mm = lo + (i + float(rng.uniform())) * (hi - lo) / n
+        mu = float(rng.uniform(*CYLINDER_MU))
         data = copy.deepcopy(base)
         data["object"].update(radius_mm=round(r_mm, 2), friction=round(mu, 3))
         # a token requirement below the file's 0.5 N: the test measures the limit (F2 at R 153 mm, mu 0.28 is 0.49 N)
