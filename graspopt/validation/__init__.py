@@ -205,11 +205,13 @@ def validate(
     from graspopt.planning.stu.slip_plan import plan_slip_forces
 
     slip = plan_slip_forces(problem, plan, slip=float(options.get("slip_mm", 1.0)) * 1e-3)
+    from graspopt.planning.stu.formed import NO_STATE_METHOD
+
     # as the plan: no load past a certificate beyond which the nonlinear statics have no state
     bound = {
         d["name"]: float(d["first_slip_force_n"])
         for d in plan.details.get("directions", [])
-        if d.get("certificate_method") == "nonlinear:no_state"
+        if d.get("certificate_method") == NO_STATE_METHOD
     }
     model = {d[0]: min(slip[d[0]].force, bound.get(d[0], math.inf)) for d in dirs}
     facts["planned_tendon_tension_n"] = plan.values.get("tendon_tension_n")

@@ -120,6 +120,7 @@ from graspopt.errors import Infeasible, InvalidInput
 from graspopt.io.problem import Problem
 from graspopt.planning.registry import register_planner
 from graspopt.planning.result import Plan, Timings
+from graspopt.planning.stu.formed import NO_STATE_METHOD
 from graspopt.planning.stu.formed import limit_aware_certificate as _limit_aware
 from graspopt.planning.stu.inputs import check_problem as _check
 from graspopt.planning.stu.inputs import load_directions
@@ -433,7 +434,7 @@ def _plan_stu(problem: Problem, left_out: frozenset[str], budget, reach: float) 
         # nonlinear statics have no state past the certificate (the object pulled out of the grasp: the 8 mm SOHE
         # cylinder's F1, which the linear path carries 5.4 mm elastically to 16.2 N, MuJoCo loses at 12.3 N), the
         # plan claims no load beyond the certificate either: its own model holds nothing there
-        no_state = cert_method[k] == "nonlinear:no_state"
+        no_state = cert_method[k] == NO_STATE_METHOD
         directions.append(
             {
                 "name": nm,

@@ -27,7 +27,12 @@ __all__ = [
     "certified_limit_check",
     "nonlinear_first_slip",
     "limit_aware_certificate",
+    "NO_STATE_METHOD",
 ]
+
+#: the certificate method of a direction whose nonlinear statics have no state past its certificate: a plan claims no
+#: load beyond it (``planned_force_n`` there is the certificate; ``graspopt validate``'s model at the same slip too)
+NO_STATE_METHOD = "nonlinear:no_state"
 
 #: a joint beyond its limit by less than this [rad] counts as at it (the hold solver's own tolerance is 1e-9)
 LIMIT_TOL_RAD = 1e-6
