@@ -34,11 +34,11 @@ L_ENDS = (0.0171, 0.0187, 0.0203, 0.0219)
 @pytest.mark.slow
 @pytest.mark.xfail(
     strict=True,
-    reason="finding (issue 26 point 3): IPOPT's first solve converges (26 iterations: theta 2.0, l_end 18.87 mm, size "
-    "ratio 40.24 against the grid's 37.17), but the study's stroke (the successive linearisation's fixed point) holds "
-    "2.4 % less at R_max than the NLP's best stroke (0.1833 against 0.1877 N, below the 0.1876 N kept); the second "
-    "solve, asking R_max for that much more, ends verified (ratio 37.47 at 30 iterations, 37.58 at 60) but at "
-    "IPOPT's iteration limit both times",
+    reason="finding (issue 26 point 3): on today's statics IPOPT's first solve does not converge: at 30 iterations "
+    "(Maximum_Iterations_Exceeded, primal infeasibility 17, theta 2.1, l_end 18.86 mm) R_min and SOHE hold 0 N at the "
+    "NLP's strokes; at 60 it is still exceeded, also with the stroke bounded below by the formed one. The constraints "
+    "are piecewise smooth in the design and the stroke (the hold's active contacts and joint limits change); the "
+    "study's own stroke misses a sharp force peak (tests/test_design_stu_stroke_choice.py)",
 )
 def test_statics_optimum_is_no_worse_than_the_grid_around_it():
     from graspopt.design.stu.geometry import closed_forms
