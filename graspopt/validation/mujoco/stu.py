@@ -330,7 +330,7 @@ def simulate_directions(
 
 
 def hand_state_from_plan(problem: Any, plan: Any) -> HandState:
-    """The :class:`HandState` of an STU plan (the interface in :mod:`graspopt.planning.planners.stu`)."""
+    """The :class:`HandState` of an STU plan (the interface in :mod:`graspopt.planning.stu.plan_report`)."""
     from graspopt.kinematics.urdf import STUGeometry, stu_hand_urdf
 
     try:
@@ -382,7 +382,7 @@ def hand_state_from_plan(problem: Any, plan: Any) -> HandState:
     except (KeyError, TypeError, ValueError) as e:
         raise InvalidInput(
             f"{problem.source or problem.name}: the plan lacks the STU grasp state MuJoCo needs ({e!r}); "
-            "expected the interface of graspopt.planning.planners.stu",
+            "expected the interface of graspopt.planning.stu.plan_report",
             key="plan",
         ) from None
     return state
