@@ -29,7 +29,8 @@ A = {
 }
 #: the stroke of the checks, a fraction of the study's (the successive linearisation's fixed point): off the kink
 #: there, but close, since with the skin in contact the force falls to 0 within a few per cent of it (design B at
-#: R_min: 0.75 N at 0.95, 0 N at 0.9)
+#: R_min: 0.75 N at 0.95, 0 N at 0.9); and past the formed reference's stroke (the constraints' last row: design A
+#: at R_min forms at 3.875 mm, 0.993 of its fixed point), halfway from there where the fraction would fall below it
 STROKE_FRACTION = 0.98
 B = {**A, "s": 0.0412, "theta": 2.31, "length": 0.0917, "l_end": 0.0143, "cup_radius": 0.0041, "cup_pitch": 0.0171}
 
@@ -39,7 +40,10 @@ def _check(case, x, n=4, tol=1e-4, step=1e-5):
     from graspopt.design.stu.optimize_statics import start_stroke
 
     ch = CaseHold(SETTINGS, 0.35, case, n)
-    s = STROKE_FRACTION * start_stroke(ch, x)  # off the stroke's optimum (a kink of the force in s)
+    s_fix, s_ref = start_stroke(ch, x), ch.setup(x).stroke0
+    s = STROKE_FRACTION * s_fix  # off the stroke's optimum (a kink of the force in s)
+    if s <= s_ref:  # past the formed stroke (the last row), off both
+        s = s_ref + 0.5 * abs(s_fix - s_ref)
     t = 0.8 * ch.value(x, s)
     assert t > 0
     g, J = ch.jacobian(x, s, t)

@@ -26,7 +26,11 @@ has a kink at that optimum (the SOCP's active cones change with ``s``), so the o
 itself but the SOCP's cones as constraints: with the SOCP ``min cᵀy s.t. A y + σ = b, σ ∈ K`` (its standard
 form, :meth:`StaticsSOCP.standard_form`, ``y = (t, P / P_max, s / STROKE_UNIT)``), :meth:`CaseHold.constraints` gives
 ``g(x, s, t) >= 0`` iff ``σ = b - A y ∈ K`` at the hold state of ``(x, s)``: smooth, and ``H(x, s) >= t`` exactly
-where it holds.
+where it holds. Its last row is ``s >= s_ref(x)``, the stroke at which the closing from the open hand formed the
+grasp (the formed reference's): the study's hand winds from the open hand to its stroke, so a state below it would
+be one whose cups have not sealed. Without that row the NLP found more force there (0.286 N at 0.098 mm on R_max,
+the design of tests/test_design_stu_statics_opt.py, formed at about 0.45 mm: the fingers let back after sealing)
+than any stroke the study reaches holds.
 
 **Jacobian** (:meth:`CaseHold.jacobian`), for each design parameter ``x_i`` and the stroke:
 
@@ -37,7 +41,9 @@ where it holds.
    contacts) and statics generated for ``x ± h e_i`` (central, relative step :data:`DESIGN_STEP`): no hold is
    solved again;
 2. the SOCP data along it: ``A`` and ``b`` are affine in the maps, whose change along ``(dz/dθ, e_i)`` is a
-   central difference of the explicit maps (no solve); ``dσ/dθ = db/dθ - dA/dθ y - A dy/dθ``.
+   central difference of the explicit maps (no solve); ``dσ/dθ = db/dθ - dA/dθ y - A dy/dθ``;
+3. the formed stroke's row: ``ds_ref/dx_i`` a central difference of the ± hands' formed references (the same
+   closings as step 1's).
 
 The force's own sensitivity at a fixed stroke follows from the SOCP's dual ``ζ`` by the envelope theorem,
 ``dH/dθ = ζᵀ dσ/dθ`` at ``y*`` (:meth:`CaseHold.force_gradient`, for reports and checks): valid where the dual is
@@ -226,19 +232,25 @@ class CaseHold:
             return 0.0
 
     def constraints(self, x: dict[str, float], s: float, t: float) -> np.ndarray:
-        """``g(x, s, t) >= 0`` iff the state at stroke ``s`` resists ``t`` along F1 and F2 (:func:`_cone_rows`)."""
+        """``g(x, s, t) >= 0`` iff the state at stroke ``s`` resists ``t`` along F1 and F2 (:func:`_cone_rows`) and
+        is reached by winding from the open hand (the last row, :func:`_formed_row`)."""
         su, _, _, maps = self._state(x, s)
         A, b, socp = self._data(maps, su.area, s)
-        return _cone_rows(socp, b - A @ self._y(t, s))
+        return np.append(_cone_rows(socp, b - A @ self._y(t, s)), _formed_row(su, s))
 
     def _y(self, t: float, s: float) -> np.ndarray:
         from graspopt.planning.stu.socp import STROKE_UNIT
 
         return np.array([t, self.settings.vacuum / self.vmax, max(float(s), 0.0) / STROKE_UNIT])
 
-    def _dsigma(self, x: dict[str, float], s: float, t: float, free: tuple[str, ...], state: Any = None) -> np.ndarray:
+    def _dsigma(
+        self, x: dict[str, float], s: float, t: float, free: tuple[str, ...], state: Any = None,
+        with_reference: bool = False,
+    ) -> Any:  # fmt: skip
         """``dσ/d(x, s, t)`` (rows of the SOCP's standard form, columns ``DESIGN_ORDER + (s, t)``) at ``y = (t, p, s)``
-        (``state``: :meth:`_state` at ``(x, s)`` if already solved)."""
+        (``state``: :meth:`_state` at ``(x, s)`` if already solved); ``with_reference``: ``(dσ, d s_ref/dx)``, the
+        formed reference's stroke's derivative (7,) from the same ± hands (0 where the contact set changes inside
+        the step, as the columns)."""
         su, hold, locked, maps = state or self._state(x, s)
         A, b, _ = self._data(maps, su.area, s)
         sigma = b - A @ self._y(t, s)
@@ -266,6 +278,7 @@ class CaseHold:
             return (out[0] - out[1]) / (2 * h)
 
         cols = np.zeros((sigma.size, len(DESIGN_ORDER) + 2))
+        dref = np.zeros(len(DESIGN_ORDER))
         for i, k in enumerate(DESIGN_ORDER):
             if k not in free:
                 continue
@@ -278,11 +291,13 @@ class CaseHold:
                 continue  # the contact set changes inside the step (a kink)
             Rx = (self._residual(sp_, z, s, locked, slack) - self._residual(sm_, z, s, locked, slack)) / (2 * h)
             cols[:, i] = dsigma(sp_, sm_, -lu(Rx), h, 0.0)
+            if su.stroke0 is not None and sp_.stroke0 is not None and sm_.stroke0 is not None:
+                dref[i] = (sp_.stroke0 - sm_.stroke0) / (2 * h)
         Rs = np.zeros(n)
         Rs[nq + 6 :] = np.where(slack, 0.0, -1.0)  # ∂R/∂s: the tendon rows of taut wires
         cols[:, -2] = dsigma(su, su, -lu(Rs), 1e-7, 1.0)
         cols[:, -1] = -A[:, 0]
-        return cols
+        return (cols, dref) if with_reference else cols
 
     def jacobian(
         self, x: dict[str, float], s: float, t: float, free: tuple[str, ...] = DESIGN_ORDER
@@ -294,7 +309,12 @@ class CaseHold:
         su, _, _, maps = state
         A, b, socp = self._data(maps, su.area, s)
         sigma = b - A @ self._y(t, s)
-        return _cone_rows(socp, sigma), _cone_jac(socp, sigma, self._dsigma(x, s, t, free, state))
+        dsig, dref = self._dsigma(x, s, t, free, state, with_reference=True)
+        row = np.zeros((1, len(DESIGN_ORDER) + 2))
+        row[0, : len(DESIGN_ORDER)] = -FORMED_ROW_SCALE * dref
+        row[0, -2] = FORMED_ROW_SCALE
+        g = np.append(_cone_rows(socp, sigma), _formed_row(su, s))
+        return g, np.vstack([_cone_jac(socp, sigma, dsig), row])
 
     def force_gradient(
         self, x: dict[str, float], s: float, free: tuple[str, ...] = DESIGN_ORDER
@@ -363,6 +383,16 @@ def _cone_jac(socp: Any, sigma: np.ndarray, dsig: np.ndarray) -> np.ndarray:
 
 #: [N] the cone rows' smoothing (module docstring of :func:`_cone_rows`)
 _CONE_EPS = 1e-9
+#: the formed-stroke row's unit: row units per metre of stroke (millimetres; the cone rows are newtons of 0.01-10 N)
+FORMED_ROW_SCALE = 1e3
+
+
+def _formed_row(su: _Setup, s: float) -> float:
+    """``s - s_ref >= 0`` [mm]: the stroke is reached by winding the spool from the open hand, at or past the stroke
+    at which the closing formed the grasp (``s_ref``, the formed reference's: its cups seal on the way there); below
+    it the hold would be that of cups which have not sealed yet (the study's own stroke, the successive
+    linearisation's, comes from there). The geometric wrap (``formation = "winding"``): ``s >= 0``."""
+    return FORMED_ROW_SCALE * (float(s) - (su.stroke0 or 0.0))
 
 
 def _lu(M: np.ndarray) -> Any:

@@ -9,6 +9,8 @@ Problem (the cup-set count ``n`` fixed, the start's)::
                 :mod:`graspopt.design.stu.optimize`), and per case
                 g_k(x, s_k, t_k) >= 0:  the statics SOCP's cones at the hold state of stroke s_k hold t_k
                                          along F1 and F2 (:meth:`graspopt.design.stu.hold_grad.CaseHold.constraints`)
+                s_k >= s_ref,k(x)       the stroke is wound from the open hand past the one at which the closing
+                                         formed the grasp (g_k's last row)
                 t_k >= H  (the holding force to keep)
 
 The epigraph form (the SOCP's cones as constraints, ``t_k`` and ``s_k`` variables) keeps the problem smooth:
@@ -40,7 +42,7 @@ from graspopt.design.stu.geometry import feasibility_rows
 from graspopt.design.stu.hold_grad import DESIGN_ORDER, CaseHold, case_radius
 from graspopt.errors import GraspOptError
 
-__all__ = ["optimise_statics", "start_stroke", "rescore", "CASES", "MAX_ITER", "ROUNDS"]
+__all__ = ["optimise_statics", "start_stroke", "rescore", "CASES", "MAX_ITER", "ROUNDS", "IPOPT_OPTIONS"]
 
 log = logging.getLogger(__name__)
 
@@ -58,6 +60,12 @@ HOLD_MARGIN = 1e-3
 #: solved again from its optimum asking that case for ``H`` times that gap
 ROUNDS = 3
 _MODES = {"bohe_rmax": "bohe", "bohe_rmin": "bohe", "sohe": "sohe"}
+#: IPOPT's options over its defaults. The cone rows are piecewise smooth in the design and the stroke (the hold's
+#: active contacts and joint limits change along them); on the test's two-parameter problem (tests/
+#: test_design_stu_statics_opt.py) IPOPT's defaults (monotone barrier, gradient-based NLP scaling, 6 L-BFGS pairs)
+#: did not converge in 30 or 60 iterations, the primal infeasibility jumping to 17-26 between iterations; these
+#: converged in 14, 9 and 7 iterations over its three rounds (SR1 updates alone in 37)
+IPOPT_OPTIONS = {"mu_strategy": "adaptive", "limited_memory_max_history": 20, "nlp_scaling_method": "none"}
 
 
 def start_stroke(ch: CaseHold, x: dict[str, float]) -> float:
@@ -235,6 +243,7 @@ def optimise_statics(
         "ipopt.tol": 1e-6,
         "ipopt.constr_viol_tol": 1e-8,
         "ipopt.bound_relax_factor": 0.0,  # the parameters stay inside the study's bounds
+        **{f"ipopt.{k}": v for k, v in IPOPT_OPTIONS.items()},
     }
     opts.update({f"ipopt.{k}": v for k, v in (ipopt_options or {}).items()})
     solver = ca.nlpsol("stu_design_statics", "ipopt", nlp, opts)
