@@ -34,11 +34,13 @@ L_ENDS = (0.0171, 0.0187, 0.0203, 0.0219)
 @pytest.mark.slow
 @pytest.mark.xfail(
     strict=True,
-    reason="finding (issue 26 point 3): on today's statics IPOPT's first solve does not converge: at 30 iterations "
-    "(Maximum_Iterations_Exceeded, primal infeasibility 17, theta 2.1, l_end 18.86 mm) R_min and SOHE hold 0 N at the "
-    "NLP's strokes; at 60 it is still exceeded, also with the stroke bounded below by the formed one. The constraints "
-    "are piecewise smooth in the design and the stroke (the hold's active contacts and joint limits change); the "
-    "study's own stroke misses a sharp force peak (tests/test_design_stu_stroke_choice.py)",
+    reason="finding (issue 26 point 3): IPOPT does not converge robustly. The constraints are piecewise smooth in the "
+    "design and the stroke (the hold's skin contacts and joint limits change along them; the R_max force peaks at such "
+    "a kink). With the strokes bounded below by the formed one and the adaptive barrier: from the fixed-point study's "
+    "grid (hold 0.18755 N, start theta 2.1, l_end 21.9 mm) the first solve converged in 38 iterations (ratio 40.24), "
+    "the second, asking R_max 2.4 % more, ended verified (38.30) at the 60-iteration limit; from this grid (the peak "
+    "stroke: hold 0.18890 N, start theta 2.05, l_end 20.3 mm) the first solve stops at 60 iterations at theta 2.1, "
+    "l_end 20.20 mm, ratio 40.99, holding 0.1865 N (this test stops each solve at 30)",
 )
 def test_statics_optimum_is_no_worse_than_the_grid_around_it():
     from graspopt.design.stu.geometry import closed_forms

@@ -36,22 +36,24 @@ X = {
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(
-    strict=True,
-    reason="finding (issue 26 point 3): the force is a sharp peak in the stroke at R_max (about 0.5 N/mm on both "
-    "sides, the active contacts change there); the fixed point lands 8 um past it: 0.1833 N at 0.4793 mm against "
-    "0.1877 N on the scan (2.3 %), the gap the NLP's re-score meets",
-)
-def test_the_study_stroke_holds_within_half_a_percent_of_the_best_stroke_past_the_formed_one():
+def test_the_study_stroke_holds_the_peak_force_past_the_formed_stroke():
+    """The force is a sharp peak in the stroke at R_max (about 0.5 N/mm on both sides, where the skin's points in
+    contact go from 6 to 4); the successive linearisation's fixed point alone lands 9 µm past it: 0.1833 N at
+    0.4793 mm against 0.1877 N (2.3 %), the gap the NLP's re-score met. With the peak search
+    (:mod:`graspopt.mechanics.stu.stroke_peak`) the study's stroke holds the scan's best to 0.1 % (measured: 0.18773
+    against the scan's 0.18773)."""
     from graspopt.design.stu.hold_grad import CaseHold
     from graspopt.design.stu.optimize_statics import start_stroke
 
     ch = CaseHold(SETTINGS, 0.35, "bohe_rmax", 4)
     s_ref = ch.setup(X).stroke0
-    s_fix = start_stroke(ch, X)
-    at_fix = ch.value(X, s_fix)
-    assert s_ref is not None and s_fix > s_ref  # the fixed point lies past the formed stroke here
-    scan = [ch.value(X, s) for s in np.linspace(s_ref, s_ref + 1e-4, 41)]  # 2.5 um steps over 0.1 mm
-    best = max(scan)
-    assert best >= at_fix * (1 - 1e-9)  # the scan brackets the fixed point's own force
-    assert at_fix >= 0.995 * best, (at_fix, best)
+    s_study = start_stroke(ch, X)
+    at_study = ch.value(X, s_study)
+    assert s_ref is not None and s_study >= s_ref
+    coarse = np.linspace(s_ref, s_ref + 1e-4, 41)  # 2.5 µm steps over 0.1 mm past the formed stroke
+    values = [ch.value(X, s) for s in coarse]
+    k = int(np.argmax(values))
+    fine = np.linspace(coarse[max(k - 1, 0)], coarse[min(k + 1, 40)], 51)  # 0.1 µm about the best
+    best = max([*values, *(ch.value(X, s) for s in fine)])
+    assert at_study >= 0.999 * best, (at_study, best)
+    assert at_study <= best * (1 + 1e-4), (at_study, best)  # the same function: no more than the scan finds

@@ -62,15 +62,20 @@ ROUNDS = 3
 _MODES = {"bohe_rmax": "bohe", "bohe_rmin": "bohe", "sohe": "sohe"}
 #: IPOPT's options over its defaults. The cone rows are piecewise smooth in the design and the stroke (the hold's
 #: active contacts and joint limits change along them); on the test's two-parameter problem (tests/
-#: test_design_stu_statics_opt.py) IPOPT's defaults (monotone barrier, gradient-based NLP scaling, 6 L-BFGS pairs)
-#: did not converge in 30 or 60 iterations, the primal infeasibility jumping to 17-26 between iterations; these
-#: converged in 14, 9 and 7 iterations over its three rounds (SR1 updates alone in 37)
+#: test_design_stu_statics_opt.py, its start before the peak stroke and before the formed-stroke row) IPOPT's
+#: defaults (monotone barrier, gradient-based NLP scaling, 6 L-BFGS pairs) did not converge in 30 or 60 iterations,
+#: the primal infeasibility jumping to 17-26; these converged in 14, 9 and 7 iterations over its three rounds (SR1
+#: updates alone in 37). With the formed-stroke row: 38 iterations, then 60 without convergence (the test's reason)
 IPOPT_OPTIONS = {"mu_strategy": "adaptive", "limited_memory_max_history": 20, "nlp_scaling_method": "none"}
 
 
-def start_stroke(ch: CaseHold, x: dict[str, float]) -> float:
-    """[m] the stroke the study's model chooses for ``x`` (the successive linearisation's fixed point)."""
+def start_stroke(ch: CaseHold, x: dict[str, float], *, peak: bool = True) -> float:
+    """[m] the stroke the study's model chooses for ``x`` (the successive linearisation's fixed point, then the best
+    stroke at its own hold state near it: :mod:`graspopt.mechanics.stu.stroke_peak`); ``peak = False``: the fixed
+    point itself (the NLP's start: off the kink at the peak, where the constraints' derivative in the stroke
+    jumps)."""
     from graspopt.mechanics.stu.hold import successive_linearisation
+    from graspopt.mechanics.stu.stroke_peak import peak_stroke
     from graspopt.planning.stu.socp import StaticsProblem, StaticsSOCP
 
     su = ch.setup(x)
@@ -80,9 +85,16 @@ def start_stroke(ch: CaseHold, x: dict[str, float]) -> float:
         prob = StaticsProblem(maps, ch.mu, su.area, ch.vmax, vacuum=st.vacuum, stroke=None)
         return st.vacuum, max(StaticsSOCP.for_problem(prob).solve().stroke, 0.0)
 
+    def score(maps: Any, s: float) -> tuple[float, float]:
+        prob = StaticsProblem(maps, ch.mu, su.area, ch.vmax, vacuum=st.vacuum, stroke=s)
+        return max(StaticsSOCP.for_problem(prob).solve().t, 0.0), st.vacuum
+
     fixed = successive_linearisation(
         su.ev.model, su.st0, su.center, ch.dirs, ch.g, choose, ring=su.ring, start_stroke=su.stroke0
     )
+    if peak:
+        fixed = peak_stroke(su.ev.model, su.st0, su.center, ch.dirs, ch.g, fixed, score, ring=su.ring,
+                            s_min=su.stroke0 or 0.0)  # fmt: skip
     return float(fixed.stroke)
 
 
@@ -200,7 +212,7 @@ def optimise_statics(
     mu = float(min(mus))
     free = tuple(k for k in DESIGN_ORDER if bounds[k][1] > bounds[k][0])
     chs = [CaseHold(settings, mu, c, n) for c in CASES]
-    s0 = [start_stroke(ch, start) for ch in chs]
+    s0 = [start_stroke(ch, start, peak=False) for ch in chs]
     t_start = [ch.value(start, s) for ch, s in zip(chs, s0, strict=True)]
     for ch, s, tt in zip(chs, s0, t_start, strict=True):
         ch._nrow = ch.constraints(start, s, tt).size

@@ -128,6 +128,7 @@ class StaticsHolding:
         from graspopt.mechanics.stu.hold import formation_vacuum, successive_linearisation
         from graspopt.mechanics.stu.lip import lip_reach
         from graspopt.mechanics.stu.statics import statics_at_wrap
+        from graspopt.mechanics.stu.stroke_peak import peak_stroke
         from graspopt.planning.planners.stu import load_directions
         from graspopt.planning.stu.socp import StaticsProblem
 
@@ -157,6 +158,14 @@ class StaticsHolding:
             fixed = successive_linearisation(
                 model, fs, wrap.center, dirs, g, choose, moment_balance=True, ring=ring, start_stroke=start
             )
+
+            def score(maps, s):
+                prob = StaticsProblem(maps, self.mu, area, vmax, vacuum=st.vacuum, stroke=s)
+                self.n_solves += 1
+                return max(self._socp(prob).solve().t, 0.0), st.vacuum
+
+            # the best stroke at its own hold state near the fixed point, not below the formed one (as the planner)
+            fixed = peak_stroke(model, fs, wrap.center, dirs, g, fixed, score, ring=ring, s_min=start or 0.0)
             # the winding's states, its first guessed with the hold's joints at their limits (as the planner does:
             # from no guess the first state is not always found)
             locked = fixed.hold.statics.locked

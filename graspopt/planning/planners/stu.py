@@ -17,7 +17,9 @@ Steps (paper 3, issue 10):
    **Successive linearisation** (:mod:`graspopt.mechanics.stu.hold`): the statics are first linearised
    at the wrap, then at the nonlinear hold state (Pinocchio FK, Jacobians, frames and lever arms there)
    that the chosen state produces, re-solved until the stroke changes by <= 1 nm, so the certificate is
-   taken where the hand is. **Formation**: the wire must hold the wrap at the wrap's own wire length
+   taken where the hand is. From that fixed point the **peak stroke** (:mod:`graspopt.mechanics.stu.stroke_peak`):
+   the stroke near it whose own hold state resists the most (or needs the least vacuum), never below the formed
+   reference's stroke (the fixed point misses the kinks where the skin's points lift off: 2.4 % on a study design). **Formation**: the wire must hold the wrap at the wrap's own wire length
    (else :class:`~graspopt.errors.Infeasible`, group ``"hold"``: e.g. the paper's eq. (4) root-bend arc
    with a finite distal stiffness; the default SOHE wrap is the tendon's own shape of the graded board,
    :func:`graspopt.kinematics.wrap.sohe_shape`, which it holds), and every state of the winding from there to the stroke must
@@ -133,6 +135,7 @@ def _plan_stu(problem: Problem, left_out: frozenset[str], budget, reach: float) 
     from graspopt.mechanics.stu import geometry as stu
     from graspopt.mechanics.stu.hold import formation_vacuum, successive_linearisation
     from graspopt.mechanics.stu.statics import statics_at_wrap
+    from graspopt.mechanics.stu.stroke_peak import peak_stroke
     from graspopt.planning.stu.slip_plan import slip_with_body
     from graspopt.planning.stu.socp import StaticsProblem, StaticsSOCP
 
@@ -212,6 +215,19 @@ def _plan_stu(problem: Problem, left_out: frozenset[str], budget, reach: float) 
         if e.group != "hold" or str(e).startswith(problem.name):
             raise
         raise Infeasible(f"{problem.name}: {e}", group="hold") from None
+
+    def score(maps, s: float) -> tuple[float, float]:
+        """The choice's objective at a fixed stroke ``s``: the most load at the task's vacuum, or the least vacuum."""
+        if task.vacuum is None:
+            need = solved("peak_need", StaticsProblem(maps, objective="min_vacuum", force=sf * req, stroke=s,
+                                                      fix_stroke=True, **common)).vacuum  # fmt: skip
+            return -need, min(need, grip.vacuum_max)
+        return solved("peak", StaticsProblem(maps, vacuum=task.vacuum, stroke=s, **common)).t, task.vacuum
+
+    # the best stroke at its own hold state near the fixed point (graspopt.mechanics.stu.stroke_peak), wound from the
+    # open hand past the formed one
+    budget.check("the peak stroke")
+    fixed = peak_stroke(model, st, wrap.center, dirs, gravity, fixed, score, s_min=ref.stroke, **kw)
     maps, nl, vacuum, stroke, relin = fixed.maps, fixed.hold, fixed.vacuum, fixed.stroke, fixed.iterations
     if task.vacuum is None and fixed.jump:  # the fixed point ended at a jump of the choice: the state is certified at
         # its hold's own stroke, with the least vacuum there
