@@ -31,6 +31,7 @@ A = {
 #: there, but close, since with the skin in contact the force falls to 0 within a few per cent of it (design B at
 #: R_min: 0.75 N at 0.95, 0 N at 0.9); and past the formed reference's stroke (the constraints' last row: design A
 #: at R_min forms at 3.875 mm, 0.993 of its fixed point), halfway from there where the fraction would fall below it
+#: (where the fixed point itself lies below the formed stroke, the fraction as before)
 STROKE_FRACTION = 0.98
 B = {**A, "s": 0.0412, "theta": 2.31, "length": 0.0917, "l_end": 0.0143, "cup_radius": 0.0041, "cup_pitch": 0.0171}
 
@@ -42,12 +43,14 @@ def _check(case, x, n=4, tol=1e-4, step=1e-5):
     ch = CaseHold(SETTINGS, 0.35, case, n)
     s_fix, s_ref = start_stroke(ch, x), ch.setup(x).stroke0
     s = STROKE_FRACTION * s_fix  # off the stroke's optimum (a kink of the force in s)
-    if s <= s_ref:  # past the formed stroke (the last row), off both
-        s = s_ref + 0.5 * abs(s_fix - s_ref)
+    if s <= s_ref < s_fix:  # past the formed stroke (the last row), off both
+        s = 0.5 * (s_ref + s_fix)
     t = 0.8 * ch.value(x, s)
     assert t > 0
     g, J = ch.jacobian(x, s, t)
-    assert np.all(g > 0)
+    # the cones hold t; the last row (s >= the formed stroke) is negative where the study's own stroke lies below the
+    # formed one (design B at R_max: 0.0075 mm against 0.2366 mm; past it the force is 0), and checked all the same
+    assert np.all(g[:-1] > 0)
     for i, k in enumerate((*DESIGN_ORDER, "stroke", "t")):
         if k == "stroke":
             h = 1e-7
@@ -130,3 +133,29 @@ def test_case_hold_is_the_study_model():
         held = sh.hold(spec, case_radius(A, 4, case, SETTINGS), mode, model)
         assert held > 0.05, case  # a case that holds (not a comparison of zeros)
         assert CaseHold(SETTINGS, 0.35, case, 4).value(A, sh.stroke) == pytest.approx(held, rel=1e-6), case
+
+
+@pytest.mark.slow
+def test_peak_force_gradient_against_finite_differences(monkeypatch):
+    """The study's own value, the force at the peak stroke ``H*(x)`` (the design NLP's constraint,
+    graspopt.design.stu.optimize_peak): its gradient from the two branches' envelope gradients at the kink, against
+    central differences of ``H*`` re-solved (closing, fixed point, peak search) at ``x ± h``. The peak search is run
+    to 0.1 nm of stroke here (its 0.2 µm tolerance puts up to 1e-4 N of noise on a peak falling 0.5 N/mm either
+    side). At R_max of the design the NLP test reaches (the peak where the skin's points in contact go from 6 to 4);
+    to 2 % of each derivative plus 1e-3 N per rad or m (measured: θ -0.0646 against -0.0655 N/rad, l_end 4.387
+    against 4.374 N/m)."""
+    from graspopt.design.stu.hold_grad import DESIGN_ORDER, CaseHold
+    from graspopt.mechanics.stu import stroke_peak
+
+    monkeypatch.setattr(stroke_peak, "TOL_M", 1e-10)
+    x = {**A, "theta": 2.063, "l_end": 0.02022}
+    ch = CaseHold(SETTINGS, 0.35, "bohe_rmax", 4)
+    free = ("theta", "l_end")
+    H, g = ch.peak_gradient(x, free)
+    assert H > 0
+    for k in free:
+        i = DESIGN_ORDER.index(k)
+        h = 1e-4 * x[k]
+        fd = (ch.peak({**x, k: x[k] + h})[1] - ch.peak({**x, k: x[k] - h})[1]) / (2 * h)
+        assert abs(g[i] - fd) <= 0.02 * abs(fd) + 1e-3, (k, g[i], fd)
+        assert abs(fd) > 1e-2  # the design moves the force (not a check of zeros)

@@ -32,17 +32,11 @@ L_ENDS = (0.0171, 0.0187, 0.0203, 0.0219)
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(
-    strict=True,
-    reason="finding (issue 26 point 3): IPOPT does not converge robustly. The constraints are piecewise smooth in the "
-    "design and the stroke (the hold's skin contacts and joint limits change along them; the R_max force peaks at such "
-    "a kink). With the strokes bounded below by the formed one and the adaptive barrier: from the fixed-point study's "
-    "grid (hold 0.18755 N, start theta 2.1, l_end 21.9 mm) the first solve converged in 38 iterations (ratio 40.24), "
-    "the second, asking R_max 2.4 % more, ended verified (38.30) at the 60-iteration limit; from this grid (the peak "
-    "stroke: hold 0.18890 N, start theta 2.05, l_end 20.3 mm) the first solve stops at 60 iterations at theta 2.1, "
-    "l_end 20.20 mm, ratio 40.99, holding 0.1865 N (this test stops each solve at 30)",
-)
 def test_statics_optimum_is_no_worse_than_the_grid_around_it():
+    """The default (peak) formulation converges (measured: Solve_Succeeded in 38 iterations, size ratio 39.42 against
+    the grid's 38.74, re-scored 0.18909 N against 0.18890 N kept). The epigraph formulation (the strokes and forces
+    as variables) did not on this problem: from this start it stopped at 60 iterations, ratio 40.99, holding
+    0.1865 N, unverified; its optimum lies on the kink of the hold where the skin's contacts change."""
     from graspopt.design.stu.geometry import closed_forms
     from graspopt.design.stu.optimize_statics import optimise_statics, rescore
 
@@ -66,7 +60,8 @@ def test_statics_optimum_is_no_worse_than_the_grid_around_it():
     bounds = {k: (v, v) for k, v in BASE.items()}
     bounds["theta"] = (min(THETAS), max(THETAS))
     bounds["l_end"] = (min(L_ENDS), max(L_ENDS))
-    run = optimise_statics(SETTINGS, MUS, x0, 4, bounds, hold_min, max_iter=30)
+    run = optimise_statics(SETTINGS, MUS, x0, 4, bounds, hold_min, max_iter=60)
+    assert run["formulation"] == "peak"
     assert run["ipopt_success"], run["ipopt_status"]
     assert run["verified"], run
     # the study's model (its own stroke choice and the formation check) on the optimum, and the closed-form ratio

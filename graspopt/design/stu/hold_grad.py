@@ -66,8 +66,21 @@ import numpy as np
 
 from graspopt.errors import GraspOptError
 
-__all__ = ["CaseHold", "DESIGN_ORDER", "STATE_STEP", "DESIGN_STEP", "case_radius"]
+__all__ = [
+    "CaseHold",
+    "CASES",
+    "DESIGN_ORDER",
+    "STATE_STEP",
+    "DESIGN_STEP",
+    "PEAK_BRANCH_STEP",
+    "case_radius",
+    "rescore",
+    "start_stroke",
+]
 
+#: the study's three cases (BOHE at R_max^BOHE and R_min^BOHE, SOHE at R^SOHE) and their grasp modes
+CASES = ("bohe_rmax", "bohe_rmin", "sohe")
+_MODES = {"bohe_rmax": "bohe", "bohe_rmin": "bohe", "sohe": "sohe"}
 #: the continuous design parameters (SI field names), the gradient's order
 DESIGN_ORDER = ("s", "theta", "length", "l_end", "root_bend_length", "cup_radius", "cup_pitch")
 #: central-difference steps: the state (q [rad], u [m, rad], λ [N]) and the design (relative to the value). The
@@ -81,6 +94,9 @@ DESIGN_ORDER = ("s", "theta", "length", "l_end", "root_bend_length", "cup_radius
 STATE_STEP = 1e-8
 DESIGN_STEP = 1e-7
 _TOL = 1e-10  # the hold states are solved this tight (the residual's scaled norm)
+#: [m] the branches' gradients of :meth:`CaseHold.peak_gradient` are taken this far either side of the peak stroke
+#: (chosen: 10x the peak search's tolerance, 0.4 % of the R_max case's stroke)
+PEAK_BRANCH_STEP = 2e-6
 
 
 def case_radius(x: dict[str, float], n: int, case: str, settings: Any) -> float:
@@ -341,6 +357,76 @@ class CaseHold:
         zeta = np.asarray(clarabel.DefaultSolver(P, c, A, b, cones, opts).solve().z)
         d = zeta @ self._dsigma(x, s, t, free, state)  # dp* = -ζᵀdσ for p* = -H
         return t, d[: len(DESIGN_ORDER)], float(d[-2])
+
+    # -- the study's own value: the force at the peak stroke ------------------------------------------------
+    def peak(self, x: dict[str, float]) -> tuple[float, float]:
+        """``(s*, H*(x))``: the study's stroke for ``x`` (the successive linearisation's fixed point, then the peak
+        stroke near it: :mod:`graspopt.mechanics.stu.stroke_peak`) and the force there; ``(nan, 0)`` where no hold
+        state or grasp state exists."""
+        try:
+            s = start_stroke(self, x, peak=True)
+        except GraspOptError:
+            return math.nan, 0.0
+        return s, self.value(x, s)
+
+    def peak_gradient(
+        self, x: dict[str, float], free: tuple[str, ...] = DESIGN_ORDER, *, step: float = PEAK_BRANCH_STEP
+    ) -> tuple[float, np.ndarray]:
+        """``(H*, dH*/dx (7,))`` of :meth:`peak`. The peak is a kink between two branches of ``H(x, s)`` in the
+        stroke, the left rising (``a = ∂H_L/∂s > 0``), the right falling (``b < 0``); the peak stroke moves with the
+        design where they cross, so ``dH*/dx = (b ∂H_L/∂x - a ∂H_R/∂x) / (b - a)``, each branch's gradient by the
+        envelope theorem (:meth:`force_gradient`) at ``s* ∓ step``. Where the two slopes do not bracket the peak (a
+        smooth maximum), the mean of the two gradients. 0 where ``H* = 0``."""
+        s, H = self.peak(x)
+        if H <= 0.0 or not math.isfinite(s):
+            return 0.0, np.zeros(len(DESIGN_ORDER))
+        _, gl, a = self.force_gradient(x, s - step, free)
+        _, gr, b = self.force_gradient(x, s + step, free)
+        if a > 0.0 > b:
+            return H, (b * gl - a * gr) / (b - a)
+        return H, 0.5 * (gl + gr)
+
+
+def start_stroke(ch: CaseHold, x: dict[str, float], *, peak: bool = True) -> float:
+    """[m] the stroke the study's model chooses for ``x`` (the successive linearisation's fixed point, then the best
+    stroke at its own hold state near it: :mod:`graspopt.mechanics.stu.stroke_peak`); ``peak = False``: the fixed
+    point itself (the NLP's start: off the kink at the peak, where the constraints' derivative in the stroke
+    jumps)."""
+    from graspopt.mechanics.stu.hold import successive_linearisation
+    from graspopt.mechanics.stu.stroke_peak import peak_stroke
+    from graspopt.planning.stu.socp import StaticsProblem, StaticsSOCP
+
+    su = ch.setup(x)
+    st = ch.settings
+
+    def choose(maps: Any) -> tuple[float, float]:
+        prob = StaticsProblem(maps, ch.mu, su.area, ch.vmax, vacuum=st.vacuum, stroke=None)
+        return st.vacuum, max(StaticsSOCP.for_problem(prob).solve().stroke, 0.0)
+
+    def score(maps: Any, s: float) -> tuple[float, float]:
+        prob = StaticsProblem(maps, ch.mu, su.area, ch.vmax, vacuum=st.vacuum, stroke=s)
+        return max(StaticsSOCP.for_problem(prob).solve().t, 0.0), st.vacuum
+
+    fixed = successive_linearisation(
+        su.ev.model, su.st0, su.center, ch.dirs, ch.g, choose, ring=su.ring, start_stroke=su.stroke0
+    )
+    if peak:
+        fixed = peak_stroke(su.ev.model, su.st0, su.center, ch.dirs, ch.g, fixed, score, ring=su.ring,
+                            s_min=su.stroke0 or 0.0)  # fmt: skip
+    return float(fixed.stroke)
+
+
+def rescore(settings: Any, mus: list[float], x: dict[str, float], n: int) -> dict[str, float]:
+    """The study's model on design ``x``: per case the holding force of :class:`StaticsHolding` [N], and the least."""
+    from graspopt.design.stu.statics import StaticsHolding
+    from graspopt.kinematics.model import stu_model
+
+    h = StaticsHolding(settings, mus)
+    spec = _spec(x, n)
+    model = stu_model(spec)
+    out = {c: h.hold(spec, case_radius(x, n, c, settings), _MODES[c], model) for c in CASES}
+    out["holding_force_n"] = min(out.values())
+    return out
 
 
 def _blocks(socp: Any) -> tuple[int, list[tuple[int, int]]]:

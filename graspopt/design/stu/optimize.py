@@ -305,7 +305,7 @@ def _optimise_statics(
     return {
         "status": "ok" if good else "not-verified",
         "method": "CasADi + IPOPT on the full statics (implicit differentiation of the hold equations), "
-        "from the best grid point",
+        f"{run.get('formulation', 'epigraph')} formulation, from the best grid point",
         "hold_min_n": hold_min,
         "params": run["params"],
         "outputs": outputs,

@@ -1,6 +1,11 @@
 """CasADi + IPOPT design optimisation of the STU hand on the full statics (``method = "statics"``).
 
-Problem (the cup-set count ``n`` fixed, the start's)::
+Two formulations (:func:`optimise_statics`'s ``formulation``): ``"peak"``, the default, constrains the study's own
+value, the force at the peak stroke (:mod:`graspopt.design.stu.optimize_peak`); ``"epigraph"``, below, makes the
+strokes and forces variables. The epigraph form's optimum sits on the kink of the hold (its skin contacts change
+there), where IPOPT did not converge in 60 iterations on the test's problem; the peak form converged in 38.
+
+The epigraph problem (the cup-set count ``n`` fixed, the start's)::
 
     maximise    log R_max^BOHE(x) - log R^SOHE(x, beta)                        (size ratio, eqs. 2, 5)
     over        x = (s, theta, l, l_end, l_x2, r_cup, pitch) within the study's [parameters] bounds,
@@ -39,14 +44,22 @@ from typing import Any
 import numpy as np
 
 from graspopt.design.stu.geometry import feasibility_rows
-from graspopt.design.stu.hold_grad import DESIGN_ORDER, CaseHold, case_radius
-from graspopt.errors import GraspOptError
+from graspopt.design.stu.hold_grad import CASES, DESIGN_ORDER, CaseHold, rescore, start_stroke
+from graspopt.errors import GraspOptError, InvalidInput
 
-__all__ = ["optimise_statics", "start_stroke", "rescore", "CASES", "MAX_ITER", "ROUNDS", "IPOPT_OPTIONS"]
+__all__ = [
+    "optimise_statics",
+    "start_stroke",
+    "rescore",
+    "CASES",
+    "MAX_ITER",
+    "ROUNDS",
+    "IPOPT_OPTIONS",
+    "FORMULATIONS",
+]
 
 log = logging.getLogger(__name__)
 
-CASES = ("bohe_rmax", "bohe_rmin", "sohe")
 #: IPOPT iterations at most (each evaluates the three cases' Jacobians: about 5 s on the reference host with six
 #: free parameters; there IPOPT converged in 87 iterations, 469 s, the size ratio from 40.2 to 79.2, verified)
 MAX_ITER = 100
@@ -59,7 +72,8 @@ HOLD_MARGIN = 1e-3
 #: study's stroke against 0.1877 N at the NLP's, 2.4 %, on design (θ 2.0, l_end 18.9 mm) at R_max), the NLP is
 #: solved again from its optimum asking that case for ``H`` times that gap
 ROUNDS = 3
-_MODES = {"bohe_rmax": "bohe", "bohe_rmin": "bohe", "sohe": "sohe"}
+#: the NLP's formulations (:func:`optimise_statics`)
+FORMULATIONS = ("peak", "epigraph")
 #: IPOPT's options over its defaults. The cone rows are piecewise smooth in the design and the stroke (the hold's
 #: active contacts and joint limits change along them); on the test's two-parameter problem (tests/
 #: test_design_stu_statics_opt.py, its start before the peak stroke and before the formed-stroke row) IPOPT's
@@ -67,49 +81,6 @@ _MODES = {"bohe_rmax": "bohe", "bohe_rmin": "bohe", "sohe": "sohe"}
 #: the primal infeasibility jumping to 17-26; these converged in 14, 9 and 7 iterations over its three rounds (SR1
 #: updates alone in 37). With the formed-stroke row: 38 iterations, then 60 without convergence (the test's reason)
 IPOPT_OPTIONS = {"mu_strategy": "adaptive", "limited_memory_max_history": 20, "nlp_scaling_method": "none"}
-
-
-def start_stroke(ch: CaseHold, x: dict[str, float], *, peak: bool = True) -> float:
-    """[m] the stroke the study's model chooses for ``x`` (the successive linearisation's fixed point, then the best
-    stroke at its own hold state near it: :mod:`graspopt.mechanics.stu.stroke_peak`); ``peak = False``: the fixed
-    point itself (the NLP's start: off the kink at the peak, where the constraints' derivative in the stroke
-    jumps)."""
-    from graspopt.mechanics.stu.hold import successive_linearisation
-    from graspopt.mechanics.stu.stroke_peak import peak_stroke
-    from graspopt.planning.stu.socp import StaticsProblem, StaticsSOCP
-
-    su = ch.setup(x)
-    st = ch.settings
-
-    def choose(maps: Any) -> tuple[float, float]:
-        prob = StaticsProblem(maps, ch.mu, su.area, ch.vmax, vacuum=st.vacuum, stroke=None)
-        return st.vacuum, max(StaticsSOCP.for_problem(prob).solve().stroke, 0.0)
-
-    def score(maps: Any, s: float) -> tuple[float, float]:
-        prob = StaticsProblem(maps, ch.mu, su.area, ch.vmax, vacuum=st.vacuum, stroke=s)
-        return max(StaticsSOCP.for_problem(prob).solve().t, 0.0), st.vacuum
-
-    fixed = successive_linearisation(
-        su.ev.model, su.st0, su.center, ch.dirs, ch.g, choose, ring=su.ring, start_stroke=su.stroke0
-    )
-    if peak:
-        fixed = peak_stroke(su.ev.model, su.st0, su.center, ch.dirs, ch.g, fixed, score, ring=su.ring,
-                            s_min=su.stroke0 or 0.0)  # fmt: skip
-    return float(fixed.stroke)
-
-
-def rescore(settings: Any, mus: list[float], x: dict[str, float], n: int) -> dict[str, float]:
-    """The study's model on design ``x``: per case the holding force of :class:`StaticsHolding` [N], and the least."""
-    from graspopt.design.stu.hold_grad import _spec
-    from graspopt.design.stu.statics import StaticsHolding
-    from graspopt.kinematics.model import stu_model
-
-    h = StaticsHolding(settings, mus)
-    spec = _spec(x, n)
-    model = stu_model(spec)
-    out = {c: h.hold(spec, case_radius(x, n, c, settings), _MODES[c], model) for c in CASES}
-    out["holding_force_n"] = min(out.values())
-    return out
 
 
 def _callbacks(cases: list[CaseHold], free: tuple[str, ...]) -> list[Any]:
@@ -199,10 +170,23 @@ def optimise_statics(
     *,
     max_iter: int = MAX_ITER,
     ipopt_options: dict[str, Any] | None = None,
+    formulation: str = "peak",
 ) -> dict[str, Any]:
     """Optimise from ``start`` (SI fields) with ``n`` cup sets inside ``bounds`` (SI, per field) keeping
     ``hold_min`` [N]; returns the run's report (SI params; ``verified`` as in the module docstring).
-    ``ipopt_options``: IPOPT options over the defaults (``{"mu_strategy": "adaptive"}`` ...)."""
+    ``ipopt_options``: IPOPT options over :data:`IPOPT_OPTIONS`. ``formulation``: ``"peak"`` (default) the NLP on
+    the study's own value, the force at the peak stroke (:mod:`graspopt.design.stu.optimize_peak`); ``"epigraph"``
+    the strokes and forces as variables and the SOCP's cones as constraints (this module's docstring)."""
+    if formulation not in FORMULATIONS:
+        raise InvalidInput(
+            f"optimise_statics: formulation = {formulation!r}: expected one of {', '.join(FORMULATIONS)}",
+            key="formulation",
+        )
+    if formulation == "peak":
+        from graspopt.design.stu.optimize_peak import optimise_peak
+
+        return optimise_peak(settings, mus, start, n, bounds, hold_min, max_iter=max_iter,
+                             ipopt_options={**IPOPT_OPTIONS, **(ipopt_options or {})}, hold_margin=HOLD_MARGIN)  # fmt: skip
     import casadi as ca
 
     from graspopt.design.stu.geometry import closed_forms
@@ -314,6 +298,7 @@ def optimise_statics(
                  np.round(gaps, 4))  # fmt: skip
     return {
         "cup_sets": n,
+        "formulation": "epigraph",
         "ipopt_status": stats.get("return_status"),
         "ipopt_success": bool(stats.get("success")),
         "iterations": int(stats.get("iter_count", -1)),
