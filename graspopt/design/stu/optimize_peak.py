@@ -33,8 +33,9 @@ from typing import Any
 
 import numpy as np
 
-from graspopt.design.stu.geometry import feasibility_rows
 from graspopt.design.stu.hold_grad import CASES, DESIGN_ORDER, CaseHold, rescore
+from graspopt.design.stu.nlp_common import SCALE, jacobian_callback, size_ratio_nlp
+from graspopt.design.stu.nlp_common import ipopt_options as nlp_ipopt_options
 
 __all__ = ["optimise_peak"]
 
@@ -42,62 +43,17 @@ log = logging.getLogger(__name__)
 
 
 def _callbacks(cases: list[CaseHold], free: tuple[str, ...]) -> list[Any]:
-    import casadi as ca
+    """Per case ``H*`` of ``x`` (7,) SI and its gradient (:func:`_value`)."""
 
-    def at(v: Any) -> dict[str, float]:
-        a = np.array(v).ravel()
-        return {k: float(a[i]) for i, k in enumerate(DESIGN_ORDER)}
+    def at(v: np.ndarray) -> dict[str, float]:
+        return {k: float(v[i]) for i, k in enumerate(DESIGN_ORDER)}
 
-    class Jac(ca.Callback):
-        def __init__(self, name: str, ch: CaseHold, cache: dict) -> None:
-            ca.Callback.__init__(self)
-            self.ch, self.cache = ch, cache
-            self.construct(name, {})
-
-        def get_n_in(self) -> int:
-            return 2
-
-        def get_n_out(self) -> int:
-            return 1
-
-        def get_sparsity_in(self, i: int) -> Any:
-            return ca.Sparsity.dense(7, 1) if i == 0 else ca.Sparsity.dense(1, 1)
-
-        def get_sparsity_out(self, i: int) -> Any:
-            return ca.Sparsity.dense(1, 7)
-
-        def eval(self, arg: Any) -> list[Any]:
-            return [_value(self.ch, at(arg[0]), self.cache, free, jac=True)[1].reshape(1, 7)]
-
-    class Cons(ca.Callback):
-        def __init__(self, name: str, ch: CaseHold) -> None:
-            ca.Callback.__init__(self)
-            self.ch, self.cache = ch, {}
-            self.construct(name, {"enable_fd": False})
-
-        def get_n_in(self) -> int:
-            return 1
-
-        def get_n_out(self) -> int:
-            return 1
-
-        def get_sparsity_in(self, i: int) -> Any:
-            return ca.Sparsity.dense(7, 1)
-
-        def get_sparsity_out(self, i: int) -> Any:
-            return ca.Sparsity.dense(1, 1)
-
-        def eval(self, arg: Any) -> list[Any]:
-            return [_value(self.ch, at(arg[0]), self.cache, free, jac=False)[0]]
-
-        def has_jacobian(self) -> bool:
-            return True
-
-        def get_jacobian(self, name: str, inames: Any, onames: Any, opts: Any) -> Any:
-            self.jac = Jac(name, self.ch, self.cache)  # kept alive with its parent
-            return self.jac
-
-    return [Cons(f"peak_{ch.case}", ch) for ch in cases]
+    out = []
+    for ch in cases:
+        cache: dict = {}
+        out.append(jacobian_callback(f"peak_{ch.case}", 7, 1,
+                                     lambda v, jac, ch=ch, cache=cache: _value(ch, at(v), cache, free, jac=jac)))  # fmt: skip
+    return out
 
 
 def _value(ch: CaseHold, x: dict[str, float], cache: dict, free: tuple[str, ...], *, jac: bool) -> tuple[float, Any]:
@@ -147,41 +103,15 @@ def optimise_peak(
     s_start = [ch.peak(start) for ch in chs]
     cbs = _callbacks(chs, free)
 
-    scale = np.array([1e-3, 1.0, 1e-3, 1e-3, 1e-3, 1e-3, 1e-3])  # mm / rad decision variables
-    X = ca.MX.sym("x", 7)
-    beta = ca.MX.sym("beta")
-    v = {k: X[i] * scale[i] for i, k in enumerate(DESIGN_ORDER)}
-    s_, theta, length, l_end = v["s"], v["theta"], v["length"], v["l_end"]
-    lx2, rc, pitch = v["root_bend_length"], v["cup_radius"], v["cup_pitch"]
-    h = theta / 2
-    r_max = (s_ / (2 * ca.sin(h)) + length - l_end) * ca.tan(h)
-    r_min = (s_ + 2 * length * ca.sin(h)) / (2 * ca.cos(h) + theta * ca.sin(h))
-    rr = 2 * lx2 / (theta + beta)
-    g4 = s_ / 2 - rr * ca.cos(h) + rr * ca.cos(beta / 2) - (length - lx2) * ca.sin(beta / 2)
-    r_sohe = l_end * ca.tan(beta / 2)
-    g = [g4 * 1e3]
-    lbg, ubg = [0.0], [0.0]
-    feas = feasibility_rows(settings, rc, l_end, pitch, length, n, lx2, r_min, h, r_sohe)
-    g += feas
-    lbg += [0.0] * len(feas)
-    ubg += [ca.inf] * len(feas)
-    xs = ca.vertcat(*[X[i] * scale[i] for i in range(7)])
+    geo = size_ratio_nlp(settings, n)
+    scale = SCALE
+    g, lbg, ubg = list(geo.g), list(geo.lbg), list(geo.ubg)
     for cb in cbs:
-        g.append(cb(xs))
+        g.append(cb(geo.xs))
         lbg.append(hold_min * (1 + hold_margin))
         ubg.append(ca.inf)
-    nlp = {"x": ca.vertcat(X, beta), "f": -(ca.log(r_max) - ca.log(r_sohe)), "g": ca.vertcat(*g)}
-    opts = {
-        "ipopt.print_level": 0,
-        "print_time": False,
-        "ipopt.sb": "yes",
-        "ipopt.hessian_approximation": "limited-memory",
-        "ipopt.max_iter": int(max_iter),
-        "ipopt.tol": 1e-6,
-        "ipopt.constr_viol_tol": 1e-8,
-        "ipopt.bound_relax_factor": 0.0,  # the parameters stay inside the study's bounds
-    }
-    opts.update({f"ipopt.{k}": val for k, val in ipopt_options.items()})
+    nlp = {"x": ca.vertcat(geo.X, geo.beta), "f": geo.f, "g": ca.vertcat(*g)}
+    opts = nlp_ipopt_options(max_iter, ipopt_options)
     solver = ca.nlpsol("stu_design_peak", "ipopt", nlp, opts)
 
     def forms(x: dict[str, float]) -> Any:

@@ -43,8 +43,9 @@ from typing import Any
 
 import numpy as np
 
-from graspopt.design.stu.geometry import feasibility_rows
 from graspopt.design.stu.hold_grad import CASES, DESIGN_ORDER, CaseHold, rescore, start_stroke
+from graspopt.design.stu.nlp_common import SCALE, jacobian_callback, size_ratio_nlp
+from graspopt.design.stu.nlp_common import ipopt_options as nlp_ipopt_options
 from graspopt.errors import GraspOptError, InvalidInput
 
 __all__ = [
@@ -84,58 +85,13 @@ IPOPT_OPTIONS = {"mu_strategy": "adaptive", "limited_memory_max_history": 20, "n
 
 
 def _callbacks(cases: list[CaseHold], free: tuple[str, ...]) -> list[Any]:
-    import casadi as ca
-
-    class Jac(ca.Callback):
-        def __init__(self, name: str, ch: CaseHold, nrow: int, cache: dict) -> None:
-            ca.Callback.__init__(self)
-            self.ch, self.nrow, self.cache = ch, nrow, cache
-            self.construct(name, {})
-
-        def get_n_in(self) -> int:
-            return 2
-
-        def get_n_out(self) -> int:
-            return 1
-
-        def get_sparsity_in(self, i: int) -> Any:
-            return ca.Sparsity.dense(9, 1) if i == 0 else ca.Sparsity.dense(self.nrow, 1)
-
-        def get_sparsity_out(self, i: int) -> Any:
-            return ca.Sparsity.dense(self.nrow, 9)
-
-        def eval(self, arg: Any) -> list[Any]:
-            return [_eval(self.ch, np.array(arg[0]).ravel(), self.cache, free, jac=True)[1]]
-
-    class Cons(ca.Callback):
-        def __init__(self, name: str, ch: CaseHold, nrow: int) -> None:
-            ca.Callback.__init__(self)
-            self.ch, self.nrow, self.cache = ch, nrow, {}
-            self.construct(name, {"enable_fd": False})
-
-        def get_n_in(self) -> int:
-            return 1
-
-        def get_n_out(self) -> int:
-            return 1
-
-        def get_sparsity_in(self, i: int) -> Any:
-            return ca.Sparsity.dense(9, 1)
-
-        def get_sparsity_out(self, i: int) -> Any:
-            return ca.Sparsity.dense(self.nrow, 1)
-
-        def eval(self, arg: Any) -> list[Any]:
-            return [_eval(self.ch, np.array(arg[0]).ravel(), self.cache, free, jac=False)[0]]
-
-        def has_jacobian(self) -> bool:
-            return True
-
-        def get_jacobian(self, name: str, inames: Any, onames: Any, opts: Any) -> Any:
-            self.jac = Jac(name, self.ch, self.nrow, self.cache)  # kept alive with its parent
-            return self.jac
-
-    return [Cons(f"hold_{ch.case}", ch, ch._nrow) for ch in cases]
+    """Per case the rows ``g`` of ``(x (7), s, t)`` SI and their Jacobian (:func:`_eval`)."""
+    out = []
+    for ch in cases:
+        cache: dict = {}
+        out.append(jacobian_callback(f"hold_{ch.case}", 9, ch._nrow,
+                                     lambda v, jac, ch=ch, cache=cache: _eval(ch, v, cache, free, jac=jac)))  # fmt: skip
+    return out
 
 
 def _eval(ch: CaseHold, v: np.ndarray, cache: dict, free: tuple[str, ...], *, jac: bool) -> tuple[Any, Any]:
@@ -202,46 +158,19 @@ def optimise_statics(
         ch._nrow = ch.constraints(start, s, tt).size
     cbs = _callbacks(chs, free)
 
-    scale = np.array([1e-3, 1.0, 1e-3, 1e-3, 1e-3, 1e-3, 1e-3])  # mm / rad decision variables
-    X = ca.MX.sym("x", 7)
-    beta = ca.MX.sym("beta")
+    geo = size_ratio_nlp(settings, n)
+    scale, X, beta = SCALE, geo.X, geo.beta
     S = ca.MX.sym("s", 3)  # [mm]
     T = ca.MX.sym("t", 3)  # [N]
-    v = {k: X[i] * scale[i] for i, k in enumerate(DESIGN_ORDER)}
-    s_, theta, length, l_end = v["s"], v["theta"], v["length"], v["l_end"]
-    lx2, rc, pitch = v["root_bend_length"], v["cup_radius"], v["cup_pitch"]
-    h = theta / 2
-    r_max = (s_ / (2 * ca.sin(h)) + length - l_end) * ca.tan(h)
-    r_min = (s_ + 2 * length * ca.sin(h)) / (2 * ca.cos(h) + theta * ca.sin(h))
-    rr = 2 * lx2 / (theta + beta)
-    g4 = s_ / 2 - rr * ca.cos(h) + rr * ca.cos(beta / 2) - (length - lx2) * ca.sin(beta / 2)
-    r_sohe = l_end * ca.tan(beta / 2)
-    g = [g4 * 1e3]
-    lbg, ubg = [0.0], [0.0]
-    feas = feasibility_rows(settings, rc, l_end, pitch, length, n, lx2, r_min, h, r_sohe)
-    g += feas
-    lbg += [0.0] * len(feas)
-    ubg += [ca.inf] * len(feas)
-    xs = ca.vertcat(*[X[i] * scale[i] for i in range(7)])
+    g, lbg, ubg = list(geo.g), list(geo.lbg), list(geo.ubg)
     for k, cb in enumerate(cbs):
-        gk = cb(ca.vertcat(xs, S[k] * 1e-3, T[k]))
+        gk = cb(ca.vertcat(geo.xs, S[k] * 1e-3, T[k]))
         g.append(gk)
         lbg += [0.0] * chs[k]._nrow
         ubg += [ca.inf] * chs[k]._nrow
     z = ca.vertcat(X, beta, S, T)
-    nlp = {"x": z, "f": -(ca.log(r_max) - ca.log(r_sohe)), "g": ca.vertcat(*g)}
-    opts = {
-        "ipopt.print_level": 0,
-        "print_time": False,
-        "ipopt.sb": "yes",
-        "ipopt.hessian_approximation": "limited-memory",
-        "ipopt.max_iter": int(max_iter),
-        "ipopt.tol": 1e-6,
-        "ipopt.constr_viol_tol": 1e-8,
-        "ipopt.bound_relax_factor": 0.0,  # the parameters stay inside the study's bounds
-        **{f"ipopt.{k}": v for k, v in IPOPT_OPTIONS.items()},
-    }
-    opts.update({f"ipopt.{k}": v for k, v in (ipopt_options or {}).items()})
+    nlp = {"x": z, "f": geo.f, "g": ca.vertcat(*g)}
+    opts = nlp_ipopt_options(max_iter, {**IPOPT_OPTIONS, **(ipopt_options or {})})
     solver = ca.nlpsol("stu_design_statics", "ipopt", nlp, opts)
     d0 = closed_forms(
         {**{k: np.array([val]) for k, val in start.items()}, "cup_sets": np.array([float(n)])},
