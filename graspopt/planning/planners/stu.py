@@ -19,7 +19,8 @@ Steps (paper 3, issue 10):
    that the chosen state produces, re-solved until the stroke changes by <= 1 nm, so the certificate is
    taken where the hand is. From that fixed point the **peak stroke** (:mod:`graspopt.mechanics.stu.stroke_peak`):
    the stroke near it whose own hold state resists the most (or needs the least vacuum), never below the formed
-   reference's stroke (the fixed point misses the kinks where the skin's points lift off: 2.4 % on a study design). **Formation**: the wire must hold the wrap at the wrap's own wire length
+   reference's stroke (the fixed point misses the kinks where the skin's points lift off: 2.4 % on a study design).
+   **Formation**: the wire must hold the wrap at the wrap's own wire length
    (else :class:`~graspopt.errors.Infeasible`, group ``"hold"``: e.g. the paper's eq. (4) root-bend arc
    with a finite distal stiffness; the default SOHE wrap is the tendon's own shape of the graded board,
    :func:`graspopt.kinematics.wrap.sohe_shape`, which it holds), and every state of the winding from there to the stroke must
