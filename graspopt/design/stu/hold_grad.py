@@ -370,14 +370,20 @@ class CaseHold:
         return s, self.value(x, s)
 
     def peak_gradient(
-        self, x: dict[str, float], free: tuple[str, ...] = DESIGN_ORDER, *, step: float = PEAK_BRANCH_STEP
+        self,
+        x: dict[str, float],
+        free: tuple[str, ...] = DESIGN_ORDER,
+        *,
+        step: float = PEAK_BRANCH_STEP,
+        at: tuple[float, float] | None = None,
     ) -> tuple[float, np.ndarray]:
         """``(H*, dH*/dx (7,))`` of :meth:`peak`. The peak is a kink between two branches of ``H(x, s)`` in the
         stroke, the left rising (``a = ∂H_L/∂s > 0``), the right falling (``b < 0``); the peak stroke moves with the
         design where they cross, so ``dH*/dx = (b ∂H_L/∂x - a ∂H_R/∂x) / (b - a)``, each branch's gradient by the
         envelope theorem (:meth:`force_gradient`) at ``s* ∓ step``. Where the two slopes do not bracket the peak (a
-        smooth maximum), the mean of the two gradients. 0 where ``H* = 0``."""
-        s, H = self.peak(x)
+        smooth maximum), the mean of the two gradients. 0 where ``H* = 0``. ``at``: :meth:`peak` of ``x`` if already
+        computed."""
+        s, H = self.peak(x) if at is None else at
         if H <= 0.0 or not math.isfinite(s):
             return 0.0, np.zeros(len(DESIGN_ORDER))
         _, gl, a = self.force_gradient(x, s - step, free)

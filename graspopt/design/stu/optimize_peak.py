@@ -57,23 +57,26 @@ def _callbacks(cases: list[CaseHold], free: tuple[str, ...]) -> list[Any]:
 
 
 def _value(ch: CaseHold, x: dict[str, float], cache: dict, free: tuple[str, ...], *, jac: bool) -> tuple[float, Any]:
-    """``(H*, dH*/dx)`` at ``x``, cached per point (the value alone where ``jac`` is false)."""
+    """``(H*, dH*/dx)`` at ``x``, cached per point (the value alone where ``jac`` is false; the Jacobian at a point
+    whose value is cached reuses its peak)."""
     from graspopt.errors import GraspOptError
 
     key = tuple(round(x[k], 15) for k in DESIGN_ORDER)
     hit = cache.get(key)
     if hit is not None and (hit[1] is not None or not jac):
-        return hit
+        return hit[0], hit[1]
     try:
         if jac:
-            H, g = ch.peak_gradient(x, free)
+            pk = hit[2] if hit is not None else ch.peak(x)
+            H, g = ch.peak_gradient(x, free, at=pk)
         else:
-            H, g = ch.peak(x)[1], None
+            pk = ch.peak(x)
+            H, g = pk[1], None
     except GraspOptError as e:
         log.debug("peak NLP %s: %s", ch.case, e)
-        H, g = 0.0, np.zeros(len(DESIGN_ORDER))
+        pk, H, g = (math.nan, 0.0), 0.0, np.zeros(len(DESIGN_ORDER))
     cache.clear()
-    cache[key] = (H, g)
+    cache[key] = (H, g, pk)
     return H, g
 
 
