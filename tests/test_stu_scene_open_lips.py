@@ -99,21 +99,33 @@ def test_skin_and_board_are_coulomb_contacts_without_the_cups_rolling_friction()
 def settled_soccer():
     """The soccer ball (1.2 N x 1.5, lips stuck: plans at 79.0 kPa with the pooled ring cone, which refuses 1.4 N)
     closed from the open hand in MuJoCo:
-    ``(facts, {right cup: (shear_mj, normal_mj, shear_plan, normal_plan)})`` [N]."""
+    ``(facts, {right cup: (shear_mj, normal_mj, shear_plan, normal_plan, bend_mj, bend_plan)})`` [N, N m]: the
+    rim's bending moment is MuJoCo's b1/b2 hinges x ``k_n r²/2`` against the planner's preload ``w_ref`` (τ_t1,
+    τ_t2) at its reference stroke."""
     pytest.importorskip("mujoco")
+    from graspopt.kinematics.model import stu_model
+    from graspopt.mechanics.stu.formed_state import plan_reach, reference_statics
     from graspopt.validation.mujoco.stu import _settle
 
     prob = _soccer(True, 1.2)
     plan = graspopt.plan(prob)
     pre = plan.details["formation"]["lip_preload_n"]
+    g, obj = prob.gripper, prob.object
+    _, ref = reference_statics(g, obj.radius, obj.kind, plan.values["mode"], stu_model(g), sheared=True,
+                               reach=plan_reach(plan))  # fmt: skip
+    w_ref = dict(zip(ref.st.names, np.asarray(ref.st.w_ref), strict=True))
     sc = _open_scene(prob, plan)
     facts = _settle(sc, 0.3, 0.7)
     m, d = sc.model, sc.data
     kt, kn = sc.state.lip
+    kb = kn * g.cup_radius**2 / 2.0
     out = {}
     for cup in (c for c in sc.state.cups if c.startswith("right")):
-        t1, t2, n = (float(d.qpos[m.jnt_qposadr[m.joint(f"{cup}_{a}").id]]) for a in ("t1", "t2", "n"))
-        out[cup] = (kt * math.hypot(t1, t2), kn * n, math.hypot(pre[cup][0], pre[cup][1]), abs(pre[cup][2]))
+        t1, t2, n, b1, b2 = (
+            float(d.qpos[m.jnt_qposadr[m.joint(f"{cup}_{a}").id]]) for a in ("t1", "t2", "n", "b1", "b2")
+        )
+        out[cup] = (kt * math.hypot(t1, t2), kn * n, math.hypot(pre[cup][0], pre[cup][1]), abs(pre[cup][2]),
+                    kb * math.hypot(b1, b2), float(np.hypot(*w_ref[cup][3:5])))  # fmt: skip
     return facts, out
 
 
@@ -125,7 +137,7 @@ def test_stuck_lips_after_the_closing_agree_with_mujoco(settled_soccer):
     standing 2 mm proud of the skin)."""
     facts, cups = settled_soccer
     assert facts["body_contacts"] > 0
-    for cup, (shear_mj, _, shear_pl, _) in cups.items():
+    for cup, (shear_mj, _, shear_pl, _, _, _) in cups.items():
         assert abs(shear_mj - shear_pl) <= 0.3, (cup, shear_mj, shear_pl)
 
 
@@ -143,5 +155,24 @@ def test_stuck_lips_normal_pull_agrees_with_mujoco(settled_soccer):
     0.166 mm hover at x = 6 mm and the skin's press), the planner's preload 1.640 / 1.640 / 1.641 N (its in-plane
     stuck closing's; the closing keeps every joint within its limits, so the formed reference is that state)."""
     _, cups = settled_soccer
-    for cup, (_, normal_mj, _, normal_pl) in cups.items():
+    for cup, (_, normal_mj, _, normal_pl, _, _) in cups.items():
         assert abs(normal_mj - normal_pl) <= 0.5, (cup, normal_mj, normal_pl)
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(
+    strict=True,
+    reason="measured: after the closing MuJoCo's rims bend 0.71 / 0.28 / 3.99 N mm (sets 0 / 1 / 2), the planner's "
+    "stuck-lip preload at its reference stroke 6.57 / 6.34 / 7.03 N mm: the planner's cups turn 0.051-0.056 rad "
+    "after their seal, MuJoCo's -0.001 to 0.034 rad. The cause is open. Not the skin's friction: MuJoCo with a "
+    "frictionless skin bends the rims as much (1.41 / 0.24 / 3.90 N mm; its lips' shear then rises from "
+    "0.07-0.20 N to 0.58-0.92 N). Not only the rims' springs missing from the planner's in-plane closing: with "
+    "them there its preload is 4.76 / 5.04 / 6.63 N mm",
+)
+def test_stuck_lips_rim_bending_agrees_with_mujoco(settled_soccer):
+    """Each right cup's rim bending moment after the closing (MuJoCo's b1/b2 hinges x k_n r²/2; the planner's
+    preload τ_t) within 1.5 N mm (chosen: the rim's k_n r²/2 = 125 N mm/rad times 0.012 rad, a third of the tip
+    set's turn in MuJoCo after its seal)."""
+    _, cups = settled_soccer
+    for cup, (*_, bend_mj, bend_pl) in cups.items():
+        assert abs(bend_mj - bend_pl) <= 1.5e-3, (cup, bend_mj, bend_pl)
