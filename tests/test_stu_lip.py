@@ -53,11 +53,11 @@ def test_planner_and_scene_close_with_the_same_lip():
 
 @pytest.mark.xfail(
     strict=True,
-    reason="measured (issue 23 point 3): with lip_shear = true and the lips' reach P S / k_n the shipped soccer "
-    "ball is refused at its 1.5 x 2 N (F2 2.81 N at 80 kPa) and the melon at "
-    "1.5 x 2 N (min-vacuum statics infeasible up to 80 kPa). (MuJoCo's open start leaving the skin off the ball was "
-    "its lips standing 2 mm proud of the skin, fixed: tests/test_stu_scene_open_lips.py; the refusals are the "
-    "planner's own)",
+    reason="measured (issue 23 points 1-2): with lip_shear = true the shipped soccer ball is refused at its 1.5 x 2 N "
+    "(F2 2.40 N at 80 kPa, against 3.96 N with the lips at rest) and the melon at 1.5 x 2 N (+-y 1.71 N at 80 kPa, "
+    "against 6.59 N). The planner's skin is frictionless; MuJoCo's, with friction, carries most of the winding's "
+    "shear (tests/test_stu_scene_open_lips.py), and MuJoCo first slips at 2.13 / 2.52 x the stuck-lip soccer "
+    "ball's F1 / F2 certificates at 1.5 x 1.5 N",
 )
 @pytest.mark.parametrize("name", ["soccer_ball", "melon"])
 def test_shipped_files_plan_with_the_lips_stuck(name):

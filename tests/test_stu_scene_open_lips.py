@@ -95,26 +95,35 @@ def test_skin_and_board_are_coulomb_contacts_without_the_cups_rolling_friction()
     assert int(m.geom_condim[cup]) == 6
 
 
-@pytest.fixture(scope="module")
-def settled_soccer():
-    """The soccer ball (1.2 N x 1.5, lips stuck: plans at 79.0 kPa with the pooled ring cone, which refuses 1.4 N)
-    closed from the open hand in MuJoCo:
-    ``(facts, {right cup: (shear_mj, normal_mj, shear_plan, normal_plan, bend_mj, bend_plan)})`` [N, N m]: the
-    rim's bending moment is MuJoCo's b1/b2 hinges x ``k_n r²/2`` against the planner's preload ``w_ref`` (τ_t1,
-    τ_t2) at its reference stroke."""
+def _settled(body_friction: float | None):
+    """The soccer ball (1.2 N x 1.5, lips stuck) closed from the open hand in MuJoCo (``body_friction``: the skin's
+    friction in the scene, ``None`` the object's, the scene's default) against the planner's hold at the plan's
+    stroke (the state its certificate starts from, rebuilt as :mod:`graspopt.planning.stu.slip_plan` does):
+    ``(facts, {right cup: ((shear, normal, bend)_mujoco, (shear, normal, bend)_planner)})`` [N, N, N m]. MuJoCo's
+    are its lip slides x (k_t, k_t, k_n) and its b1/b2 hinges x the rim's k_n r²/2; the planner's the hold's cup
+    wrenches (|(f_t1, f_t2)|, -f_n, |(τ_t1, τ_t2)|)."""
     pytest.importorskip("mujoco")
+    from graspopt._units import G0
     from graspopt.kinematics.model import stu_model
     from graspopt.mechanics.stu.formed_state import plan_reach, reference_statics
-    from graspopt.validation.mujoco.stu import _settle
+    from graspopt.mechanics.stu.hold import nonlinear_hold
+    from graspopt.validation.mujoco.stu import _settle, hand_state_from_plan
+    from graspopt.validation.mujoco.stu_scene import build_scene
 
     prob = _soccer(True, 1.2)
     plan = graspopt.plan(prob)
-    pre = plan.details["formation"]["lip_preload_n"]
     g, obj = prob.gripper, prob.object
-    _, ref = reference_statics(g, obj.radius, obj.kind, plan.values["mode"], stu_model(g), sheared=True,
+    model = stu_model(g)
+    _, ref = reference_statics(g, obj.radius, obj.kind, plan.values["mode"], model, sheared=True,
                                reach=plan_reach(plan))  # fmt: skip
-    w_ref = dict(zip(ref.st.names, np.asarray(ref.st.w_ref), strict=True))
-    sc = _open_scene(prob, plan)
+    hold = nonlinear_hold(model, ref.st, ref.wrap.center, plan.si["tendon_stroke"],
+                          np.array([0.0, 0.0, obj.mass * G0]), ring=True)  # fmt: skip
+    w_pl = dict(zip(ref.st.names, np.asarray(hold.w), strict=True))
+    state = hand_state_from_plan(prob, plan)
+    state.extra["start"] = "open"
+    if body_friction is not None:
+        state.extra["body_friction"] = body_friction
+    sc = build_scene(state)
     facts = _settle(sc, 0.3, 0.7)
     m, d = sc.model, sc.data
     kt, kn = sc.state.lip
@@ -124,55 +133,64 @@ def settled_soccer():
         t1, t2, n, b1, b2 = (
             float(d.qpos[m.jnt_qposadr[m.joint(f"{cup}_{a}").id]]) for a in ("t1", "t2", "n", "b1", "b2")
         )
-        out[cup] = (kt * math.hypot(t1, t2), kn * n, math.hypot(pre[cup][0], pre[cup][1]), abs(pre[cup][2]),
-                    kb * math.hypot(b1, b2), float(np.hypot(*w_ref[cup][3:5])))  # fmt: skip
+        w = w_pl[cup]
+        out[cup] = ((kt * math.hypot(t1, t2), kn * n, kb * math.hypot(b1, b2)),
+                    (float(np.hypot(w[0], w[1])), -float(w[2]), float(np.hypot(w[3], w[4]))))  # fmt: skip
     return facts, out
 
 
+@pytest.fixture(scope="module")
+def settled_soccer():
+    """:func:`_settled` with the scene's skin friction (the object's)."""
+    return _settled(None)
+
+
+@pytest.fixture(scope="module")
+def settled_soccer_frictionless_skin():
+    """:func:`_settled` with a frictionless skin in MuJoCo: the planner's skin (graspopt.mechanics.stu.body)."""
+    return _settled(0.0)
+
+
 @pytest.mark.slow
-def test_stuck_lips_after_the_closing_agree_with_mujoco(settled_soccer):
-    """After the closing from the open hand MuJoCo's skin touches the ball as the planner's, and each right cup's
-    lip shear (MuJoCo's t1/t2 slides x k_t, against the planner's preload at the reference stroke, in-plane and out
-    of plane) agrees within 0.3 N (k_t x 0.09 mm, chosen: a ninth of the 2.6 N MuJoCo measured with its lips
-    standing 2 mm proud of the skin)."""
+def test_stuck_lips_after_the_closing_agree_with_mujoco_on_the_planners_skin(settled_soccer_frictionless_skin):
+    """With the planner's frictionless skin in the scene too, MuJoCo's closing from the open hand leaves each right
+    cup's lip sheared, pulled and its rim bent as the planner's hold at the plan's stroke: shear and normal pull
+    within 0.3 N (k_t x 0.09 mm, chosen) and the rim's moment within 1.5 N mm (its k_n r²/2 = 125 N mm/rad x
+    0.012 rad, chosen). Measured (sets 0 / 1 / 2): shear 0.59 / 0.71 / 0.92 N (MuJoCo) against 0.65 / 0.72 / 0.94 N,
+    normal pull 2.55 / 1.86 / 1.85 against 2.48 / 1.59 / 1.59 N, rim 1.36 / 0.24 / 3.90 against 0.28 / 0.89 /
+    4.94 N mm. It fails on the closing that stuck a lip before the vacuum had drawn it onto the object: that hold's
+    rims bend 3.51 / 5.82 / 6.89 N mm."""
+    facts, cups = settled_soccer_frictionless_skin
+    assert facts["body_contacts"] > 0
+    for cup, ((shear_mj, normal_mj, bend_mj), (shear_pl, normal_pl, bend_pl)) in cups.items():
+        assert abs(shear_mj - shear_pl) <= 0.3, (cup, shear_mj, shear_pl)
+        assert abs(normal_mj - normal_pl) <= 0.3, (cup, normal_mj, normal_pl)
+        assert abs(bend_mj - bend_pl) <= 1.5e-3, (cup, bend_mj, bend_pl)
+
+
+@pytest.mark.slow
+def test_stuck_lips_normal_pull_and_rim_agree_with_mujoco(settled_soccer):
+    """With the scene's skin friction, the lips' normal pull (within 0.5 N, chosen) and the rims' moments (within
+    1.5 N mm, as above) still agree with the planner's hold: the skin's friction carries the winding's shear, not
+    the pull or the bending. Measured (sets 0 / 1 / 2): pull 2.44 / 1.87 / 1.80 N, rim 0.65 / 0.28 / 3.99 N mm
+    (MuJoCo), against 2.48 / 1.59 / 1.59 N and 0.28 / 0.89 / 4.94 N mm."""
     facts, cups = settled_soccer
     assert facts["body_contacts"] > 0
-    for cup, (shear_mj, _, shear_pl, _, _, _) in cups.items():
-        assert abs(shear_mj - shear_pl) <= 0.3, (cup, shear_mj, shear_pl)
-
-
-@pytest.mark.slow
-@pytest.mark.xfail(
-    strict=True,
-    reason="measured with the pooled ring cone: the stuck-lip soccer ball plans only up to 1.2 N x 1.5 (79.0 kPa); "
-    "at that plan MuJoCo's first right cup pulls 2.54 N after the closing against the planner's 1.64 N preload at "
-    "its reference stroke (0.90 N off, 0.5 N allowed); at 1.8 N with the rim bound apart it pulled 1.84-1.97 N",
-)
-def test_stuck_lips_normal_pull_agrees_with_mujoco(settled_soccer):
-    """Each right cup's normal lip force (MuJoCo's n slide x k_n; the planner's preload) within 0.5 N (chosen).
-
-    Measured: MuJoCo's lips stretched onto the ball pull 1.97 / 1.90 / 1.84 N (sets 0 / 1 / 2: across the sphere's
-    0.166 mm hover at x = 6 mm and the skin's press), the planner's preload 1.640 / 1.640 / 1.641 N (its in-plane
-    stuck closing's; the closing keeps every joint within its limits, so the formed reference is that state)."""
-    _, cups = settled_soccer
-    for cup, (_, normal_mj, _, normal_pl, _, _) in cups.items():
+    for cup, ((_, normal_mj, bend_mj), (_, normal_pl, bend_pl)) in cups.items():
         assert abs(normal_mj - normal_pl) <= 0.5, (cup, normal_mj, normal_pl)
+        assert abs(bend_mj - bend_pl) <= 1.5e-3, (cup, bend_mj, bend_pl)
 
 
 @pytest.mark.slow
 @pytest.mark.xfail(
     strict=True,
-    reason="measured: after the closing MuJoCo's rims bend 0.71 / 0.28 / 3.99 N mm (sets 0 / 1 / 2), the planner's "
-    "stuck-lip preload at its reference stroke 6.57 / 6.34 / 7.03 N mm: the planner's cups turn 0.051-0.056 rad "
-    "after their seal, MuJoCo's -0.001 to 0.034 rad. The cause is open. Not the skin's friction: MuJoCo with a "
-    "frictionless skin bends the rims as much (1.41 / 0.24 / 3.90 N mm; its lips' shear then rises from "
-    "0.07-0.20 N to 0.58-0.92 N). Not only the rims' springs missing from the planner's in-plane closing: with "
-    "them there its preload is 4.76 / 5.04 / 6.63 N mm",
+    reason="measured (issue 23 point 2): MuJoCo's skin has friction and carries the winding's shear; its lips "
+    "shear 0.125 / 0.065 / 0.20 N (sets 0 / 1 / 2) against the planner's hold 0.65 / 0.72 / 0.94 N, whose skin is "
+    "frictionless (with a frictionless skin MuJoCo's lips shear 0.59 / 0.71 / 0.92 N)",
 )
-def test_stuck_lips_rim_bending_agrees_with_mujoco(settled_soccer):
-    """Each right cup's rim bending moment after the closing (MuJoCo's b1/b2 hinges x k_n r²/2; the planner's
-    preload τ_t) within 1.5 N mm (chosen: the rim's k_n r²/2 = 125 N mm/rad times 0.012 rad, a third of the tip
-    set's turn in MuJoCo after its seal)."""
+def test_stuck_lips_shear_agrees_with_mujoco_with_the_skins_friction(settled_soccer):
+    """Each right cup's lip shear after the closing (MuJoCo with the skin's friction; the planner's hold) within
+    0.3 N (chosen, as above)."""
     _, cups = settled_soccer
-    for cup, (*_, bend_mj, bend_pl) in cups.items():
-        assert abs(bend_mj - bend_pl) <= 1.5e-3, (cup, bend_mj, bend_pl)
+    for cup, ((shear_mj, _, _), (shear_pl, _, _)) in cups.items():
+        assert abs(shear_mj - shear_pl) <= 0.3, (cup, shear_mj, shear_pl)

@@ -116,17 +116,33 @@ def _box_qp(H: np.ndarray, g: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.
 
 
 def _equilibrium(
-    chain: FingerChain, q0: np.ndarray, s: float, c: np.ndarray, radius: float, sphere: bool, springs: Any = None
+    chain: FingerChain,
+    q0: np.ndarray,
+    s: float,
+    c: np.ndarray,
+    radius: float,
+    sphere: bool,
+    springs: Any = None,
+    tension: list | None = None,
 ):
     """The closing's state at stroke ``s``: ``min ½ qᵀKq + ½ k_p Σ min(0, g_i)²`` on ``d Σ q = s`` and the joints'
     limits ``0 <= q <= upper`` (hard: every iterate within them), the skin's contact a penalty (module docstring),
     from ``q0`` projected onto the constraints (:func:`_onto_stroke`). Each Gauss-Newton step is the quadratic model's
     minimum on the constraints (:func:`_box_qp`: the joints at a limit fixed there, released where their multiplier
     says so), with a backtracking line search on the energy (any step along it keeps the constraints: they are
-    linear). ``springs``: ``(cups (k,), anchors (k, 2), stiffness (k, 2, 2))``, sealed lips stuck at their anchors
-    (``+ ½ Σ (p - a)ᵀ K (p - a)``, :mod:`graspopt.mechanics.stu.formation_stick`). Returns ``(q, converged)``."""
+    linear). ``springs``: ``(cups (k,), anchors (k, 2), stiffness (k, 2, 2)[, turns at the seal (k,), rim bending
+    stiffness (k,) [N m/rad]])``, sealed lips stuck at their anchors (``+ ½ Σ (p - a)ᵀ K (p - a)``, and with the
+    last two ``+ ½ Σ k_b (φ - φ_seal)²``, φ a cup's turn in the finger plane:
+    :mod:`graspopt.mechanics.stu.formation_stick`). Returns ``(q, converged)``; ``tension``: a list to which the
+    wire's tension [N] at the state returned is appended (``∂E/∂q = T d`` on the joints off their limits: ``< 0``
+    where the wire would have to push, the lips pulling the finger closed beyond the stroke)."""
     n, d = chain.n, chain.arm
     lo_q, hi_q = np.zeros(n), np.asarray(chain.upper, dtype=float)
+
+    if springs is not None and len(springs[0]) and len(springs) > 3:  # the rims' bending: a cup's turn since its seal
+        turn = (np.arange(n)[None, :] <= chain.cup_seg[springs[0]][:, None]).astype(float)  # (k, N): ψ_c = θ/2 - turn q
+    else:
+        turn = None
 
     def lips(q: np.ndarray, jac: bool):
         if springs is None or not len(springs[0]):
@@ -134,9 +150,16 @@ def _equilibrium(
         pl, Jl = chain.points(q, chain.cup_seg[springs[0]], chain.cup_xi[springs[0]], jac)
         dl = pl - springs[1]
         Kd = np.einsum("kij,kj->ki", springs[2], dl)
+        if turn is not None:
+            dphi, kb = turn @ q - springs[3], springs[4]
         if not jac:
-            return 0.5 * float(np.sum(dl * Kd)), None, None
-        return 0.0, np.einsum("kin,ki->n", Jl, Kd), np.einsum("kin,kij,kjm->nm", Jl, springs[2], Jl)
+            e = 0.5 * float(np.sum(dl * Kd))
+            return e + (0.5 * float(np.sum(kb * dphi * dphi)) if turn is not None else 0.0), None, None
+        g = np.einsum("kin,ki->n", Jl, Kd)
+        H = np.einsum("kin,kij,kjm->nm", Jl, springs[2], Jl)
+        if turn is not None:
+            g, H = g + turn.T @ (kb * dphi), H + turn.T @ (kb[:, None] * turn)
+        return 0.0, g, H
 
     seg = np.concatenate([chain.body_seg, chain.cup_seg])
     xi = np.concatenate([chain.body_xi, chain.cup_xi])
@@ -180,5 +203,56 @@ def _equilibrium(
         q[q - lo_q < LIMIT_SNAP] = lo_q[q - lo_q < LIMIT_SNAP]  # (the steps onto a limit: exactly there)
         q[hi_q - q < LIMIT_SNAP] = hi_q[hi_q - q < LIMIT_SNAP]
         if a * big <= NEWTON_TOL:
+            if tension is not None:
+                tension.append(_tension(grad, q, lo_q, hi_q, d))
             return q, True
+    if tension is not None:
+        tension.append(_tension(grad, q, lo_q, hi_q, d))
     return q, False
+
+
+def _tension(grad: np.ndarray, q: np.ndarray, lo: np.ndarray, hi: np.ndarray, d: float) -> float:
+    """The wire's tension [N] of a closing state: ``∂E/∂q_j = T d`` on the joints off their limits (their mean);
+    with every joint at a limit, the largest tension the joints at their lower limit admit (``∂E/∂q_j >= T d``
+    there: < 0 where a joint the wire holds open would close by itself)."""
+    free = (q > lo) & (q < hi)
+    if free.any():
+        return float(np.mean(grad[free]) / d)
+    at_lo = q <= lo
+    return float(np.min(grad[at_lo]) / d) if at_lo.any() else 0.0
+
+
+#: the wire's slack [m] resolved by :func:`slack_equilibrium` (the stroke the lips pull the finger to, bisected)
+SLACK_TOL_M = 1e-9
+
+
+def slack_equilibrium(
+    chain: FingerChain, q0: np.ndarray, s: float, c: np.ndarray, radius: float, sphere: bool, springs: Any = None
+) -> tuple[np.ndarray, float]:
+    """The closing's state at the spool's stroke ``s`` with a wire that cannot push (:func:`_equilibrium` on the
+    locked stroke where its tension is >= 0; where the sealed lips pull the finger closed beyond it, the wire goes
+    slack: the state at the larger stroke ``s*`` at which the tension is zero, bisected to :data:`SLACK_TOL_M`).
+    Returns ``(q, s*)`` (``s* = s`` with the wire taut)."""
+    t: list[float] = []
+    q, _ = _equilibrium(chain, q0, s, c, radius, sphere, springs, tension=t)
+    if t[-1] >= 0.0:
+        return q, float(s)
+    lo, hi, q_hi, step = float(s), float(s), q, 1e-5
+    for _ in range(30):  # bracket the zero tension: strokes past s until the wire is taut again
+        hi = lo + step
+        t.clear()
+        q_hi, _ = _equilibrium(chain, q_hi, hi, c, radius, sphere, springs, tension=t)
+        if t[-1] >= 0.0:
+            break
+        lo, q, step = hi, q_hi, 2.0 * step
+    else:
+        return q_hi, hi
+    while hi - lo > SLACK_TOL_M:
+        mid = 0.5 * (lo + hi)
+        t.clear()
+        q_mid, _ = _equilibrium(chain, q, mid, c, radius, sphere, springs, tension=t)
+        if t[-1] >= 0.0:
+            hi, q_hi = mid, q_mid
+        else:
+            lo, q = mid, q_mid
+    return q_hi, hi

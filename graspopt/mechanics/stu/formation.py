@@ -226,13 +226,16 @@ def formation(
     params: Any = None,
     refine_seals: bool = False,
     stick: bool = False,
+    ring: bool = True,
 ) -> Formation:
     """Close the hand from the open configuration to ``stroke`` [m] around an object of ``radius`` [m] centred on the
     axis at ``z = center_z`` [m] (module docstring). ``sphere``: the object's shape (else a cylinder along x).
     ``refine_seals``: each cup's seal stroke bisected to where its gap reaches the reach (:func:`_refine_seals`;
     else the first recorded stroke within it), for the lips that stick where they sealed. ``stick``: the sealed
     lips stick on the object from their seal on and hold the finger as it closes on
-    (:func:`~graspopt.mechanics.stu.formation_stick.stuck_closing`; the final state and the seals are its own)."""
+    (:func:`~graspopt.mechanics.stu.formation_stick.stuck_closing`; the final state and the seals are its own);
+    with ``ring`` cups each stuck rim's bending spring (``k_n r²/2``, the hold statics' and MuJoCo's) holds its
+    cup's turn too."""
 
     if not (math.isfinite(stroke) and stroke >= 0):
         raise InvalidInput(f"formation: stroke = {stroke!r} m: expected >= 0", key="stroke", value=stroke)
@@ -323,7 +326,8 @@ def formation(
     if stick:  # the sealed lips stuck where they sealed hold the finger on the rest of the closing
         from graspopt.mechanics.stu.formation_stick import stuck_closing
 
-        q = stuck_closing(chain, c, radius, sphere, lip_reach, stroke, shape, cup_gap, sealed_at, sealed_q, kn)
+        rim_k = 0.5 * kn * float(spec.cup_radius) ** 2 if ring else 0.0
+        q = stuck_closing(chain, c, radius, sphere, lip_reach, stroke, shape, cup_gap, sealed_at, sealed_q, kn, rim_k)
     elif refine_seals:
         from graspopt.mechanics.stu.formation_stick import refine_seals as _refine
 

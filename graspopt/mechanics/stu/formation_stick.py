@@ -8,9 +8,13 @@ follows that closing: the same energy as the frictionless one (the board's sprin
 penalties, the locked stroke) plus each sealed lip's spring, in steps of the stroke from the open hand; a cup seals
 at the step at which its gap comes within the lip's reach, its anchor the object's surface point nearest its lip
 (in the finger plane: the chain is planar), its spring's axes the object's normal there and the in-plane tangent.
-Named simplifications: the lips' springs in the finger plane only (the out-of-plane shear of a sphere's cups is
-left to the hold statics, :mod:`graspopt.mechanics.stu.formed_state`), no slip of a stuck lip during the closing
-(a lip sheared past its friction cone stays stuck), the seal stroke resolved to one step (:data:`STICK_STEPS`).
+A lip within the reach is first drawn onto the object (its normal spring only, the finger in equilibrium at the same
+stroke: a lip not yet on the object holds neither shear nor its rim's turn), and sticks where that leaves it: at the
+object's point nearest it, its rim's bending spring (ring cups, ``k_n r²/2``, the hold statics' and the MuJoCo
+scene's hinge) at rest at its cup's turn then. Named simplifications: the lips' springs in the finger plane only (the
+out-of-plane shear of a sphere's cups is left to the hold statics, :mod:`graspopt.mechanics.stu.formed_state`), no
+slip of a stuck lip during the closing (a lip sheared past its friction cone stays stuck), the seal stroke resolved
+to one step (:data:`STICK_STEPS`).
 """
 
 from __future__ import annotations
@@ -26,11 +30,15 @@ __all__ = ["STICK_STEPS", "refine_seals", "stuck_closing"]
 STICK_STEPS = 40
 
 
-def stuck_closing(chain, c, radius, sphere, reach, stroke, shape, cup_gap, sealed_at, sealed_q, kn) -> np.ndarray:
+def stuck_closing(
+    chain, c, radius, sphere, reach, stroke, shape, cup_gap, sealed_at, sealed_q, kn, rim_k=0.0
+) -> np.ndarray:
     """The closing from the open hand to ``stroke`` with each sealed lip stuck where it sealed (module docstring);
     ``cup_gap``, ``sealed_at`` and ``sealed_q`` (:class:`~graspopt.mechanics.stu.formation.Formation`'s) are
-    recomputed in place. Returns the formed right finger's joints (N,)."""
-    from graspopt.mechanics.stu.closing_energy import _equilibrium, _gaps
+    recomputed in place (``sealed_q``: the configuration once the lip has been drawn onto the object, where it
+    sticks); ``rim_k`` [N m/rad] a ring cup's rim bending stiffness in the finger plane (0: point cups, no rim).
+    Returns the formed right finger's joints (N,)."""
+    from graspopt.mechanics.stu.closing_energy import _gaps, slack_equilibrium
 
     cup_gap[:] = np.inf
     sealed_at[:] = np.nan
@@ -40,27 +48,55 @@ def stuck_closing(chain, c, radius, sphere, reach, stroke, shape, cup_gap, seale
     idx: list[int] = []
     anchors: list[np.ndarray] = []
     stiff: list[np.ndarray] = []
+    turns: list[float] = []
 
-    def seal(q: np.ndarray, s: float) -> None:
-        gc = _gaps(chain, q, c, radius, sphere, True, jac=False)[0]
-        np.minimum(cup_gap, gc, out=cup_gap)
-        p, _ = chain.points(q, chain.cup_seg, chain.cup_xi, jac=False)
-        for j in np.flatnonzero(np.isnan(sealed_at) & (gc <= reach)):
-            n = (p[j] - c) / np.linalg.norm(p[j] - c)
-            t = np.array([-n[1], n[0]])
-            idx.append(int(j))
-            anchors.append(c + r_eff[j] * n)
-            stiff.append(kn * np.outer(n, n) + kn / 3.0 * np.outer(t, t))
-            sealed_at[j], sealed_q[j] = s, q
+    def springs(drawn: list[int] | None = None, near: list[np.ndarray] | None = None) -> tuple:
+        """The stuck lips' springs (``_equilibrium``'s), and the lips ``drawn`` onto the object: a normal spring
+        ``k_n`` to their nearest surface points ``near`` only (a lip not yet on the object holds nothing else)."""
+        i, a, k = list(idx), list(anchors), list(stiff)
+        for j, pt in zip(drawn or [], near or [], strict=True):
+            n = (pt - c) / np.linalg.norm(pt - c)
+            i.append(j)
+            a.append(pt)
+            k.append(kn * np.outer(n, n))
+        out = (np.array(i, dtype=int), np.array(a).reshape(-1, 2), np.array(k).reshape(-1, 2, 2))
+        if rim_k > 0.0:  # the stuck rims' bending springs hold their cups' turns (a drawn lip's rim is free)
+            out = out + (np.concatenate([turns, np.zeros(len(i) - len(idx))]),
+                         np.concatenate([np.full(len(idx), float(rim_k)), np.zeros(len(i) - len(idx))]))  # fmt: skip
+        return out
 
-    q = np.zeros(chain.n)
-    seal(q, 0.0)
+    def seal(q: np.ndarray, s: float) -> np.ndarray:
+        """Seal the cups within the lip's reach at stroke ``s``: the vacuum first draws each lip onto the object
+        (its normal spring, the finger in equilibrium at the same spool stroke, the wire slack where the lips pull
+        the finger closed beyond it), then the lip sticks there, at the
+        object's point nearest it and at its cup's turn then. Repeated while the draw-in brings more cups within
+        reach. Returns the configuration."""
+        for _ in range(chain.cup_seg.size):
+            gc = _gaps(chain, q, c, radius, sphere, True, jac=False)[0]
+            np.minimum(cup_gap, gc, out=cup_gap)
+            new = [int(j) for j in np.flatnonzero(np.isnan(sealed_at) & (gc <= reach))]
+            if not new:
+                return q
+            p, _ = chain.points(q, chain.cup_seg, chain.cup_xi, jac=False)
+            near = [c + r_eff[j] * (p[j] - c) / np.linalg.norm(p[j] - c) for j in new]
+            q, _ = slack_equilibrium(chain, q, float(s), c, radius, sphere, springs(new, near))
+            p, _ = chain.points(q, chain.cup_seg, chain.cup_xi, jac=False)
+            for j in new:
+                n = (p[j] - c) / np.linalg.norm(p[j] - c)
+                t = np.array([-n[1], n[0]])
+                idx.append(j)
+                anchors.append(c + r_eff[j] * n)
+                stiff.append(kn * np.outer(n, n) + kn / 3.0 * np.outer(t, t))
+                turns.append(float(np.sum(q[: int(chain.cup_seg[j]) + 1])))
+                sealed_at[j], sealed_q[j] = s, q
+        return q
+
+    q = seal(np.zeros(chain.n), 0.0)
     s_prev = 0.0
     for s in np.linspace(0.0, stroke, STICK_STEPS + 1)[1:]:
-        springs = (np.array(idx, dtype=int), np.array(anchors).reshape(-1, 2), np.array(stiff).reshape(-1, 2, 2))
-        q, _ = _equilibrium(chain, q + (float(s) - s_prev) * shape, float(s), c, radius, sphere, springs)
+        q, _ = slack_equilibrium(chain, q + (float(s) - s_prev) * shape, float(s), c, radius, sphere, springs())
         s_prev = float(s)
-        seal(q, s_prev)
+        q = seal(q, s_prev)
     return q
 
 

@@ -56,13 +56,21 @@ STUCK_CLOSING = True
 
 
 def formed_reference(
-    spec: Any, model: Any, wrap: Any, st: Any, kind: str, lip_reach: float, sheared: bool | None = None
+    spec: Any,
+    model: Any,
+    wrap: Any,
+    st: Any,
+    kind: str,
+    lip_reach: float,
+    sheared: bool | None = None,
+    ring: bool = True,
 ) -> FormedReference:
     """The formed reference of the wrap ``wrap`` with statics ``st`` (:func:`~graspopt.mechanics.stu.statics.
     statics_at_wrap`, its cups the candidates) around an object of ``kind`` (``"sphere"``/``"cylinder"``), the
     lips closing ``lip_reach`` [m] (module docstring). ``sheared`` (the default): each sealed lip stuck where it
     sealed and sheared by the winding since (:func:`sheared_lips`); ``False``: the lips at rest at the reference
-    (the named simplification of the plans before); ``None``: :data:`SHEARED_LIPS`."""
+    (the named simplification of the plans before); ``None``: :data:`SHEARED_LIPS`. ``ring``: ring cups, whose
+    stuck rims' bending springs hold the cups' turns in the closing (``False``: point cups, no rim)."""
     from graspopt.kinematics.urdf import STUGeometry
     from graspopt.mechanics.stu.body import body_model
     from graspopt.mechanics.stu.formation import fine_owner, formation
@@ -73,7 +81,7 @@ def formed_reference(
     sphere = kind == "sphere"
     sheared = SHEARED_LIPS if sheared is None else bool(sheared)
     f = formation(spec, wrap.radius, float(wrap.center[2]), s_ref, sphere=sphere, lip_reach=lip_reach,
-                  refine_seals=sheared, stick=sheared and STUCK_CLOSING)  # fmt: skip
+                  refine_seals=sheared, stick=sheared and STUCK_CLOSING, ring=ring)  # fmt: skip
     names = [fr.name for fr in wrap.frames]
     sealed = {n for v in f.sealed(tuple(names)).values() for n in v}
     unsealed = tuple(n for n in names if n not in sealed)
@@ -172,13 +180,14 @@ def reference_statics(
     model: Any = None,
     sheared: bool | None = None,
     reach: float | None = None,
+    ring: bool = True,
 ) -> tuple[Any, FormedReference]:
     """The STU planner's reference (:func:`formed_reference` of the geometric wrap, the body in contact) for an
     ``STUHandSpec`` around an object of ``radius`` [m] and ``kind`` in ``mode``: ``(geometric wrap, reference)``.
     What :func:`graspopt.planning.planners.stu.plan_stu` certifies from, for callers that rebuild a plan's statics
     (``sheared``: the task's ``lip_shear``, a plan's ``details.formation.lip_shear``; ``reach`` [m] the lips' reach
     in the closing, a plan's :func:`plan_reach`; ``None``: the lips' reach at the pump's limit,
-    :mod:`graspopt.mechanics.stu.lip`)."""
+    :mod:`graspopt.mechanics.stu.lip`; ``ring``: the plan's cups are ring cups, its ``cup_model``)."""
     from graspopt.kinematics.model import stu_model
     from graspopt.mechanics.stu.lip import lip_reach
     from graspopt.mechanics.stu.statics import statics_at_wrap
@@ -186,7 +195,7 @@ def reference_statics(
     model = model or stu_model(spec)
     wrap, st = statics_at_wrap(spec, radius, mode, model)
     reach = lip_reach(spec, spec.vacuum_max) if reach is None else float(reach)
-    return wrap, formed_reference(spec, model, wrap, st, kind, reach, sheared=sheared)
+    return wrap, formed_reference(spec, model, wrap, st, kind, reach, sheared=sheared, ring=ring)
 
 
 def plan_reach(plan: Any) -> float:

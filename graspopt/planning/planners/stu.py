@@ -159,7 +159,8 @@ def _plan_stu(problem: Problem, left_out: frozenset[str], budget, reach: float) 
     # (graspopt.mechanics.stu.formed_state); the geometric wrap stays the closed forms' shape
     from graspopt.mechanics.stu.formed_state import formed_reference
 
-    ref = formed_reference(grip, model, wrap, st, obj.kind, reach, sheared=task.lip_shear)
+    ring = task.cup_model == "ring"
+    ref = formed_reference(grip, model, wrap, st, obj.kind, reach, sheared=task.lip_shear, ring=ring)
     if ref.st is None:
         raise Infeasible(
             f"{problem.name}: the grasp does not form: closing from the open hand to the wrap's wire length "
@@ -171,7 +172,6 @@ def _plan_stu(problem: Problem, left_out: frozenset[str], budget, reach: float) 
     params = st.params
     dirs, names = load_directions(task.load_set, choice.mode)
     gravity = np.array([0.0, 0.0, obj.mass * GRAVITY if task.gravity else 0.0])
-    ring = task.cup_model == "ring"
     build_s = time.perf_counter() - t_build
 
     t_solve = time.perf_counter()

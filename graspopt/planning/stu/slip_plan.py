@@ -47,10 +47,11 @@ def plan_statics(problem: Any, plan: Any) -> dict[str, Any]:
     model = stu_model(g)
     sheared = bool(det.get("formation", {}).get("lip_shear", False))  # as the plan's task had it
     reach = plan_reach(plan)  # the plan's closing's lips
-    _, ref = reference_statics(g, obj.radius, obj.kind, val["mode"], model, sheared=sheared, reach=reach)
+    ring = val.get("cup_model") == "ring"
+    _, ref = reference_statics(g, obj.radius, obj.kind, val["mode"], model, sheared=sheared, reach=reach, ring=ring)
     wrap, st = ref.wrap, ref.st
     gravity = np.array([0.0, 0.0, obj.mass * G0 if task.gravity else 0.0])
-    kw = dict(moment_balance=bool(val.get("moment_balance", True)), ring=val.get("cup_model") == "ring")
+    kw = dict(moment_balance=bool(val.get("moment_balance", True)), ring=ring)
     dirs = np.array([d["direction"] for d in det["directions"]], dtype=float)
     hold = nonlinear_hold(model, st, wrap.center, si["tendon_stroke"], gravity, tol=RELINEARISE_HOLD_TOL, **kw)
     maps = statics_maps(hold.statics, dirs, gravity, **kw)
