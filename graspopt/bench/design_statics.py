@@ -9,7 +9,9 @@ by :class:`~graspopt.design.stu.statics.StaticsHolding`:
 - ``design.stu_statics.2proc``: the same on 2 worker processes (one per core), all designs over the wall time from
   the first worker's start of evaluation to the last one's end, the median of 3 runs; the baseline likewise;
 - ``design.stu_statics.stop_at_zero.1proc`` / ``.winding.1proc``: the study's options (``stop_at_zero_case = true``:
-  the same holding force; ``formation = "winding"``: a simplification) against its default path, same designs.
+  the same holding force; ``formation = "winding"``: a simplification) against its default path, same designs;
+- ``design.stu_statics.closing_kernel.1proc``: the default path against itself with the closing's steps on their
+  NumPy form (the compiled box QP of ``closing_kernels.c`` off), same designs.
 
 Both paths give the same numbers (``tests/test_design_stu_statics.py``); ``extra`` has the designs timed, the
 share whose holding force is 0 N in some case, and the load average (the machine is shared: compare the ratio).
@@ -49,7 +51,21 @@ def _points(n: int, seed: int) -> tuple[Any, dict[str, np.ndarray], Any]:
 
 def _window(method: str, n: int, seed: int | None = None, option: str = "") -> tuple[int, float, float, int]:
     """``(designs, start, end, designs with a 0 N case)`` of ``n`` designs on ``method`` (CLOCK_MONOTONIC, so the
-    windows of two processes compare); ``option``: ``"stop_at_zero"`` or ``"winding"`` (the study's settings)."""
+    windows of two processes compare); ``option``: ``"stop_at_zero"`` or ``"winding"`` (the study's settings), or
+    ``"numpy_closing"`` (the closing's steps on their NumPy form, not the compiled kernel)."""
+
+    from graspopt.mechanics.stu import closing_energy
+
+    kernel = closing_energy._closing
+    if option == "numpy_closing":
+        closing_energy._closing = None
+    try:
+        return _timed(method, n, seed, option)
+    finally:
+        closing_energy._closing = kernel
+
+
+def _timed(method: str, n: int, seed: int | None, option: str) -> tuple[int, float, float, int]:
     from dataclasses import replace
 
     from graspopt.design.stu.statics import StaticsHolding
@@ -94,7 +110,7 @@ def run(quick: bool = False) -> list[BenchRow]:
         ref2 = sorted(r2)[rep // 2][0]
     n_fast = n_ref = n
     # the study's options against its default path, same designs, interleaved
-    opt: dict[str, list[float]] = {"": [], "stop_at_zero": [], "winding": []}
+    opt: dict[str, list[float]] = {"": [], "stop_at_zero": [], "winding": [], "numpy_closing": []}
     for _ in range(rep):
         for option, rates in opt.items():
             w = _window("fast", n, seed=1, option=option)
@@ -141,6 +157,17 @@ def run(quick: bool = False) -> list[BenchRow]:
             med["stop_at_zero"] / med[""],
             extra={"designs": n, "load1": load},
             key="design.stu_statics.stop_at_zero.1proc",
+        ),
+        BenchRow(
+            NAME,
+            "STU full-statics study, the closing's steps by the compiled kernel (closing_kernels.c), 1 process",
+            med[""],
+            "1/s",
+            "the same path with the closing's steps on their NumPy form, 1 process",
+            med["numpy_closing"],
+            med[""] / med["numpy_closing"],
+            extra={"designs": n, "load1": load},
+            key="design.stu_statics.closing_kernel.1proc",
         ),
         BenchRow(
             NAME,

@@ -5,12 +5,21 @@ as a stiff penalty and the joints' limits as hard constraints, optionally with s
 
 from __future__ import annotations
 
+import logging
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 if TYPE_CHECKING:
     from graspopt.mechanics.stu.formation import FingerChain
+
+log = logging.getLogger(__name__)
+
+try:
+    from graspopt._socp_c import _closing
+except ImportError as _e:  # pragma: no cover - the extension is not built: the NumPy active set
+    _closing = None
+    log.debug("graspopt._socp_c._closing is not built (%s): the closing's steps run on their NumPy form", _e)
 
 
 def _gaps(chain: FingerChain, q: np.ndarray, center: np.ndarray, radius: float, sphere: bool, cups: bool, jac=True):
@@ -74,6 +83,18 @@ def _onto_stroke(q0: np.ndarray, s: float, lo: np.ndarray, hi: np.ndarray, d: fl
 
 
 def _box_qp(H: np.ndarray, g: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+    """:func:`_box_qp_numpy` by the compiled kernel (``closing_kernels.c``: the same active set, the step by a
+    Cholesky factor; equal to rounding) where it is built."""
+    if _closing is None:
+        return _box_qp_numpy(H, g, lo, hi)
+    p = np.empty(g.size)
+    arrs = [np.ascontiguousarray(a, dtype=float) for a in (H, g, lo, hi)]
+    if _closing.box_qp(*arrs, p) < 0:
+        raise np.linalg.LinAlgError("closing step: the free joints' Hessian is not positive definite")
+    return p
+
+
+def _box_qp_numpy(H: np.ndarray, g: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
     """``min ½ pᵀHp + gᵀp`` on ``Σ p = 0`` and ``lo <= p <= hi`` (``lo <= 0 <= hi``) by a primal active set from
     ``p = 0``: the joints at a bound are fixed there; the equality-constrained step of the free ones goes to the first
     bound it meets (which joins the fixed set) and, once it is zero, the fixed joint whose multiplier has the wrong
