@@ -5,16 +5,21 @@ spool winds. A sealed cup does not: the vacuum presses its rim and the silicone'
 where it sealed, so from then on its lip is a spring between the cup and that point (``k_n`` normal, ``k_t = k_n / 3``
 tangential, the hold statics' lip), and it holds the finger back as the spool winds on. :func:`stuck_closing`
 follows that closing: the same energy as the frictionless one (the board's springs, the skin's and limits'
-penalties, the locked stroke) plus each sealed lip's spring, in steps of the stroke from the open hand; a cup seals
-at the step at which its gap comes within the lip's reach, its anchor the object's surface point nearest its lip
-(in the finger plane: the chain is planar), its spring's axes the object's normal there and the in-plane tangent.
-A lip within the reach is first drawn onto the object (its normal spring only, the finger in equilibrium at the same
-stroke: a lip not yet on the object holds neither shear nor its rim's turn), and sticks where that leaves it: at the
-object's point nearest it, its rim's bending spring (ring cups, ``k_n r²/2``, the hold statics' and the MuJoCo
-scene's hinge) at rest at its cup's turn then. Named simplifications: the lips' springs in the finger plane only (the
-out-of-plane shear of a sphere's cups is left to the hold statics, :mod:`graspopt.mechanics.stu.formed_state`), no
-slip of a stuck lip during the closing (a lip sheared past its friction cone stays stuck), the seal stroke resolved
-to one step (:data:`STICK_STEPS`).
+penalties) plus each sealed lip's springs, in steps of the spool's stroke from the open hand. The wire cannot push:
+where the lips pull the finger closed beyond the spool, it goes slack
+(:func:`~graspopt.mechanics.stu.closing_energy.slack_equilibrium`).
+
+A cup whose gap comes within the lip's reach is first drawn onto the object: its lip's normal spring alone pulls
+the finger, in equilibrium at the same spool stroke (a lip not yet on the object holds neither shear nor its rim's
+turn). It then sticks where that leaves it: its anchor the object's surface point nearest its lip (in the finger
+plane: the chain is planar), its spring's axes the object's normal there and the in-plane tangent, and (ring cups)
+its rim's bending spring ``k_n r²/2`` (the hold statics' and the MuJoCo scene's hinge) at rest at its cup's turn
+then. A draw-in that brings more cups within the reach seals them in turn.
+
+Named simplifications: the lips' springs in the finger plane only (the out-of-plane shear of a sphere's cups is
+left to the hold statics, :mod:`graspopt.mechanics.stu.formed_state`), no slip of a stuck lip during the closing
+(a lip sheared past its friction cone stays stuck), the seal stroke resolved to one step (:data:`STICK_STEPS`), the
+skin frictionless.
 """
 
 from __future__ import annotations
@@ -66,11 +71,9 @@ def stuck_closing(
         return out
 
     def seal(q: np.ndarray, s: float) -> np.ndarray:
-        """Seal the cups within the lip's reach at stroke ``s``: the vacuum first draws each lip onto the object
-        (its normal spring, the finger in equilibrium at the same spool stroke, the wire slack where the lips pull
-        the finger closed beyond it), then the lip sticks there, at the
-        object's point nearest it and at its cup's turn then. Repeated while the draw-in brings more cups within
-        reach. Returns the configuration."""
+        """Seal the cups within the lip's reach at spool stroke ``s`` (module docstring): the draw-in, then the
+        lips stuck where it leaves them; repeated while the draw-in brings more cups within the reach. Returns the
+        configuration."""
         for _ in range(chain.cup_seg.size):
             gc = _gaps(chain, q, c, radius, sphere, True, jac=False)[0]
             np.minimum(cup_gap, gc, out=cup_gap)
