@@ -194,3 +194,19 @@ def test_stuck_lips_shear_agrees_with_mujoco_with_the_skins_friction(settled_soc
     _, cups = settled_soccer
     for cup, ((shear_mj, _, _), (shear_pl, _, _)) in cups.items():
         assert abs(shear_mj - shear_pl) <= 0.3, (cup, shear_mj, shear_pl)
+
+
+@pytest.mark.slow
+def test_stuck_lip_certificates_like_for_like_with_mujoco():
+    """The stuck-lip soccer ball (1.5 x 1.5 N) in MuJoCo with the planner's frictionless skin
+    (``validate(..., skin="frictionless")``): first slip at >= 0.98 x the certificate in both directions, and
+    within 1.6 x of it (chosen: the same model on both sides). Measured F1 1.08, F2 1.41; with the skin's friction
+    MuJoCo first slips at 2.13 and 2.52 x."""
+    pytest.importorskip("mujoco")
+    from graspopt.validation import validate
+
+    prob = _soccer(True, 1.5)
+    res = validate(prob, skin="frictionless")
+    assert res.skin == "frictionless" and {d.name for d in res.directions} == {"F1", "F2"}
+    for d in res.directions:
+        assert 0.98 <= d.first_slip_ratio <= 1.6, (d.name, d.first_slip_ratio)

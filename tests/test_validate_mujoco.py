@@ -217,7 +217,7 @@ def test_cli_json_and_exit_codes(capsys):
     assert out["engine"] == "mujoco"
     assert out["ok"] in (True, False)
     assert rc == (0 if out["ok"] else 1)  # the exit code is the verdict it prints
-    assert out["start"] == "open"
+    assert out["start"] == "open" and out["skin"] == "friction"
     f = out["formation"]
     assert f["cups_planned"] == 12 and 0 <= f["cups_sealed"] <= 12
     (d,) = out["directions"]
@@ -233,6 +233,9 @@ def test_cli_bad_input_is_one_line(capsys, tmp_path):
     assert "rate" in capsys.readouterr().err
     assert main(["validate", "problems/sushi.toml"]) == 2
     assert "stu-hand" in capsys.readouterr().err
+    assert main(["validate", "problems/stu_soccer_ball.toml", "--skin", "slippery"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and "slippery" in err and "frictionless" in err
     assert main(["validate", "problems/stu_soccer_ball.toml", "--direction", "sideways"]) == 2
     assert "sideways" in capsys.readouterr().err
     assert main(["validate", "problems/stu_soccer_ball.toml", "--start", "closed"]) == 2

@@ -44,6 +44,12 @@ def register(sub) -> None:
         help="open (default): the hand starts open, the spool winds to the planned stroke, cups seal where their "
         "lips reach the object, board and skin collide; hold: start in the plan's wrap with every planned cup touching",
     )
+    p.add_argument(
+        "--skin",
+        default="friction",
+        help="friction (default): the board and skin touch the object with its friction; frictionless: as in the "
+        "planner's statics (a like-for-like check of the certificate; the default checks it against the hand)",
+    )
     add_json(p)
     p.set_defaults(func=run)
 
@@ -67,6 +73,7 @@ def run(args) -> int:
         engine=args.engine,
         directions=args.direction,
         start=args.start,
+        skin=args.skin,
         rate=args.rate_n_per_s,
         slip_mm=args.slip_mm,
     )
@@ -75,7 +82,7 @@ def run(args) -> int:
         f"engine: {res.engine}",
         f"problem: {res.problem}",
         f"ok: {res.ok}  (every direction: 1 mm slide >= 0.9 x plan, first slip >= 0.98 x certificate)",
-        f"start: {res.start}; cups sealed {data['formation']['cups_sealed']} of {data['formation']['cups_planned']} planned",
+        f"start: {res.start}; skin: {res.skin}; cups sealed {data['formation']['cups_sealed']} of {data['formation']['cups_planned']} planned",
     ]
     for d in data["directions"]:
         sim = "-" if d["sim_slip_force_n"] is None else f"{d['sim_slip_force_n']:.4g} N"

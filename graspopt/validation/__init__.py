@@ -22,6 +22,7 @@ __all__ = [
     "worst_sim_seconds",
     "ENGINES",
     "STARTS",
+    "SKINS",
     "HOLD_FACTOR",
     "FIRST_SLIP_FACTOR",
     "MAX_SIM_S",
@@ -29,6 +30,8 @@ __all__ = [
 
 ENGINES = ("mujoco",)
 STARTS = ("open", "hold")
+#: the skin in the scene (:class:`Validation`'s ``skin``): the object's friction, or frictionless as in the planner
+SKINS = ("friction", "frictionless")
 HOLD_FACTOR = 0.9
 #: MuJoCo's first slip must reach this fraction of the certificate (issue 23: certificates never above first slip)
 FIRST_SLIP_FACTOR = 0.98
@@ -100,6 +103,9 @@ class Validation:
     first_slip_factor: float = FIRST_SLIP_FACTOR
     #: where the scene starts: ``"open"`` (the open hand winds its spool, cups seal on contact) or ``"hold"``
     start: str = "hold"
+    #: the board and skin's friction in the scene: ``"friction"`` (the object's, Coulomb) or ``"frictionless"``
+    #: (the planner's statics' skin, :mod:`graspopt.mechanics.stu.body`: a like-for-like check of the certificate)
+    skin: str = "friction"
 
     @property
     def ok(self) -> bool:
@@ -121,6 +127,7 @@ class Validation:
             "hold_factor": self.hold_factor,
             "first_slip_factor": self.first_slip_factor,
             "start": self.start,
+            "skin": self.skin,
             "formation": {k: self.facts.get("formation", {}).get(k) for k in ("cups_planned", "cups_sealed")},
             "directions": [
                 {
@@ -151,18 +158,23 @@ def validate(
     hold_factor: float = HOLD_FACTOR,
     directions: list[str] | None = None,
     start: str = "open",
+    skin: str = "friction",
     **options: Any,
 ) -> Validation:
     """Check ``plan`` (planned now if None) of an STU ``problem`` in ``engine``.
 
     ``start``: ``"open"`` (default: the hand starts open, the spool winds to the plan's stroke, cups seal where
     their lips reach the object, the finger body collides: :mod:`graspopt.validation.mujoco.stu`) or ``"hold"`` (the plan's wrap, every planned cup touching).
+    ``skin``: ``"friction"`` (default: the board and skin touch the object with its friction) or ``"frictionless"``
+    (the planner's statics' skin: the same model on both sides).
     ``directions`` restricts the check to those names of the plan's set; ``options`` go to
     :func:`graspopt.validation.mujoco.stu.simulate_directions` (``rate`` [N/s], ``slip_mm`` ...).
     Raises :class:`InvalidInput` for an unknown engine, a non-STU problem or a plan without the state.
     """
     if start not in STARTS:
         raise InvalidInput(f"--start {start!r}: expected one of {', '.join(STARTS)}", key="start", value=start)
+    if skin not in SKINS:
+        raise InvalidInput(f"--skin {skin!r}: expected one of {', '.join(SKINS)}", key="skin", value=skin)
     if engine not in ENGINES:
         raise InvalidInput(f"--engine {engine!r}: expected one of {', '.join(ENGINES)}", key="engine", value=engine)
     if getattr(problem.gripper, "kind", None) != "stu-hand":
@@ -186,6 +198,8 @@ def validate(
         plan = graspopt.plan(problem)
     state = hand_state_from_plan(problem, plan)
     state.extra["start"] = start
+    if skin == "frictionless":
+        state.extra["body_friction"] = 0.0
     # scene options (graspopt.validation.mujoco.stu_scene)
     for key in ("rim_points", "lip_reach", "body_contact", "body_friction", "reach_mode", "impratio"):
         if key in options:
@@ -225,4 +239,5 @@ def validate(
         facts=facts,
         model_slip_n=model,
         start=start,
+        skin=skin,
     )
