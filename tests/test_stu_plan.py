@@ -482,3 +482,31 @@ def test_no_load_is_planned_past_a_certificate_with_no_nonlinear_state_beyond():
     assert d["slip_end"] == "no_state"
     assert d["planned_force_n"] <= 12.32 / 0.9
     assert d["planned_force_n"] == pytest.approx(d["first_slip_force_n"], rel=1e-12)
+
+
+def test_a_least_vacuum_plan_falls_back_to_the_pumps_vacuum_path():
+    """A least-vacuum plan whose choice finds no state on the holds it was linearised at is planned on the
+    second path, the most load at the pump's vacuum, where that path certifies the requirement; where it does not,
+    the plan is refused. Expected values: the same problem with ``vacuum_kpa`` fixed at the pump's 80 kPa (the
+    max-load formulation, a second method). Held-out balls with the lips stuck (1.5 x 1.6 N): the seeded 76.7 mm
+    ball (80 kPa: F2 3.10 N >= 2.4 N, refused before the fallback) plans; the volleyball (80 kPa: F2 2.19 N) is
+    refused."""
+    from graspopt.validation.mujoco.stu_heldout import held_out_problems
+
+    probs = {n: p for n, p in held_out_problems(str(ROOT), lip_shear=True)}
+    ball = next(p for n, p in probs.items() if "R=76.7" in n)
+    volley = next(p for n, p in probs.items() if n.startswith("volleyball"))
+    need = ball.task.safety_factor * ball.task.required_force
+    pinned = graspopt.plan(dataclasses.replace(ball, task=dataclasses.replace(ball.task, vacuum=80e3)))
+    assert pinned.values["resistible_force_n"] >= need
+    plan = graspopt.plan(ball)
+    assert plan.details["vacuum_path"] == "pump" and plan.values["vacuum_kpa"] == pytest.approx(80.0, abs=1e-9)
+    assert plan.values["resistible_force_n"] == pytest.approx(pinned.values["resistible_force_n"], rel=1e-9)
+    assert all(d["first_slip_force_n"] >= need * (1 - 1e-9) for d in plan.details["directions"])
+    top = graspopt.plan(
+        dataclasses.replace(volley, task=dataclasses.replace(volley.task, vacuum=80e3, required_force=0.05))
+    )
+    assert top.values["resistible_force_n"] < need  # so no path can plan it
+    with pytest.raises(Infeasible) as e:
+        graspopt.plan(volley)
+    assert e.value.group == "required_force" and str(e.value).startswith(volley.name)

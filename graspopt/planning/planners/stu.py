@@ -32,7 +32,9 @@ Steps (paper 3, issue 10):
    the points the load lifts off, :mod:`graspopt.planning.stu.slip_plan`).
 4. **State** (:mod:`graspopt.planning.stu.socp`, ``min_vacuum``): the least vacuum, and the stroke,
    with which the hand resists ``safety_factor x required_force_n`` in every direction of the task's
-   set, with gravity; or, with ``vacuum_kpa`` given, the stroke that resists the most at that vacuum.
+   set, with gravity; or, with ``vacuum_kpa`` given, the stroke that resists the most at that vacuum. Where the
+   least-vacuum choice finds no state on the holds it is linearised at, the most load at the pump's vacuum is
+   planned instead if its certificate reaches the requirement (``details["vacuum_path"] = "pump"``).
 5. **Certificate** at that one state (``max_load``): the largest force resisted in every direction
    (the worst), and each direction's own limit (``resistible_force_by_direction_n``), both with every
    cup sticking (first slip) and the finger joints that rest on their lower limits in the hold kept there.
@@ -99,7 +101,25 @@ def plan_stu(problem: Problem) -> Plan:
     # the closing's vacuum (graspopt.mechanics.stu.lip): the pump's, through the open valve while the hand closes
     # (the task's fixed vacuum where it sets one); the lips' reach follows from it
     p_close = problem.task.vacuum if problem.task.vacuum is not None else problem.gripper.vacuum_max
-    plan = _plan_formed(problem, budget, p_close)
+    try:
+        plan = _plan_formed(problem, budget, p_close)
+        plan.details["vacuum_path"] = "least" if problem.task.vacuum is None else "fixed"
+    except Infeasible as e:
+        if problem.task.vacuum is not None or e.group != "required_force":
+            raise
+        # the least-vacuum choice found no state on the holds it was linearised at, which is no proof that none
+        # exists: the most load at the pump's vacuum is a second path to a state (its own successive
+        # linearisation), planned there where its certificate reaches the requirement
+        pinned = replace(problem, task=replace(problem.task, vacuum=problem.gripper.vacuum_max))
+        try:
+            plan = _plan_formed(pinned, budget, p_close)
+        except Infeasible:
+            raise e from None
+        need = problem.task.safety_factor * problem.task.required_force
+        if plan.values["resistible_force_n"] < need:
+            raise e from None
+        plan.details["vacuum_path"] = "pump"
+        log.info("%s: no least-vacuum state; planned at the pump's %.4g kPa", problem.name, p_close / 1e3)
     plan.details["formation"]["closing_vacuum_kpa"] = p_close / 1e3
     return plan
 
@@ -232,8 +252,16 @@ def _plan_stu(problem: Problem, left_out: frozenset[str], budget, reach: float) 
     maps, nl, vacuum, stroke, relin = fixed.maps, fixed.hold, fixed.vacuum, fixed.stroke, fixed.iterations
     if task.vacuum is None and fixed.jump:  # the fixed point ended at a jump of the choice: the state is certified at
         # its hold's own stroke, with the least vacuum there
-        vacuum = min(grip.vacuum_max, solved("need_at", StaticsProblem(maps, objective="min_vacuum", force=sf * req,
-                                                                       stroke=stroke, fix_stroke=True, **common)).vacuum)  # fmt: skip
+        try:
+            vacuum = min(grip.vacuum_max, solved("need_at", StaticsProblem(maps, objective="min_vacuum", force=sf * req,
+                                                                           stroke=stroke, fix_stroke=True, **common)).vacuum)  # fmt: skip
+        except Infeasible as e:
+            raise Infeasible(
+                f"{problem.name}: {e} at the stroke its choice settled at ({stroke * 1e3:.4g} mm; required {sf:g} x "
+                f"{req:g} N, set {task.load_set!r}, moment_balance = {str(task.moment_balance).lower()}, cup_model = "
+                f"{task.cup_model!r})",
+                group="required_force",
+            ) from None
     # forming the grasp: vacuum on at the wrap, the spool winds to the stroke; every state on the way must hold
     budget.check("the winding's friction check")
     try:

@@ -50,7 +50,10 @@ Plan interface (read by ``graspopt validate``, the runner and the studies; SI un
       hold state the statics are linearised at) and ``small_displacement_ok`` (it is at most
       ``SMALL_DISPLACEMENT_RAD`` = 0.1 rad; else the plan logs a warning), ``hold_from_wrap_max_rad``
       (largest |hold_q - q_w|), ``object_hold_displacement_mm`` (the object centre's motion from the wrap to
-      the hold), ``relinearisations``, ``winding_vacuum_kpa`` (the least vacuum that forms the grasp).
+      the hold), ``relinearisations``, ``winding_vacuum_kpa`` (the least vacuum that forms the grasp),
+      ``vacuum_path`` (``"least"``: the least vacuum; ``"pump"``: the least-vacuum choice found no state and the
+      most load at the pump's vacuum certified the requirement, :func:`~graspopt.planning.planners.stu.plan_stu`;
+      ``"fixed"``: the task's ``vacuum_kpa``).
     - forming the grasp from the open hand (:mod:`graspopt.planning.stu.formed`): ``cups_planned``, ``cups_sealed``
       ({side: cup names}), ``first_touch_stroke_mm``, ``formation`` (each cup's smallest gap on the way, the lip
       reach, ...), ``cups_left_out`` (planned cups that did not seal, left out of the certified contact set);
