@@ -29,12 +29,14 @@ setup(
         Extension(
             "graspopt._socp_c._hold",
             sources=["graspopt/_socp_c/hold_kernels.c"],
+            depends=["graspopt/_socp_c/buf.h"],
             extra_compile_args=["-O3", "-std=c99", "-fno-math-errno"],
         ),
         # the STU closing's step (graspopt.mechanics.stu.closing_energy): the active-set box QP of each Newton step
         Extension(
             "graspopt._socp_c._closing",
             sources=["graspopt/_socp_c/closing_kernels.c"],
+            depends=["graspopt/_socp_c/buf.h"],
             extra_compile_args=["-O3", "-std=c99", "-fno-math-errno"],
         ),
     ]

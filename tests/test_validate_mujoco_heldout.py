@@ -22,16 +22,12 @@ def rows():
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(
-    strict=True,
-    reason="measured with the pooled ring cone (the default, MuJoCo's) and the hard-limit closing: with the lips "
-    "stuck 7 of the 8 BOHE balls are refused at 1.5 x 1.6 N (only the size-2 handball plans), so fewer than 6 "
-    "directions are checked; with the rim bound apart 4 planned and first slipped at 1.90-4.78 x",
-)
 def test_open_start_first_slip_on_held_out_bohe_objects(rows):
     """The BOHE balls the planner plans (ring cups), one lip in planner and MuJoCo (reach P S / k_n at the closing's
-    80 kPa, 0.63 mm): measured 1.90-4.78 over 4 balls (size-3 2.16 / 2.82, handball F1 held to the cap / F2 4.78,
-    basketball 2.04 / 2.46, seeded R 118.7 mm 1.90 / 2.46), 7 directions with a first slip."""
+    80 kPa, 0.63 mm), the lips drawn onto the ball before they stick: measured 1.92-5.48 over 6 balls before the
+    pump's-vacuum path planned the seeded 76.7 mm ball too (size-4 2.26 / 2.73, size-3 2.43 / 2.47, handball
+    5.48 / 4.71, basketball 2.19 / 2.59, seeded R 118.7 mm 1.92 / 2.16, R 101.5 mm 2.42 / 2.86). It failed (fewer
+    than 6 balls planned) while the lips stuck before their draw-in: 7 of 8 were refused."""
     bohe = [r for r in rows if r.ratio is not None and "sohe" not in r.problem]
     assert len(bohe) >= 6
     low = [(r.problem, r.direction, r.ratio) for r in bohe if r.ratio < 0.98]
@@ -39,16 +35,12 @@ def test_open_start_first_slip_on_held_out_bohe_objects(rows):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(
-    strict=True,
-    reason="measured (planning only) with the pooled ring cone and the hard-limit closing: at the fixed 0.5 mm reach "
-    "with the lips stuck 2 of the 8 BOHE balls plan (size-3 soccer ball, size-2 handball), fewer than the 12 "
-    "directions this check needs; with the rim bound apart 6 planned and first slipped at 1.13-3.66 x",
-)
 def test_open_start_first_slip_with_one_fixed_lip_reach():
     """The same lip in both closings at a fixed 0.5 mm reach (the gripper's ``lip_reach_mm``, a named
     simplification, passed to the MuJoCo scene): MuJoCo's first slip >= 0.98 x the certificate on the BOHE balls
-    the planner plans (measured 1.13-3.66 on 6 balls, 12 directions; the volleyball and the size-4 ball are refused).
+    the planner plans. Measured on 7 balls, 14 directions, 1.94-5.95 (size-4 2.21 / 2.61, size-3 2.31 / 2.50,
+    handball 5.46 / 4.72, basketball 2.19 / 2.55, seeded R 76.7 mm 5.95 / 4.60, R 118.7 mm 1.94 / 2.19, R 101.5 mm
+    2.26 / 2.59; the volleyball refused). It failed while the lips stuck before their draw-in: 2 of 8 planned.
     Expected value: MuJoCo's."""
     from dataclasses import replace
 
@@ -62,8 +54,8 @@ def test_open_start_first_slip_with_one_fixed_lip_reach():
 
 @pytest.mark.slow
 def test_open_start_first_slip_on_held_out_objects(rows):
-    """Every planned direction, BOHE and SOHE, with the lips stuck: measured after the scene's lips were put on the
-    skin surface, size-3 ball 2.16 / 2.82, basketball 2.04 / 2.46, SOHE F1 1.021 / 1.018."""
+    """Every planned direction, BOHE and SOHE, with the lips stuck: BOHE as above, SOHE (point cups) F1 1.020 /
+    1.018, F2 1.48 / 1.54."""
     low = [(r.problem, r.direction, r.ratio) for r in rows if r.ratio is not None and r.ratio < 0.98]
     assert not low, low
 
@@ -71,13 +63,10 @@ def test_open_start_first_slip_on_held_out_objects(rows):
 @pytest.mark.slow
 @pytest.mark.xfail(
     strict=True,
-    reason="measured with the pooled ring cone and the hard-limit closing: 7 of 8 BOHE objects refused with the "
-    "lips stuck (all but the size-2 handball); with the rim bound apart 4 of 8 (volleyball, size-4 soccer ball, "
-    "the seeded R 76.7, 101.5 mm balls); with the one lip (reach 0.63 mm) before the hard limits 5; at 0.5 mm: the "
-    "volleyball (104.7 mm, 270 g) and the size-4 soccer ball (103.1 mm, 370 g) refused at 1.5 x 1.6 N (F2 1.42 and 2.17 N at 80 kPa), where MuJoCo from the open hand holds the plans of "
-    "the lips-at-rest model to 2.57 N and 3.11 N at 63.6 and 57.4 kPa. Not located; the volleyball's tip "
-    "cups' rim bending preload takes 0.0105 of their 0.0128 N m bound; on the 110 mm ball MuJoCo's tip rims carry "
-    "0.003 N m after closing against the planner's 0.007",
+    reason="measured (issue 23 point 2): with the lips stuck the volleyball (104.7 mm, 270 g) is refused at 1.5 x "
+    "1.6 N: at the pump's 80 kPa its F2 certificate is 2.19 N (3.87 N with the lips at rest). The planner's skin is "
+    "frictionless, so the winding past the formed reference shears the lips (0.65-0.94 N on the soccer ball, "
+    "MuJoCo 0.07-0.20 N with the skin's friction: tests/test_stu_scene_open_lips.py)",
 )
 def test_every_held_out_object_is_planned(rows):
     refused = [r.problem for r in rows if r.ratio is None]

@@ -19,30 +19,7 @@
 #include <math.h>
 #include <string.h>
 
-typedef struct {
-    Py_buffer b;
-    double *p;
-    Py_ssize_t n; /* number of doubles */
-    int held;
-} Buf;
-
-static int get_buf(PyObject *o, Buf *v, int writable, Py_ssize_t n, const char *what) {
-    int flags = PyBUF_C_CONTIGUOUS | PyBUF_FORMAT | (writable ? PyBUF_WRITABLE : 0);
-    if (PyObject_GetBuffer(o, &v->b, flags)) return -1;
-    v->held = 1;
-    const char *f = v->b.format;
-    if (v->b.itemsize != 8 || (f && strcmp(f, "d") != 0 && strcmp(f, "<d") != 0 && strcmp(f, "=d") != 0)) {
-        PyErr_Format(PyExc_ValueError, "%s: expected a float64 array", what);
-        return -1;
-    }
-    v->p = (double *)v->b.buf;
-    v->n = v->b.len / 8;
-    if (n >= 0 && v->n != n) {
-        PyErr_Format(PyExc_ValueError, "%s: expected %zd values, got %zd", what, n, v->n);
-        return -1;
-    }
-    return 0;
-}
+#include "buf.h"
 
 /* the rotation matrix of a rotation vector (graspopt.mechanics.stu.hold._rot, the same operations) */
 static void rot(const double *w, double R[9]) {
