@@ -24,10 +24,10 @@ def rows():
 @pytest.mark.slow
 def test_open_start_first_slip_on_held_out_bohe_objects(rows):
     """The BOHE balls the planner plans (ring cups), one lip in planner and MuJoCo (reach P S / k_n at the closing's
-    80 kPa, 0.63 mm), the lips drawn onto the ball before they stick: measured 1.92-5.48 over 6 balls before the
-    pump's-vacuum path planned the seeded 76.7 mm ball too (size-4 2.26 / 2.73, size-3 2.43 / 2.47, handball
-    5.48 / 4.71, basketball 2.19 / 2.59, seeded R 118.7 mm 1.92 / 2.16, R 101.5 mm 2.42 / 2.86). It failed (fewer
-    than 6 balls planned) while the lips stuck before their draw-in: 7 of 8 were refused."""
+    80 kPa, 0.63 mm), the lips drawn onto the ball before they stick: measured 1.92-5.48 over 7 balls (size-4
+    2.26 / 2.73, size-3 2.43 / 2.47, handball 5.48 / 4.71, basketball 2.19 / 2.59, seeded R 76.7 mm at the pump's
+    vacuum 5.04 / 4.07, R 118.7 mm 1.92 / 2.16, R 101.5 mm 2.42 / 2.86). It failed (fewer than 6 directions) while
+    the lips stuck before their draw-in: 7 of 8 were refused."""
     bohe = [r for r in rows if r.ratio is not None and "sohe" not in r.problem]
     assert len(bohe) >= 6
     low = [(r.problem, r.direction, r.ratio) for r in bohe if r.ratio < 0.98]
