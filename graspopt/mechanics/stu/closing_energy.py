@@ -1,7 +1,10 @@
 """The closing's energy and its minimiser (:mod:`graspopt.mechanics.stu.formation`, module docstring): the gaps of
 the finger's body and cup points to the object, and the equilibrium of the finger at a stroke with the skin's contact
 as a stiff penalty and the joints' limits as hard constraints, optionally with sealed lips stuck at anchors
-(:mod:`graspopt.mechanics.stu.formation_stick`). Both closings, free and stuck, share it."""
+(:mod:`graspopt.mechanics.stu.formation_stick`). Both closings, free and stuck, share it. The stuck one winds with
+a wire that cannot push (:func:`slack_equilibrium`). Each Newton step's box QP runs on the compiled kernel
+``graspopt._socp_c._closing`` (``closing_kernels.c``) where it is built; :func:`_box_qp_numpy` is the reference
+(``tests/test_stu_closing_kernel.py``)."""
 
 from __future__ import annotations
 
