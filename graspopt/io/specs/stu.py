@@ -120,3 +120,9 @@ class HalfEnvelopingSpec(Spec):
         doc="each cup's lip sticks where it sealed in the closing and the further winding shears it (a preload in "
         "the hold statics and the cups' bounds); false: the lips at rest at the formed reference",
     )
+    skin_friction: bool = flag(
+        "skin_friction",
+        default=False,
+        doc="the finger's skin sticks on the object with the object's friction (tangential springs on the Coulomb "
+        "cone, anchored at the formed reference); false: the skin frictionless, a simplification",
+    )

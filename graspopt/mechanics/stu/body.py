@@ -18,10 +18,21 @@ middle and the tip, on the skin surface ``h / 2 + SKIN_THICKNESS`` inside the bo
   its compression is left out).
 - ``g_b0 = min(g_b(q_w), 0)``: the wrap's own overlap of a point (the chain's 2 mm chords cut the wrapped circle by a
   few µm) is its rest contact, so the wrap touches with zero force as the cups do.
-- **Frictionless** (a named simplification: the skin's friction is left out, so the body adds stiffness and normal
-  force but no tangential hold), and the surface is the object's at its displaced centre (a sphere, or a cylinder
-  along x; the cylinder's tilt by the object's small rotation is left out). A normal through the centre (sphere) or
-  the axis (cylinder) has no moment about the centre for points in the finger plane.
+- **Friction** (``skin_friction``, :func:`with_friction`): a point sticks on the object where it meets it, its
+  anchor the object's surface point nearest it at the formed reference (moving with the object's displacement and
+  rotation; a point in contact there is on it); the skin's tangential spring ``k_t`` (:data:`SKIN_TANGENT_STIFFNESS_N_PER_M`) between the point and its
+  anchor, saturated on the Coulomb cone ``|f_t| <= μ |w_b|`` (the object's friction, as the lips'; a smooth
+  saturation, :func:`_saturate`: the skin slides where its spring would leave the cone). Two more rows per point
+  (``comp`` 1 the in-plane tangent ``t1 = e_x × n`` normalised, 2 ``t2 = n × t1``) in the cups' form
+  ``w = k (a δq - U u)`` with ``U = [t, r_A × t]``, so the linear statics carry them as they carry the normal rows.
+  Without it (the default, a named simplification: **frictionless**) the body adds stiffness and normal force but
+  no tangential hold. Named simplifications of the friction: a point that touches only after the reference (the
+  winding presses more of the skin on) sticks where it was nearest the object at the reference, not where it
+  touched; the tangent's off-diagonal terms and its dependence on the normal force are left out (the hold's
+  Broyden updates pick them up; the linearised statics keep each point's diagonal stiffness there).
+- The surface is the object's at its displaced centre (a sphere, or a cylinder along x; the cylinder's tilt by the
+  object's small rotation is left out). A normal through the centre (sphere) or the axis (cylinder) has no moment
+  about the centre for points in the finger plane.
 - In the nonlinear statics the points are active where ``g_b < g_b0`` (a penalty: the semismooth Newton iteration
   of :mod:`graspopt.mechanics.stu.hold` carries the active set); the statics linearised at a hold keep the active
   points as one-component contacts of the cup form ``w_b = w_b,ref + k_b (a_b δq - U_b u)`` (``a_b = n_bᵀ J_b``,
@@ -31,18 +42,30 @@ middle and the tip, on the skin surface ``h / 2 + SKIN_THICKNESS`` inside the bo
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
+from functools import cached_property
 from typing import Any
 
 import numpy as np
 
-__all__ = ["BODY_STIFFNESS_N_PER_M", "BodyModel", "BodyStatics", "body_model"]
+__all__ = ["BODY_STIFFNESS_N_PER_M", "SKIN_TANGENT_STIFFNESS_N_PER_M", "BodyModel", "BodyStatics", "body_model",
+           "with_friction"]
 
 #: the skin's contact stiffness per sample point [N/m] (chosen: a hard contact, 1 µm per newton; module docstring)
 BODY_STIFFNESS_N_PER_M = 1.0e6
 #: the contact law's kink is rounded over this overlap [m] (a C¹ force, so that Newton's method and the successive
 #: linearisation see a continuous stiffness; 0.5 N per point at full stiffness)
 BODY_ROUND_M = 2.0e-5
+#: the skin's tangential contact stiffness per sample point [N/m] (chosen: the normal's, a hard stick as MuJoCo's
+#: friction rows at impratio 1e4; the 1.5 mm silicone's own shear compliance is left out, as its compression is)
+SKIN_TANGENT_STIFFNESS_N_PER_M = 1.0e6
+#: the exponent of the tangential spring's smooth saturation (:func:`_saturate`: 0.71 of the cone where the linear
+#: spring would reach it, 0.89 at twice that slip; chosen: at ``k_t`` the knee spans a few µm of slip, and the hold
+#: with the lips stuck does not converge with a sharper knee, 4 or 8, on the soccer ball)
+SATURATION_EXPONENT = 2.0
+#: a skin point whose tangential force is this close to its cone in a hold slides there in the linearised statics
+#: (:meth:`BodyStatics.elastoplastic`; chosen: the smooth law reaches 0.95 at three times the elastic slip)
+SLIDE_RATIO = 0.95
 
 
 @dataclass(frozen=True, eq=False)  # identity equality: array fields have no truth value, no hash
@@ -57,15 +80,89 @@ class BodyStatics:
     k: np.ndarray
     w_ref: np.ndarray
     index: np.ndarray
+    #: (nb,) each row's component: 0 the normal, 1 and 2 the skin's tangential springs (``None``: all normal)
+    comp: np.ndarray | None = None
+    #: (nb,) a tangential row's rate per unit of its point's normal displacement [N/m] (the Coulomb cap ``μ |w_b|``
+    #: grows with the push: a saturated point's friction follows it; 0 for the normal rows), or ``None``
+    couple: np.ndarray | None = None
+
+    def _pairs(self) -> tuple[np.ndarray, np.ndarray]:
+        return self._pair_rows
+
+    @cached_property
+    def _pair_rows(self) -> tuple[np.ndarray, np.ndarray]:
+        """The coupled rows and the positions of their points' normal rows (those present in this set)."""
+        if self.couple is None:
+            return np.zeros(0, dtype=int), np.zeros(0, dtype=int)
+        rows = np.flatnonzero(self.couple != 0.0)
+        pos = {int(i): j for j, i in enumerate(self.index) if self.comp[j] == 0}
+        keep = [(r, pos[int(self.index[r])]) for r in rows if int(self.index[r]) in pos]
+        if not keep:
+            return np.zeros(0, dtype=int), np.zeros(0, dtype=int)
+        r, n = zip(*keep, strict=True)
+        return np.array(r, dtype=int), np.array(n, dtype=int)
+
+    def rate(self, dq: np.ndarray, u: np.ndarray) -> np.ndarray:
+        """The rows' force changes (nb,) or (nb, c) for joint and object displacements ``dq`` (nq,) or (nq, c) and
+        ``u`` (nu,) or (nu, c): ``k (a dq - U u)``, and a coupled row's ``couple`` times its point's normal
+        displacement."""
+        nu = u.shape[0]
+        disp = self.a @ dq - self.U[:, :nu] @ u
+        k = self.k if disp.ndim == 1 else self.k[:, None]
+        out = k * disp
+        rows, nrm = self._pairs()
+        if rows.size:
+            c = self.couple[rows] if disp.ndim == 1 else self.couple[rows, None]
+            out[rows] += c * disp[nrm]
+        return out
 
     @property
     def nb(self) -> int:
         return int(self.w_ref.size)
 
+    @property
+    def normal(self) -> np.ndarray:
+        """(nb,) bool: the normal rows (the unilateral contacts)."""
+        return np.ones(self.nb, dtype=bool) if self.comp is None else self.comp == 0
+
+    def rows_of(self, pos: int) -> np.ndarray:
+        """The rows of the point whose normal row is at position ``pos`` (its tangential rows with it)."""
+        if self.comp is None:
+            return np.array([pos])
+        return np.flatnonzero(self.index == self.index[pos])
+
+    def elastoplastic(self, mu: float, kt: float) -> BodyStatics:
+        """These rows as the linearised statics take them at a hold (the hold's own rows are the smooth law's tangent,
+        for its Newton iteration): a point within :data:`SLIDE_RATIO` of its cone **sticks**, its tangential springs
+        ``k_t`` elastic from its force there; one on it **slides** along its force's direction ``ê``: its rows turned
+        to ``(ê, ê⊥)``, the first with its friction following its push (stiffness 0, ``couple`` ``-μ k_b``), the
+        second elastic (``k_t``, force 0: the slip's direction turns with the motion across it)."""
+        if self.comp is None or mu <= 0.0:
+            return self
+        a, U, k, w = self.a.copy(), self.U.copy(), self.k.copy(), self.w_ref.copy()
+        c = np.zeros(self.nb) if self.couple is None else self.couple.copy()
+        for n in np.flatnonzero(self.comp == 0):
+            rows = self.rows_of(int(n))
+            r = rows[self.comp[rows] != 0]
+            if r.size != 2:
+                continue
+            f, push = w[r], max(-float(w[n]), 0.0)
+            mag = float(np.hypot(f[0], f[1]))
+            k[r], c[r] = kt, 0.0
+            if push > 0.0 and mag >= SLIDE_RATIO * mu * push:
+                e = f / mag
+                R = np.array([[e[0], e[1]], [-e[1], e[0]]])  # rows: ê, ê⊥ in the (t1, t2) basis
+                a[r], U[r] = R @ a[r], R @ U[r]
+                k[r[0]], c[r[0]] = 0.0, -mu * self.k[n]
+                w[r] = (mag, 0.0)
+        return replace(self, a=a, U=U, k=k, w_ref=w, couple=c)
+
     def subset(self, idx: Any) -> BodyStatics:
-        """The points ``idx`` (positions in this set)."""
+        """The rows ``idx`` (positions in this set)."""
         i = np.asarray(idx, dtype=int)
-        return BodyStatics(a=self.a[i], U=self.U[i], k=self.k[i], w_ref=self.w_ref[i], index=self.index[i])
+        return BodyStatics(a=self.a[i], U=self.U[i], k=self.k[i], w_ref=self.w_ref[i], index=self.index[i],
+                           comp=None if self.comp is None else self.comp[i],
+                           couple=None if self.couple is None else self.couple[i])  # fmt: skip
 
     def matrix(self, n: int, nq: int, nu: int) -> np.ndarray:
         """These points' terms (n, n) of the statics matrix (:func:`~graspopt.mechanics.stu.statics.tangent_system`)."""
@@ -87,6 +184,11 @@ class BodyModel:
     center0: np.ndarray  # (3,) the object centre at the wrap
     k: float
     g0: np.ndarray  # (2 nb_side,) the rest overlaps (<= 0) at the wrap, right finger's points first
+    #: the skin's friction (0: frictionless), its tangential stiffness [N/m] and each point's anchor on the object
+    #: (2 nb_side, 3) as a lever from ``center0`` (NaN: no anchor, the point frictionless): :func:`with_friction`
+    mu: float = 0.0
+    kt: float = 0.0
+    anchor: np.ndarray | None = None
 
     @property
     def count(self) -> int:
@@ -143,14 +245,143 @@ class BodyModel:
         w = np.where(d <= -eps, self.k * (d + 0.5 * eps), -self.k * np.minimum(d, 0.0) ** 2 / (2.0 * eps))
         return w, self.k * np.clip(-d / eps, 0.0, 1.0)
 
-    def linear(self, q: np.ndarray, center: np.ndarray) -> BodyStatics:
-        """The active points at ``(q, center)`` as :class:`BodyStatics` (their forces as ``w_ref``, their tangent
-        stiffness as ``k``)."""
+    def linear(self, q: np.ndarray, center: np.ndarray, rot: np.ndarray | None = None) -> BodyStatics:
+        """The active points at ``(q, center)`` (the object turned by the rotation vector ``rot`` from the
+        reference, for the anchors) as :class:`BodyStatics` (their forces as ``w_ref``, their tangent stiffness as
+        ``k``; with friction, each anchored point's two tangential rows after the normal rows)."""
         g, n, r, a = self.kinematics(q, center, active=True)
         act = np.flatnonzero(g < self.g0)
         U = np.concatenate([n[act], np.cross(r[act], n[act])], axis=1)
         w, kt = self.forces(g[act], act)
-        return BodyStatics(a=a[act], U=U, k=kt, w_ref=w, index=act)
+        if self.mu <= 0.0 or self.anchor is None or not act.size:
+            return BodyStatics(a=a[act], U=U, k=kt, w_ref=w, index=act)
+        stick = np.isfinite(self.anchor[act, 0])
+        sel = act[stick]
+        if not sel.size:
+            return BodyStatics(a=a[act], U=U, k=kt, w_ref=w, index=act)
+        at, Ut, wt, kk, dcap = self._tangential(q, np.asarray(center, dtype=float), rot, sel, n[sel], -w[stick])
+        comp = np.concatenate([np.zeros(act.size, dtype=int), np.tile([1, 2], sel.size)])
+        # d(cap)/d(normal displacement) = -μ dw_b/dg (the push grows as the gap closes)
+        couple = np.concatenate([np.zeros(act.size), dcap * np.repeat(-self.mu * kt[stick], 2)])
+        return BodyStatics(a=np.concatenate([a[act], at]), U=np.concatenate([U, Ut]), k=np.concatenate([kt, kk]),
+                           w_ref=np.concatenate([w, wt]), index=np.concatenate([act, np.repeat(sel, 2)]),
+                           comp=comp, couple=couple)  # fmt: skip
+
+    def reanchored(self, q: np.ndarray, center: np.ndarray, rot: np.ndarray | None = None) -> BodyModel:
+        """This model with each anchored point in contact at ``(q, center, rot)`` re-anchored on the object so that
+        its tangential spring gives the same force there from the least slip (:func:`_saturate` inverted: the slip
+        the law's elastic branch needs, the rest of the slip in the anchor). The loads applied from a hold then see
+        the skin as incremental friction does (a point whose slip reverses unloads within its elastic slip, one
+        that goes on stays on its cone), not the path-free law's memory of the winding's whole slip."""
+        if self.mu <= 0.0 or self.anchor is None:
+            return self
+        q, c = np.asarray(q, dtype=float), np.asarray(center, dtype=float)
+        b = self.linear(q, c, rot)
+        if b.comp is None:
+            return self
+        from graspopt.mechanics.stu.hold_eval import _rot
+
+        R = np.eye(3) if rot is None or not np.any(rot) else _rot(np.asarray(rot, dtype=float))
+        p, _ = self.points(q)
+        g, n, _, _ = self.kinematics(q, c)
+        anchor = self.anchor.copy()
+        push = {int(i): -w for i, w, k in zip(b.index, b.w_ref, b.comp, strict=True) if k == 0}
+        for i in np.unique(b.index[b.comp != 0]):
+            f = b.w_ref[(b.index == i) & (b.comp != 0)]  # (t1, t2) forces
+            cap = self.mu * max(push.get(int(i), 0.0), 0.0)
+            mag = float(np.hypot(f[0], f[1]))
+            if cap <= 0.0:
+                continue
+            r = min(mag / cap, 1.0 - 1e-9)
+            p_ = SATURATION_EXPONENT
+            x = r / (1.0 - r**p_) ** (1.0 / p_)  # φ(x)/cap = x / (1 + x^p)^(1/p) = r
+            t1 = np.array([0.0, -n[i, 2], n[i, 1]])
+            t1 /= np.linalg.norm(t1)
+            t2 = np.cross(n[i], t1)
+            d = (x * cap / self.kt) * (f[0] * t1 + f[1] * t2) / max(mag, 1e-300)
+            A = p[i] - d  # the anchor's point (its normal offset does not enter)
+            anchor[i] = R.T @ (A - c)
+        return replace(self, anchor=anchor)
+
+    def points(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """At joint angles ``q``: the points' positions ``p`` (nb, 3) and Jacobians ``J`` (nb, 3, nq) (x: 0, the
+        chain is planar)."""
+        ch = self.chain
+        nq, N = q.size, ch.n
+        seg, xi, off = ch.body_seg, ch.body_xi, ch.offset[ch.body_seg]
+        nside = seg.size
+        p = np.zeros((2 * nside, 3))
+        J = np.zeros((2 * nside, 3, nq))
+        mask = np.arange(N)[None, :] <= seg[:, None]
+        for side, sign in ((0, 1.0), (1, -1.0)):
+            idx = self.joints[side]
+            psi = ch.theta / 2.0 - np.cumsum(q[idx])
+            sp, cp = np.sin(psi), np.cos(psi)
+            oy = np.concatenate([[ch.root[0]], ch.root[0] + np.cumsum(ch.L * sp)])[:N]
+            oz = np.concatenate([[ch.root[1]], ch.root[1] + np.cumsum(ch.L * cp)])[:N]
+            py = oy[seg] + xi * sp[seg] - off * cp[seg]
+            pz = oz[seg] + xi * cp[seg] + off * sp[seg]
+            rows = slice(side * nside, (side + 1) * nside)
+            p[rows, 1], p[rows, 2] = sign * py, pz
+            ry, rz = py[:, None] - oy[None, :], pz[:, None] - oz[None, :]
+            J[rows, 1][:, idx] = mask * (sign * -rz)
+            J[rows, 2][:, idx] = mask * ry
+        return p, J
+
+    def _tangential(self, q, center, rot, sel, n, push) -> tuple[np.ndarray, ...]:
+        """The anchored points ``sel``' tangential rows (2 per point: ``t1``, ``t2``): ``a`` (2k, nq), ``U`` (2k, 6),
+        forces (2k,) and their diagonal tangent stiffness (2k,); ``n`` (k, 3) their normals, ``push`` (k,) [N] their
+        normal forces (>= 0); and ``∂f/∂cap`` (2k,) (:func:`_saturate`)."""
+        p, J = self.points(q)
+        p, J = p[sel], J[sel]
+        lever = self.anchor[sel]
+        if rot is not None and np.any(rot):
+            from graspopt.mechanics.stu.hold_eval import _rot
+
+            lever = lever @ _rot(np.asarray(rot, dtype=float)).T
+        rA = lever  # the anchors' levers about the displaced centre (they move and turn with the object)
+        A = center + rA
+        t1 = np.stack([np.zeros(len(sel)), -n[:, 2], n[:, 1]], axis=1)
+        t1 /= np.linalg.norm(t1, axis=1, keepdims=True)
+        t2 = np.cross(n, t1)
+        d = p - A
+        dt = np.stack([np.einsum("bi,bi->b", t1, d), np.einsum("bi,bi->b", t2, d)], axis=1)  # (k, 2)
+        f, kd, dcap = _saturate(dt, self.kt, self.mu * np.maximum(push, 0.0))
+        T = np.stack([t1, t2], axis=1)  # (k, 2, 3)
+        a = np.einsum("bci,bij->bcj", T, J).reshape(2 * len(sel), -1)
+        U = np.concatenate([T, np.cross(rA[:, None, :], T)], axis=2).reshape(2 * len(sel), 6)
+        return a, U, f.reshape(-1), kd.reshape(-1), dcap.reshape(-1)
+
+
+def _saturate(d: np.ndarray, k: float, cap: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The tangential springs' forces (k, 2) [N] at the slips ``d`` (k, 2) [m], their diagonal tangent (k, 2)
+    [N/m] and ``∂f/∂cap`` (k, 2): ``f = φ(|d|) d/|d|``, ``φ = k |d| / (1 + x^p)^(1/p)``, ``x = k |d| / cap`` (:data:`SATURATION_EXPONENT`
+    ``p``; the spring ``k d`` inside the cone, ``cap`` far outside it); ``cap`` (k,) [N] the cone's radius ``μ |w_b|``."""
+    p = SATURATION_EXPONENT
+    s = np.linalg.norm(d, axis=1)
+    c = np.maximum(cap, 1e-12)
+    x = k * s / c
+    den = (1.0 + x**p) ** (1.0 / p)
+    f = (k / den)[:, None] * d
+    dphi = k / den ** (p + 1.0)  # φ'(|d|)
+    sec = k / den  # φ / |d|
+    with np.errstate(invalid="ignore", divide="ignore"):
+        e = np.where(s[:, None] > 0.0, d / np.where(s > 0.0, s, 1.0)[:, None], 0.0)
+    kd = sec[:, None] * (1.0 - e**2) + dphi[:, None] * e**2
+    xp = x**p
+    dcap = (xp / (1.0 + xp) / c)[:, None] * f  # ∂φ/∂cap = φ x^p / ((1 + x^p) cap), along d
+    return f, kd, dcap
+
+
+def with_friction(bm: BodyModel, q: np.ndarray, mu: float, kt: float = SKIN_TANGENT_STIFFNESS_N_PER_M) -> BodyModel:
+    """``bm`` with the skin's friction ``mu``: each point anchored at the object's surface point nearest it at ``q``
+    (the formed reference, the object at ``bm.center0``; module docstring)."""
+    p, _ = bm.points(np.asarray(q, dtype=float))
+    d = p - bm.center0
+    if not bm.sphere:
+        d[:, 0] = 0.0
+    anchor = p - bm.center0 - d + bm.radius * d / np.linalg.norm(d, axis=1, keepdims=True)
+    return replace(bm, mu=float(mu), kt=float(kt), anchor=anchor)
 
 
 def body_model(spec: Any, model: Any, q_wrap: np.ndarray, center: np.ndarray, radius: float, *, sphere: bool,

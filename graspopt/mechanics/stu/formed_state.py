@@ -30,7 +30,8 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["FormedReference", "formed_reference", "lip_preload", "plan_reach", "reference_statics", "sheared_lips"]
+__all__ = ["FormedReference", "formed_reference", "lip_preload", "plan_reach", "plan_skin_mu", "reference_statics",
+           "sheared_lips"]
 
 
 @dataclass(frozen=True, eq=False)  # identity equality: array fields have no truth value, no hash
@@ -64,15 +65,18 @@ def formed_reference(
     lip_reach: float,
     sheared: bool | None = None,
     ring: bool = True,
+    skin_mu: float = 0.0,
 ) -> FormedReference:
     """The formed reference of the wrap ``wrap`` with statics ``st`` (:func:`~graspopt.mechanics.stu.statics.
     statics_at_wrap`, its cups the candidates) around an object of ``kind`` (``"sphere"``/``"cylinder"``), the
     lips closing ``lip_reach`` [m] (module docstring). ``sheared`` (the default): each sealed lip stuck where it
     sealed and sheared by the winding since (:func:`sheared_lips`); ``False``: the lips at rest at the reference
     (the named simplification of the plans before); ``None``: :data:`SHEARED_LIPS`. ``ring``: ring cups, whose
-    stuck rims' bending springs hold the cups' turns in the closing (``False``: point cups, no rim)."""
+    stuck rims' bending springs hold the cups' turns in the closing (``False``: point cups, no rim). ``skin_mu``: the
+    skin's friction on the object (0: frictionless), its points anchored at the reference
+    (:func:`~graspopt.mechanics.stu.body.with_friction`)."""
     from graspopt.kinematics.urdf import STUGeometry
-    from graspopt.mechanics.stu.body import body_model
+    from graspopt.mechanics.stu.body import body_model, with_friction
     from graspopt.mechanics.stu.formation import fine_owner, formation
     from graspopt.mechanics.stu.statics import finger_statics
 
@@ -110,7 +114,8 @@ def formed_reference(
         return FormedReference(st=None, wrap=wrap_f, formation=f, stroke=s_ref, unsealed=unsealed)
     st_f = finger_statics(model, wrap_f, st.params, st.cup_radius, geom.segment_length, geom.root_joints)
     bm = body_model(spec, model, q, wrap.center, wrap.radius, sphere=sphere)
-    st_f = replace(st_f, body_model=replace(bm, g0=np.zeros_like(bm.g0)))  # the closing's overlaps, as they are
+    bm = replace(bm, g0=np.zeros_like(bm.g0))  # the closing's overlaps, as they are
+    st_f = replace(st_f, body_model=with_friction(bm, q, skin_mu) if skin_mu > 0.0 else bm)
     if sheared:
         st_f = sheared_lips(st_f, model, f, q, keep, wrap.center, wrap.radius, sphere, expand)
     return FormedReference(st=st_f, wrap=wrap_f, formation=f, stroke=s_ref, unsealed=unsealed)
@@ -181,13 +186,15 @@ def reference_statics(
     sheared: bool | None = None,
     reach: float | None = None,
     ring: bool = True,
+    skin_mu: float = 0.0,
 ) -> tuple[Any, FormedReference]:
     """The STU planner's reference (:func:`formed_reference` of the geometric wrap, the body in contact) for an
     ``STUHandSpec`` around an object of ``radius`` [m] and ``kind`` in ``mode``: ``(geometric wrap, reference)``.
     What :func:`graspopt.planning.planners.stu.plan_stu` certifies from, for callers that rebuild a plan's statics
     (``sheared``: the task's ``lip_shear``, a plan's ``details.formation.lip_shear``; ``reach`` [m] the lips' reach
     in the closing, a plan's :func:`plan_reach`; ``None``: the lips' reach at the pump's limit,
-    :mod:`graspopt.mechanics.stu.lip`; ``ring``: the plan's cups are ring cups, its ``cup_model``)."""
+    :mod:`graspopt.mechanics.stu.lip`; ``ring``: the plan's cups are ring cups, its ``cup_model``; ``skin_mu``: the
+    skin's friction, a plan's :func:`plan_skin_mu`)."""
     from graspopt.kinematics.model import stu_model
     from graspopt.mechanics.stu.lip import lip_reach
     from graspopt.mechanics.stu.statics import statics_at_wrap
@@ -195,7 +202,12 @@ def reference_statics(
     model = model or stu_model(spec)
     wrap, st = statics_at_wrap(spec, radius, mode, model)
     reach = lip_reach(spec, spec.vacuum_max) if reach is None else float(reach)
-    return wrap, formed_reference(spec, model, wrap, st, kind, reach, sheared=sheared, ring=ring)
+    return wrap, formed_reference(spec, model, wrap, st, kind, reach, sheared=sheared, ring=ring, skin_mu=skin_mu)
+
+
+def plan_skin_mu(plan: Any) -> float:
+    """The skin's friction an STU plan's statics had (``details.formation.skin_friction``; 0: frictionless)."""
+    return float(plan.details.get("formation", {}).get("skin_friction", 0.0) or 0.0)
 
 
 def plan_reach(plan: Any) -> float:

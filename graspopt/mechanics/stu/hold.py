@@ -89,6 +89,11 @@ REFRESH_AFTER = 2
 PASS_TOL = 1e-4
 #: iterations of the quasi-Newton method before the solver falls back to Newton with the tangent at every iterate
 QUASI_MAX_ITER = 40
+#: with the skin's friction a hold that does not converge from a start at another stroke is wound there in halves,
+#: down to strokes this far apart [m] (chosen: 20 µm, about 1/30 of the successive linearisation's longest jumps)
+CONTINUATION_MIN_M = 20e-6
+#: ... and one that does not converge near its start's stroke is solved with the friction raised in this many steps
+FRICTION_RAMP = 4
 
 
 @dataclass(frozen=True, eq=False)  # identity equality: array fields have no truth value, no hash
@@ -135,15 +140,72 @@ def nonlinear_hold(
     max_iter: int = 200,
     max_step: float = 0.05,
     locked: np.ndarray | None = None,
+    fallback: bool = True,
 ) -> HoldState:
     """The nonlinear statics (module docstring) at ``stroke`` [m] from the wrap's ``st0`` (a
     :class:`FingerStatics` at ``q_w``, zero cup force) and the object's ``center`` [m] at the wrap.
 
     ``gravity`` (3,) the weight [N]; ``load`` (3,) an extra force at the centre [N]; ``start`` a
     previous solution to start from; ``locked`` (nq,) a first guess of the joints at their lower limit
-    (default: ``start``'s, else none; the active-set passes correct it). Raises :class:`Infeasible`
-    (``"hold"``) without convergence.
+    (default: ``start``'s, else none; the active-set passes correct it); ``fallback``: with the skin's friction, a
+    solve that fails is tried again by continuation (in the stroke from ``start``, else in the friction). Raises
+    :class:`Infeasible` (``"hold"``) without convergence.
     """
+    kw = dict(moment_balance=moment_balance, ring=ring, load=load, tol=tol, max_iter=max_iter, max_step=max_step)
+    try:
+        return _nonlinear_hold(model, st0, center, stroke, gravity, start=start, locked=locked, **kw)
+    except Infeasible:
+        if not fallback:
+            raise
+        # a stroke far from the start's (the successive linearisation's jumps): wound there in halves from the
+        # start, each from the last (the skin's sticking points make one long step fail where short ones converge)
+        if st0.body_model is None or st0.body_model.mu <= 0.0:
+            raise
+        if start is None:  # from the reference's own wire length (where the skin's springs are at rest)
+            s_ref = float(np.max(st0.D.T @ st0.q))
+            if abs(stroke - s_ref) <= CONTINUATION_MIN_M:
+                return _friction_ramp(model, st0, center, stroke, gravity, locked, kw)
+            try:
+                start = _nonlinear_hold(model, st0, center, s_ref, gravity, locked=locked, **kw)
+            except Infeasible:
+                start = _friction_ramp(model, st0, center, s_ref, gravity, locked, kw)
+        elif abs(stroke - start.stroke) <= CONTINUATION_MIN_M:
+            return _friction_ramp(model, st0, center, stroke, gravity, locked, kw)
+    mid = 0.5 * (stroke + start.stroke)
+    h = nonlinear_hold(model, st0, center, mid, gravity, start=start, locked=locked, **kw)
+    return nonlinear_hold(model, st0, center, stroke, gravity, start=h, **kw)
+
+
+def _friction_ramp(model: Any, st0: FingerStatics, center: np.ndarray, stroke: float, gravity: np.ndarray,
+                   locked: Any, kw: dict) -> HoldState:  # fmt: skip
+    """The hold at ``stroke`` with the skin's friction raised from 0 to its value in :data:`FRICTION_RAMP` steps, each
+    solve started from the last (the frictionless hold converges where a start far from the sticking state does
+    not)."""
+    bm = st0.body_model
+    h = None
+    for f in np.linspace(0.0, 1.0, FRICTION_RAMP + 1)[:-1]:
+        st_f = replace(st0, body_model=replace(bm, mu=float(f) * bm.mu))
+        h = _nonlinear_hold(model, st_f, center, stroke, gravity, start=h, locked=locked if h is None else None, **kw)
+    return _nonlinear_hold(model, st0, center, stroke, gravity, start=h, **kw)
+
+
+def _nonlinear_hold(
+    model: Any,
+    st0: FingerStatics,
+    center: np.ndarray,
+    stroke: float,
+    gravity: np.ndarray,
+    *,
+    moment_balance: bool = True,
+    ring: bool = False,
+    start: HoldState | None = None,
+    load: np.ndarray | None = None,
+    tol: float = 1e-6,
+    max_iter: int = 200,
+    max_step: float = 0.05,
+    locked: np.ndarray | None = None,
+) -> HoldState:
+    """:func:`nonlinear_hold` in one solve from ``start``."""
     ev = _evaluator(model, st0, center, moment_balance, ring)
     f_ext = np.asarray(gravity, dtype=float) + (0.0 if load is None else np.asarray(load, dtype=float))
     if start is None:

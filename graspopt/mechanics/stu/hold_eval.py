@@ -121,8 +121,8 @@ class HoldEvaluator:
         else:
             res, frames, r, w = self.compiled(q, u, lam, s, load, p, RL, J)
         body = None
-        if self.body is not None:  # the skin's contacts (graspopt.mechanics.stu.body): the cups' form, one component
-            body = self.body.linear(q, self.c0 + u[:3])
+        if self.body is not None:  # the skin's contacts (graspopt.mechanics.stu.body): the cups' form, row by row
+            body = self.body.linear(q, self.c0 + u[:3], u[3:6] if u.size >= 6 else None)
             if body.nb:
                 nq, nu = self.st0.nq, (6 if self.mb else 3)
                 res[:nq] += body.a.T @ body.w_ref
@@ -186,7 +186,7 @@ class HoldEvaluator:
         built, else :func:`~graspopt.mechanics.stu.statics._tangent` (the reference; ``blocks`` its
         :func:`finger_blocks`)."""
         if _hold is None:
-            return _tangent(self.statics(data), self.mb, self.ring, blocks, self.kc_all, lock=False)[0]
+            return _tangent(self.statics(data, False), self.mb, self.ring, blocks, self.kc_all, lock=False)[0]
         _, J, frames, r = data[:4]
         body = data[6] if len(data) > 6 else None
         n = self.st0.nq + (6 if self.mb else 3) + 2
@@ -200,11 +200,14 @@ class HoldEvaluator:
             _add_body(M, body, self.st0.nq, 6 if self.mb else 3)
         return M
 
-    def statics(self, data: tuple) -> FingerStatics:
+    def statics(self, data: tuple, linearised: bool = True) -> FingerStatics:
         """The :class:`FingerStatics` at an evaluated state (``data`` of :meth:`__call__`; cup wrenches as
-        ``w_ref``)."""
+        ``w_ref``); ``linearised``: the skin's friction rows as the linearised statics take them
+        (:meth:`~graspopt.mechanics.stu.body.BodyStatics.elastoplastic`; else the smooth law's tangent)."""
         q, J, frames, r, w, locked = data[:6]
         body = data[6] if len(data) > 6 else None  # (the body's contacts at this state, if any)
+        if linearised and body is not None and self.body.mu > 0.0:  # the skin's friction, linearised
+            body = body.elastoplastic(self.body.mu, self.body.kt)
         return replace(
             self.st0,
             q=np.asarray(q, dtype=float).copy(),

@@ -165,7 +165,7 @@ class StaticsMaps:
             b, wb = st.body, x["wb"]
             fin += b.a.T @ wb
             obj += b.U.T @ wb
-            con = max(con, float(np.max(np.abs(wb - b.w_ref - b.k * (b.a @ dq - b.U @ u)), initial=0.0)))
+            con = max(con, float(np.max(np.abs(wb - b.w_ref - b.rate(dq, u)), initial=0.0)))
         if k is not None:
             obj[:3] += t * self.directions[k]
         obj[:3] += self.gravity
@@ -257,7 +257,7 @@ def statics_maps(
     if body is not None:  # the body points' forces (<= 0: compressive), affine like the cups'
 
         def wb(z: np.ndarray) -> np.ndarray:
-            return body.k * (body.a @ z[:nq] - body.U[:, :nu] @ z[nq : nq + nu])  # (tangent stiffness per point)
+            return body.rate(z[:nq], z[nq : nq + nu])  # (tangent stiffness per row)
 
         body_maps = {"wb0": body.w_ref + wb(Z[:, 0]), "wbs": wb(Z[:, 1]),
                      "wbt": np.array([wb(Z[:, 2 + k]) for k in range(K)])}  # fmt: skip
@@ -379,6 +379,14 @@ def _add_body(M: np.ndarray, body: Any, nq: int, nu: int) -> None:
     M[nq : nq + nu, cols] += uq
     M[cols, nq : nq + nu] -= uq.T
     M[nq : nq + nu, nq : nq + nu] -= U.T @ (body.k[:, None] * U)
+    rows, nrm = body._pairs() if hasattr(body, "_pairs") else ((), ())
+    if len(rows):  # the skin's friction following its push: a tangential row's rate on its point's normal motion
+        c = body.couple[rows][:, None]
+        al, Ul, ar, Ur = body.a[rows], body.U[rows, :nu], c * body.a[nrm], c * body.U[nrm, :nu]
+        M[:nq, :nq] += al.T @ ar
+        M[nq : nq + nu, :nq] += Ul.T @ ar
+        M[:nq, nq : nq + nu] -= al.T @ Ur
+        M[nq : nq + nu, nq : nq + nu] -= Ul.T @ Ur
 
 
 def _lock_rows(st: FingerStatics, M: np.ndarray) -> None:

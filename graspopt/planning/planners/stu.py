@@ -180,7 +180,8 @@ def _plan_stu(problem: Problem, left_out: frozenset[str], budget, reach: float) 
     from graspopt.mechanics.stu.formed_state import formed_reference
 
     ring = task.cup_model == "ring"
-    ref = formed_reference(grip, model, wrap, st, obj.kind, reach, sheared=task.lip_shear, ring=ring)
+    ref = formed_reference(grip, model, wrap, st, obj.kind, reach, sheared=task.lip_shear, ring=ring,
+                           skin_mu=mu if task.skin_friction else 0.0)  # fmt: skip
     if ref.st is None:
         raise Infeasible(
             f"{problem.name}: the grasp does not form: closing from the open hand to the wrap's wire length "
@@ -315,7 +316,7 @@ def _plan_stu(problem: Problem, left_out: frozenset[str], budget, reach: float) 
         # certified by the nonlinear statics instead, the limits and wires as active sets (graspopt.planning.stu.formed)
         per_dir, cert_method = _limit_aware(model, st, wrap, maps, nl, stroke, gravity, dirs, per_dir, vacuum, mu,
                                             cup_area, params.tension_max, kw, check=budget.check,
-                                            ring_cone=task.ring_cone)  # fmt: skip
+                                            ring_cone=task.ring_cone, skin=task.skin_friction)  # fmt: skip
         # beyond the first slip: the load the grasp carries until a cup has slid SLIP_M (saturated cups sliding on
         # their cones); the first-slip force per_dir[k] stays the certificate (with the hold's joints at their limits
         # kept there); the same event-driven analysis, which releases a joint the load lifts off its limit, must
@@ -328,7 +329,10 @@ def _plan_stu(problem: Problem, left_out: frozenset[str], budget, reach: float) 
         first = [min(slip[k].first_slip, slip[k].force) for k in range(len(names))]
         # the certificate: no state past a joint limit (the nonlinear statics above) and none that needs a limit to pull
         # (the event-driven analysis releases such a joint): the smaller of the two per direction
-        per_dir = [min(per_dir[k], first[k]) for k in range(len(names))]
+        # (with the skin's friction the nonlinear statics certify every direction, the limits and wires as active sets;
+        # the linear analysis keeps the skin's hold state, its points neither sliding further nor sticking again)
+        if not task.skin_friction:
+            per_dir = [min(per_dir[k], first[k]) for k in range(len(names))]
         worst_t = min(per_dir)
         cert = replace(cert, t=worst_t, worst=tuple(k for k, t in enumerate(per_dir) if t <= worst_t * (1 + 1e-9)))
         if cert.t >= sf * req * (1 - 1e-6):

@@ -46,7 +46,8 @@ def formation_details(
     ``cups_unsealed``, ``first_touch_stroke_mm`` (``None``: nothing touches), ``lip_reach_mm``,
     ``cup_gap_min_mm`` ({cup: its smallest gap on the way}), ``cup_gap_final_mm`` (at the stroke, the frictionless
     closing's, without the vacuum's hold), ``formed_body_clearance_mm``, ``converged``; with the reference statics
-    ``st`` (:mod:`graspopt.mechanics.stu.formed_state`) ``lip_shear`` (the lips stuck where they sealed) and, if so,
+    ``st`` (:mod:`graspopt.mechanics.stu.formed_state`) ``skin_friction`` (the skin's friction coefficient in the
+    statics, 0: frictionless), ``lip_shear`` (the lips stuck where they sealed) and, if so,
     ``lip_preload_n`` ({cup: the lip's spring force on the object at the reference stroke, (t1, t2, n) in its
     contact frame [N]})."""
     from graspopt.mechanics.stu.formation import formation
@@ -92,10 +93,12 @@ def _lip_details(st: Any) -> dict[str, Any]:
     """``lip_shear`` and ``lip_preload_n`` of :func:`formation_details` (none without the statics ``st``)."""
     if st is None:
         return {}
+    bm = st.body_model
+    skin = {"skin_friction": float(bm.mu) if bm is not None else 0.0}  # the skin's friction in the statics (0: none)
     if st.anchors is None:
-        return {"lip_shear": False}
+        return {"lip_shear": False, **skin}
     pre = {n: [float(v) for v in w[:3]] for n, w in zip(st.names, np.asarray(st.w_ref), strict=True)}
-    return {"lip_shear": True, "lip_preload_n": pre}
+    return {"lip_shear": True, "lip_preload_n": pre, **skin}
 
 
 def unsealed_cups(details: dict[str, Any]) -> frozenset[str]:
@@ -130,9 +133,10 @@ def limit_check(maps: Any, stroke: float, loads: dict[int, float], upper: np.nda
             worst, where = exc, "hold" if k is None else k
         lam_min = min(lam_min, float(np.min(x["lam"])))
         if "wb" in x and x["wb"].size:
-            body_max = max(body_max, float(np.max(x["wb"])))
+            wn = x["wb"][maps.statics.body.normal]  # (the normal rows: the skin's push)
+            body_max = max(body_max, float(np.max(wn)))
             if k is None:
-                body_hold = float(-np.sum(x["wb"]))
+                body_hold = float(-np.sum(wn))
     return _limit_report(worst, where, lam_min, body_hold, body_max)
 
 
@@ -152,14 +156,17 @@ def _limit_report(worst: float, where: Any, lam_min: float, body_hold: float, bo
     }
 
 
-def certified_limit_check(q0: np.ndarray, upper: np.ndarray, paths: dict[Any, tuple[Any, float]]) -> dict[str, Any]:
+def certified_limit_check(
+    q0: np.ndarray, upper: np.ndarray, paths: dict[Any, tuple[Any, float]], normal: np.ndarray | None = None
+) -> dict[str, Any]:
     """:func:`limit_check`'s report on the states the certificate follows: each direction's slip analysis' own path
     (``paths``: direction index -> (:class:`~graspopt.planning.stu.slip_state.SlipPath`, certified load [N])) at
     every load from 0 (the hold) to its certified load, its joints about ``q0`` (nq,), the statics' linearisation
     point, against ``[0, upper]`` [rad]. The path is piecewise affine in the load, so its pieces' ends are where
     each quantity has its extremes (:meth:`~graspopt.planning.stu.slip_state.SlipPath.points`).
     ``joint_limit_state`` is ``"hold"`` (load 0) or the direction index; ``body_force_max_n`` the largest force of a
-    skin point in contact (> 0: a linearised contact pulling; ``None`` without skin contacts)."""
+    skin point in contact (> 0: a linearised contact pulling; ``None`` without skin contacts); ``normal`` (nb,) bool
+    the skin rows that are normal forces (``BodyStatics.normal``; ``None``: all of them)."""
     worst, where, lam_min = 0.0, None, np.inf
     body_max, body_hold = -np.inf, 0.0
     for k, (path, t) in paths.items():
@@ -170,12 +177,13 @@ def certified_limit_check(q0: np.ndarray, upper: np.ndarray, paths: dict[Any, tu
                 worst, where = exc, "hold" if x == 0.0 else k
             lam_min = min(lam_min, float(np.min(s["lam"])))
             if s.get("wb") is not None and s["wb"].size:
-                on = np.ones(s["wb"].size, dtype=bool)
+                nrm = np.ones(s["wb"].size, dtype=bool) if normal is None else normal
+                on = nrm.copy()
                 on[list(s["released"])] = False
                 if np.any(on):
                     body_max = max(body_max, float(np.max(s["wb"][on])))
                 if x == 0.0:
-                    body_hold = float(-np.sum(s["wb"]))
+                    body_hold = float(-np.sum(s["wb"][nrm]))
     # what these are read from (issue 23, point 5): the slip analysis' settled states, not the bilateral maps
     return {**_limit_report(worst, where, lam_min, body_hold, body_max), "limit_states": "slip_path"}
 
@@ -245,16 +253,91 @@ def nonlinear_first_slip(
     return lo, why
 
 
+def margin_first_slip(model: Any, st0: Any, center: np.ndarray, stroke: float, gravity: np.ndarray,
+                      direction: np.ndarray, t_guess: float, *, mu: float, vacuum: float, cup_area: float,
+                      tension_max: float, start: Any, check: Any = None, ring_cone: str = "pooled",
+                      **kw: Any) -> tuple[float, str]:  # fmt: skip
+    """:func:`nonlinear_first_slip` by the cups' least cone margin (and the wires' to ``tension_max``) as a function
+    of the load: from ``t_guess`` [N] up (doubling) or down to a bracket of its sign change, then the Illinois
+    variant of regula falsi (halving where the statics have no state), to :data:`MARGIN_TOL_REL` of the load. The
+    margins are continuous in the load, so a few holds settle it where bisection from a loose bracket needs a dozen."""
+    from graspopt.errors import Infeasible
+    from graspopt.mechanics.stu.hold import cone_margin, nonlinear_hold
+
+    d = np.asarray(direction, dtype=float)
+    state = {"h": start}
+
+    def margin(t: float) -> tuple[float | None, str]:
+        if check is not None:
+            check(f"the nonlinear statics at {t:.4g} N")
+        try:
+            h = nonlinear_hold(model, st0, center, stroke, gravity, load=t * d, start=state["h"], fallback=False, **kw)
+        except Infeasible:
+            return None, "no_state"
+        mc = float(np.min(cone_margin(h, mu, vacuum, cup_area, ring_cone)))
+        mt = float(tension_max - np.max(h.lam))
+        if mc >= 0.0 and mt >= 0.0:
+            state["h"] = h
+        return (mc, "friction_cone") if mc <= mt else (mt, "tendon_max")
+
+    lo, m_lo = 0.0, None
+    hi, m_hi, why = None, None, "cap"
+    t = max(float(t_guess), 1e-3)
+    side = 0
+    for _ in range(MARGIN_EVALS):
+        m, w = margin(t)
+        if m is not None and m >= 0.0:
+            lo, m_lo = t, m
+            side = 1 if side >= 0 else 0
+        else:
+            hi, m_hi, why = t, m, w
+            side = -1 if side <= 0 else 0
+        if hi is None:
+            t = 2.0 * t
+            continue
+        if hi - lo <= MARGIN_TOL_REL * max(hi, 0.1):
+            break
+        if m_hi is None or m_lo is None:
+            t = 0.5 * (lo + hi)
+        else:  # regula falsi, the end that stayed twice halved (Illinois)
+            a_lo, a_hi = m_lo, m_hi
+            if side >= 2:
+                a_hi *= 0.5
+            elif side <= -2:
+                a_lo *= 0.5
+            t = lo + (hi - lo) * a_lo / (a_lo - a_hi)
+            t = min(max(t, lo + 0.01 * (hi - lo)), hi - 0.01 * (hi - lo))
+        side += 1 if side > 0 else (-1 if side < 0 else 0)
+    return lo, why
+
+
+#: :func:`margin_first_slip`: holds at most, and the bracket's width at which it ends (relative to the load)
+MARGIN_EVALS = 16
+MARGIN_TOL_REL = 2e-3
+
+
 def limit_aware_certificate(model, st, wrap, maps, nl, stroke, gravity, dirs, per_dir, vacuum, mu, cup_area, t_max, kw,
-                            check=None, ring_cone="pooled"):  # fmt: skip
+                            check=None, ring_cone="pooled", skin=False):  # fmt: skip
     """Per direction the certificate with the joints' limits kept: the linear one where its state keeps every joint
     within ``[0, q_max]``, else :func:`graspopt.planning.stu.formed.nonlinear_first_slip` (up to the linear value
-    x 1.5; ``check`` the plan's time bound, before each nonlinear hold). Returns ``(per_dir, method per direction)``."""
+    x 3; ``check`` the plan's time bound, before each nonlinear hold). ``skin``: the skin's friction is in the
+    statics (:mod:`graspopt.mechanics.stu.body`): every direction by the nonlinear statics, from the hold at
+    ``stroke`` with the skin re-anchored there (:meth:`~graspopt.mechanics.stu.body.BodyModel.reanchored`: the load
+    meets the skin as incremental friction does), by :func:`margin_first_slip` from the linear value. Returns
+    ``(per_dir, method per direction)``."""
+    from dataclasses import replace
+
+    from graspopt.mechanics.stu.hold import nonlinear_hold
+
     upper = model.upper_limits()
     out, how = list(per_dir), []
     done: dict[tuple, tuple[float, str]] = {}  # mirror twins (y -> -y: the hand is symmetric) solved once
+    start, st_c = nl, st
+    if skin:
+        start = nonlinear_hold(model, st, wrap.center, stroke, gravity, start=nl, **kw)
+        st_c = replace(st, body_model=st.body_model.reanchored(start.q, wrap.center + start.u[:3], start.u[3:]))
     for k, t in enumerate(per_dir):
-        if limit_check(maps, stroke, {k: t}, upper)["joint_limits_ok"]:
+        if not skin and limit_check(maps, stroke, {k: t}, upper)["joint_limits_ok"]:
             how.append("linear")
             continue
         key = (round(float(dirs[k][0]), 12), round(abs(float(dirs[k][1])), 12), round(float(dirs[k][2]), 12))
@@ -262,9 +345,14 @@ def limit_aware_certificate(model, st, wrap, maps, nl, stroke, gravity, dirs, pe
             out[k], why = done[key]
             how.append(f"nonlinear:{why}")
             continue
-        t_nl, why = nonlinear_first_slip(model, st, wrap.center, stroke, gravity, dirs[k], 3.0 * max(t, 0.1), mu=mu,
-                                         vacuum=vacuum, cup_area=cup_area, tension_max=t_max, start=nl,
-                                         check=check, ring_cone=ring_cone, **kw)  # fmt: skip
+        if skin:
+            t_nl, why = margin_first_slip(model, st_c, wrap.center, stroke, gravity, dirs[k], t, mu=mu, vacuum=vacuum,
+                                          cup_area=cup_area, tension_max=t_max, start=start, check=check,
+                                          ring_cone=ring_cone, **kw)  # fmt: skip
+        else:
+            t_nl, why = nonlinear_first_slip(model, st, wrap.center, stroke, gravity, dirs[k], 3.0 * max(t, 0.1),
+                                             mu=mu, vacuum=vacuum, cup_area=cup_area, tension_max=t_max, start=nl,
+                                             check=check, ring_cone=ring_cone, **kw)  # fmt: skip
         out[k] = t_nl
         done[key] = (t_nl, why)
         how.append(f"nonlinear:{why}")

@@ -226,9 +226,10 @@ def stu_plan(s: Solved) -> Plan:
     def certified(k: int, t: float) -> dict:
         """The state the certificate follows along direction ``k`` at the load ``t`` [N]: the slip analysis' own
         (joints held on their limits and skin points released where it settles them, graspopt.planning.stu.
-        slip_state), the bilateral linear maps' only where the analysis solved nothing"""
+        slip_state), the bilateral linear maps' where the analysis solved nothing or ends before ``t`` (the skin's
+        friction: the nonlinear statics certify beyond the linear analysis' first slip)"""
         path = slip[k].path
-        return maps.state(stroke, t, k) if path is None else path.state_at(t)
+        return maps.state(stroke, t, k) if path is None or t > path.t_end else path.state_at(t)
 
     hold = certified(0, 0.0)
     # what limits the certificate: per worst direction, its linear SOCP's binding constraints, the nonlinear statics'
@@ -277,6 +278,8 @@ def stu_plan(s: Solved) -> Plan:
             sf * req,
             slip[worst_k].force,
         )
+    lin = maps.statics  # the linearisation point: the nonlinear hold state at the previous stroke
+    skin = lin.body_model is not None and lin.body_model.mu > 0.0  # the skin's friction in the statics
     directions = []
     for k, nm in enumerate(names):
         x = certified(k, per_dir[k])
@@ -284,7 +287,9 @@ def stu_plan(s: Solved) -> Plan:
         # nonlinear statics have no state past the certificate (the object pulled out of the grasp: the 8 mm SOHE
         # cylinder's F1, which the linear path carries 5.4 mm elastically to 16.2 N, MuJoCo loses at 12.3 N), the
         # plan claims no load beyond the certificate either: its own model holds nothing there
-        no_state = cert_method[k] == NO_STATE_METHOD
+        # with the skin's friction the linear analysis keeps the skin as the hold has it (its points neither slide on
+        # nor stick again): past the first slip it is not a model of the hand, and the plan claims the certificate
+        no_state = cert_method[k] == NO_STATE_METHOD or skin
         directions.append(
             {
                 "name": nm,
@@ -293,7 +298,7 @@ def stu_plan(s: Solved) -> Plan:
                 "first_slip_force_n": per_dir[k],
                 "certificate_method": cert_method[k],
                 "first_slip_with_limit_release_n": first[k],
-                "slip_end": "no_state" if no_state else slip[k].reason,
+                "slip_end": ("skin_friction" if skin else "no_state") if no_state else slip[k].reason,
                 # the skin's contacts in the analysis: "released" (a point the load lifts off leaves the system,
                 # the body points' and joint limits' complementarity solved at each of their events), "none"
                 "body_contacts": slip[k].body,
@@ -304,7 +309,6 @@ def stu_plan(s: Solved) -> Plan:
             }
         )
     tension = float(np.max(hold["lam"]))
-    lin = maps.statics  # the linearisation point: the nonlinear hold state at the previous stroke
     q_hold = lin.q + hold["dq"]
     # the linear model's largest joint motion from its linearisation point, in the hold and every load state
     dq_max = max(
@@ -326,9 +330,14 @@ def stu_plan(s: Solved) -> Plan:
     clearance = hold_clearance(grip, obj, model, q_hold, wrap.center + (nl.u + hold["u"])[:3])
     # the joints' limits, the wires and the skin's contacts in the certified states: each direction's slip analysis
     # (the joint limits and skin points settled at their events) at every load from the hold to its certificate
-    if all(slip[k].path is not None for k in range(len(names))):
+    if skin:  # the skin's friction: the nonlinear statics certify every direction, the joints' limits and the wires
+        # as their active sets (graspopt.planning.stu.formed.limit_aware_certificate): the hold's state reported here
+        limits = {**limit_check(maps, stroke, {}, model.upper_limits()), "limit_states": "nonlinear"}
+    elif all(slip[k].path is not None for k in range(len(names))):
+        body = lin.body if lin.body is not None and lin.body.nb else None
         limits = certified_limit_check(lin.q, model.upper_limits(), {k: (slip[k].path, per_dir[k])
-                                                                     for k in range(len(names))})  # fmt: skip
+                                                                     for k in range(len(names))},
+                                       normal=None if body is None else body.normal)  # fmt: skip
     else:  # pragma: no cover - an analysis that solved nothing (its hold outside a cone: no certificate)
         limits = limit_check(maps, stroke, dict(enumerate(per_dir)), model.upper_limits())
     q_hold = q_hold.tolist()

@@ -53,6 +53,8 @@ class Complementarity:
         self.locked = np.zeros(st.nq, dtype=bool) if st.locked is None else np.asarray(st.locked, dtype=bool).copy()
         self.released: set[int] = set()
         self.joints = [np.flatnonzero(self.locked), np.flatnonzero(~self.locked)]
+        # the normal rows (the unilateral contacts; a point's tangential rows, the skin's friction, go with them)
+        self.normal = None if body is None else body.normal
 
     def off(self) -> np.ndarray:
         """(nb,) bool: the released body points."""
@@ -64,7 +66,7 @@ class Complementarity:
         """(nb, 2): each body point's force (in contact) or stiffness times its linear gap (released, negative inside
         the object), affine in the load: ``WB[:, 0] + t WB[:, 1]``, for the stage ``X``."""
         b, nq = self.body, self.nq
-        WB = b.k[:, None] * (b.a @ X[:nq] - b.U[:, : self.nu] @ X[nq : nq + self.nu])
+        WB = b.rate(X[:nq], X[nq : nq + self.nu])
         WB[:, 0] += b.w_ref
         return WB
 
@@ -82,10 +84,10 @@ class Complementarity:
 
     def flip(self, kk: tuple[int, str]) -> None:
         """Apply one body or limit event ``kk`` = (index, kind)."""
-        if kk[1] == "body_off":
-            self.released.add(kk[0])
+        if kk[1] == "body_off":  # (the point's rows: its normal and its tangential ones)
+            self.released.update(int(i) for i in self.body.rows_of(kk[0]))
         elif kk[1] == "body_on":
-            self.released.discard(kk[0])
+            self.released.difference_update(int(i) for i in self.body.rows_of(kk[0]))
         else:
             self.locked[kk[0]] = kk[1] == "lock"
             self.joints[:] = [np.flatnonzero(self.locked), np.flatnonzero(~self.locked)]
@@ -103,8 +105,9 @@ class Complementarity:
         """The flips that the stage ``(X, W)`` calls for just past the load ``t`` (by ``10 tie_rel`` relative): the
         body points pulling or released inside the object, the limits pulling and the free joints past them."""
         wb, off, R, qt = self._conditions(t + 10.0 * tie_rel * max(t, 1e-6), X, W)
-        out = [(int(i), "body_off") for i in np.flatnonzero(~off & (wb > VIOLATION_N))]
-        out += [(int(i), "body_on") for i in np.flatnonzero(off & (wb < -VIOLATION_N))]
+        nrm = self.normal
+        out = [(int(i), "body_off") for i in np.flatnonzero(~off & nrm & (wb > VIOLATION_N))]
+        out += [(int(i), "body_on") for i in np.flatnonzero(off & nrm & (wb < -VIOLATION_N))]
         if self.limits:
             out += [(int(j), "release") for j in np.flatnonzero(self.locked & (R < -VIOLATION_NM))]
             out += [(int(j), "lock") for j in np.flatnonzero(~self.locked & (qt < -VIOLATION_RAD))]
@@ -115,8 +118,9 @@ class Complementarity:
         contact pushing less than ``SETTLE_N``, a released one within ``SETTLE_N / k_b`` of the object, a locked
         joint whose limit holds less than ``SETTLE_NM``, a free one within ``SETTLE_RAD`` of it)."""
         wb, off, R, qt = self._conditions(t, X, W)
-        out = [(abs(wb[i]) / SETTLE_N, (int(i), "body_off")) for i in np.flatnonzero(~off & (wb > -SETTLE_N))]
-        out += [(abs(wb[i]) / SETTLE_N, (int(i), "body_on")) for i in np.flatnonzero(off & (wb < SETTLE_N))]
+        nrm = self.normal
+        out = [(abs(wb[i]) / SETTLE_N, (int(i), "body_off")) for i in np.flatnonzero(~off & nrm & (wb > -SETTLE_N))]
+        out += [(abs(wb[i]) / SETTLE_N, (int(i), "body_on")) for i in np.flatnonzero(off & nrm & (wb < SETTLE_N))]
         if self.limits:
             lk, fr = self.locked & (R < SETTLE_NM), ~self.locked & (qt < SETTLE_RAD)
             out += [(abs(R[j]) / SETTLE_NM, (int(j), "release")) for j in np.flatnonzero(lk)]

@@ -57,7 +57,7 @@ from __future__ import annotations
 import logging
 import math
 import weakref
-from dataclasses import dataclass, field, replace
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -66,7 +66,7 @@ from graspopt.mechanics.stu.cone import DEFAULT_RING_CONE, cone_modes
 from graspopt.mechanics.stu.statics import StaticsMaps, tangent_system
 from graspopt.planning.stu.crossings import cone_exit_row, cup_events, rise, rise_min
 from graspopt.planning.stu.settle import SETTLE_CANDIDATES_MAX, Complementarity
-from graspopt.planning.stu.slip_state import SlipPath, SlipStage
+from graspopt.planning.stu.slip_state import SlipPath, SlipResult, SlipStage
 from graspopt.planning.stu.ties import COND_MAX, RATE_REL, mechanism_note, names, tie_sets  # noqa: F401 (the constants: documented above)
 
 __all__ = ["SlipResult", "force_at_slip"]  # (a plan's analysis: graspopt.planning.stu.slip_plan)
@@ -87,33 +87,6 @@ LIMIT_FLIPS_MAX = 2
 #: a bound on the stages of one analysis (each stage changes one cup, wire or joint; the shipped problems need
 #: at most about 2 per joint and cup): beyond it the analysis ends at the load reached (``"stage_cap"``)
 STAGES_MAX = 2000
-
-
-@dataclass(frozen=True)
-class SlipResult:
-    """``force`` [N] where the analysis ended, ``reason`` (``"slip"``, ``"lost"``, ``"gross_slip"``,
-    ``"let_go"``, ``"cap"``, ``"limit_cycle"``: a joint limit chattering at one load, :data:`LIMIT_FLIPS_MAX`, or
-    the body points' and limits' complementarity without a solution among the settle step's candidates;
-    ``"stage_cap"``: :data:`STAGES_MAX`),
-    ``first_slip`` [N] (the first cone saturation: the sticking certificate's own limit),
-    ``sliding`` (cups sliding at the end, by index), ``stages``, ``notes`` (tied cone events whose rate problem
-    had several, no or mechanism solutions: module docstring)."""
-
-    force: float
-    reason: str
-    first_slip: float
-    sliding: tuple[int, ...]
-    stages: int
-    notes: tuple[str, ...] = ()
-    #: how the finger body's contacts entered (the planner's, :func:`~graspopt.planning.stu.slip_plan.slip_with_body`:
-    #: ``"released"``, ``"none"``; ``""`` a direct call)
-    body: str = ""
-    #: the largest force [N] of a body point in contact in the analysed states up to the first slip (> 0: a linearised
-    #: skin contact pulls; ``-inf`` without body contact)
-    body_force_max: float = -math.inf
-    #: the analysis' own state along its sticking path, up to the first slip (or its end before it): the plan's
-    #: certified states are read from it (:mod:`graspopt.planning.stu.slip_state`); ``None`` where nothing was solved
-    path: SlipPath | None = field(default=None, compare=False)  # (not in ==: two analyses agree on their results)
 
 
 def force_at_slip(
@@ -202,7 +175,7 @@ def force_at_slip(
         if key not in bases:
             unit = {nq + nu + f for f in key[0]} | set(key[1])  # the rows that are e_r
             b = np.stack([rhs0, rhs1], axis=1)
-            if key[2]:  # body points off the object: their stiffness and their hold force leave the system
+            if key[2]:  # body points off the object: their rows' stiffness and hold force leave the system
                 off = body.subset(key[2])
                 b[:nq, 0] += off.a.T @ off.w_ref
                 b[nq : nq + nu, 0] += off.U[:, :nu].T @ off.w_ref
@@ -339,7 +312,9 @@ def force_at_slip(
             off = cs.off()
             WB = cs.body_forces(X)  # the force of a point in contact; k times the linear gap of one off the object
             W0, W1 = np.ascontiguousarray(WB[:, 0]), np.ascontiguousarray(WB[:, 1])
-            for idx, neg, kind in ((np.flatnonzero(~off), False, "body_off"), (np.flatnonzero(off), True, "body_on")):
+            nrm = cs.normal  # (the events of the normal rows: a point's tangential rows go with its normal one)
+            for idx, neg, kind in ((np.flatnonzero(~off & nrm), False, "body_off"),
+                                   (np.flatnonzero(off & nrm), True, "body_on")):  # fmt: skip
                 t_b, i_b = rise_min(W0, W1, 1e-9, t0, neg, idx)
                 if i_b >= 0:
                     found.append((t_b, 1, "cone", (int(idx[i_b]), kind)))
@@ -408,7 +383,7 @@ def force_at_slip(
     while True:
         t_ev, ev, key, cones = next_event(t, X, W)
         if body is not None and not math.isfinite(first):  # the stage's body forces, affine in the load: its ends
-            on = ~cs.off()
+            on = ~cs.off() & cs.normal
             if np.any(on):
                 WB = cs.body_forces(X)[on]
                 te = min(t_ev, cap)
@@ -477,10 +452,7 @@ def force_at_slip(
                 log.warning("slip analysis: %s: the analysis ends there", notes[-1])
                 return SlipResult(t, "limit_cycle", first if math.isfinite(first) else t, _cups(sliding), stages,
                                   tuple(notes), body_force_max=body_max[0], path=path(t))  # fmt: skip
-            if key[1] == "body_off":
-                released.add(key[0])
-            else:
-                released.discard(key[0])
+            cs.flip(key)  # (the point's rows: its normal and tangential ones)
         elif key[1] in ("release", "lock"):
             t_prev, n_prev = flips.get(key[0], (-math.inf, 0))
             n_flip = n_prev + 1 if t - t_prev <= TIE_REL * max(t, 1e-6) else 1

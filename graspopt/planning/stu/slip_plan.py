@@ -38,7 +38,7 @@ def plan_statics(problem: Any, plan: Any) -> dict[str, Any]:
     there (``maps``), ``gravity`` (3,) [N], ``directions`` (K, 3) and the statics' options ``kw``
     (``moment_balance``, ``ring``)."""
     from graspopt.kinematics.model import stu_model
-    from graspopt.mechanics.stu.formed_state import plan_reach, reference_statics
+    from graspopt.mechanics.stu.formed_state import plan_reach, plan_skin_mu, reference_statics
     from graspopt.mechanics.stu.hold import RELINEARISE_HOLD_TOL, nonlinear_hold
     from graspopt.mechanics.stu.statics import statics_maps
 
@@ -48,7 +48,8 @@ def plan_statics(problem: Any, plan: Any) -> dict[str, Any]:
     sheared = bool(det.get("formation", {}).get("lip_shear", False))  # as the plan's task had it
     reach = plan_reach(plan)  # the plan's closing's lips
     ring = val.get("cup_model") == "ring"
-    _, ref = reference_statics(g, obj.radius, obj.kind, val["mode"], model, sheared=sheared, reach=reach, ring=ring)
+    _, ref = reference_statics(g, obj.radius, obj.kind, val["mode"], model, sheared=sheared, reach=reach, ring=ring,
+                               skin_mu=plan_skin_mu(plan))  # fmt: skip
     wrap, st = ref.wrap, ref.st
     gravity = np.array([0.0, 0.0, obj.mass * G0 if task.gravity else 0.0])
     kw = dict(moment_balance=bool(val.get("moment_balance", True)), ring=ring)

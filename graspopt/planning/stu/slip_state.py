@@ -12,11 +12,11 @@ pieces' ends (:meth:`SlipPath.points`).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["SlipStage", "SlipPath"]
+__all__ = ["SlipStage", "SlipPath", "SlipResult"]
 
 
 @dataclass(frozen=True, eq=False)  # (array fields: identity equality)
@@ -96,3 +96,30 @@ class SlipPath:
             end = min(self.stages[i + 1].t0 if i + 1 < len(self.stages) else math.inf, t)
             out += [(s.t0, s.at(s.t0)), (end, s.at(end))]
         return out
+
+
+@dataclass(frozen=True)
+class SlipResult:
+    """``force`` [N] where the analysis ended, ``reason`` (``"slip"``, ``"lost"``, ``"gross_slip"``,
+    ``"let_go"``, ``"cap"``, ``"limit_cycle"``: a joint limit chattering at one load, :data:`~graspopt.planning.stu.slip.LIMIT_FLIPS_MAX`, or
+    the body points' and limits' complementarity without a solution among the settle step's candidates;
+    ``"stage_cap"``: :data:`~graspopt.planning.stu.slip.STAGES_MAX`),
+    ``first_slip`` [N] (the first cone saturation: the sticking certificate's own limit),
+    ``sliding`` (cups sliding at the end, by index), ``stages``, ``notes`` (tied cone events whose rate problem
+    had several, no or mechanism solutions: :mod:`graspopt.planning.stu.slip`)."""
+
+    force: float
+    reason: str
+    first_slip: float
+    sliding: tuple[int, ...]
+    stages: int
+    notes: tuple[str, ...] = ()
+    #: how the finger body's contacts entered (the planner's, :func:`~graspopt.planning.stu.slip_plan.slip_with_body`:
+    #: ``"released"``, ``"none"``; ``""`` a direct call)
+    body: str = ""
+    #: the largest force [N] of a body point in contact in the analysed states up to the first slip (> 0: a linearised
+    #: skin contact pulls; ``-inf`` without body contact)
+    body_force_max: float = -math.inf
+    #: the analysis' own state along its sticking path, up to the first slip (or its end before it): the plan's
+    #: certified states are read from it (:mod:`graspopt.planning.stu.slip_state`); ``None`` where nothing was solved
+    path: SlipPath | None = field(default=None, compare=False)  # (not in ==: two analyses agree on their results)

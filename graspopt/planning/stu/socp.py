@@ -138,7 +138,7 @@ def _body_points(prob: StaticsProblem) -> int:
     """The finger body's contact points constrained to stay compressive (``prob.body_compressive``; the maps' points
     in contact, :mod:`graspopt.mechanics.stu.body`; 0 without)."""
     maps = prob.maps
-    return 0 if not prob.body_compressive or maps.wb0 is None else int(maps.wb0.size)
+    return 0 if not prob.body_compressive or maps.wb0 is None else int(np.sum(maps.statics.body.normal))
 
 
 class StaticsSOCP:
@@ -225,10 +225,11 @@ class StaticsSOCP:
         A[row + 2, 1], b[row + 2] = 1.0, 1.0  # p <= 1
         row += 3
         if self.nb:  # the body's contacts stay compressive: -(wb0 + s wbs + t wbt) >= 0
+            nrm = mp.statics.body.normal  # (the normal rows; the skin's tangential rows are not unilateral)
             bw = A[row : row + St * self.nb].reshape(St, self.nb, 3)
-            bw[1:, :, 0] = mp.wbt[sel]
-            bw[:, :, 2] = mp.wbs[None, :]
-            b[row : row + St * self.nb] = np.tile(-mp.wb0, St)
+            bw[1:, :, 0] = mp.wbt[sel][:, nrm]
+            bw[:, :, 2] = mp.wbs[None, nrm]
+            b[row : row + St * self.nb] = np.tile(-mp.wb0[nrm], St)
             row += St * self.nb
         mu, S = prob.mu, prob.cup_area
         nf = self.nf

@@ -82,14 +82,14 @@ class CvxpyStatics:
                     else:  # pooled: (2μ/r) τ_t in the friction cone (graspopt.mechanics.stu.cone)
                         body += [(2.0 / r) * self.mu * w[c, 3], (2.0 / r) * self.mu * w[c, 4]]
                 cons.append(cp.SOC(cap, cp.hstack(body)))
-            if skin is not None:  # one-component contacts along the object's normal (graspopt.mechanics.stu.body)
+            if skin is not None:  # the skin's rows in the cups' form (graspopt.mechanics.stu.body)
                 wb = cp.Variable(skin.nb)
                 cons.append(wb == skin.w_ref + cp.multiply(skin.k, skin.a @ dq - skin.U @ u))
                 fin = fin + skin.a.T @ wb
                 fobj = fobj + skin.U[:, :3].T @ wb
                 mobj = mobj + skin.U[:, 3:].T @ wb
-                if prob.body_compressive:
-                    cons.append(wb <= 0)
+                if prob.body_compressive:  # (the normal rows; the skin's tangential rows are not unilateral)
+                    cons.append(wb[np.flatnonzero(skin.normal)] <= 0)
             ten = 1e3 * (st.D.T @ (st.q + dq) - self.s)  # mm
             free_q = np.flatnonzero(~locked)
             cons += [fin[free_q] / lever == 0, fobj == 0, ten == 0, lam >= 0, lam <= st.params.tension_max]
