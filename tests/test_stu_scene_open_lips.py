@@ -20,10 +20,10 @@ from graspopt.io.problem import parse_problem
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def _soccer(lip_shear: bool, required_n: float):
+def _soccer(lip_shear: bool, required_n: float, **task):
     with open(ROOT / "problems" / "stu_soccer_ball.toml", "rb") as fh:
         data = tomllib.load(fh)
-    data["task"].update(lip_shear=lip_shear, required_force_n=required_n)
+    data["task"].update(lip_shear=lip_shear, required_force_n=required_n, **task)
     return parse_problem(data, name="soccer")
 
 
@@ -97,25 +97,25 @@ def test_skin_and_board_are_coulomb_contacts_without_the_cups_rolling_friction()
 
 def _settled(body_friction: float | None):
     """The soccer ball (1.2 N x 1.5, lips stuck) closed from the open hand in MuJoCo (``body_friction``: the skin's
-    friction in the scene, ``None`` the object's, the scene's default) against the planner's hold at the plan's
-    stroke (the state its certificate starts from, rebuilt as :mod:`graspopt.planning.stu.slip_plan` does):
+    friction in the scene, ``None`` the object's, the scene's default; the planner's skin the same: ``skin_friction``
+    where the scene's skin has friction) against the planner's hold at the plan's stroke (the state its certificate starts from, rebuilt as :mod:`graspopt.planning.stu.slip_plan` does):
     ``(facts, {right cup: ((shear, normal, bend)_mujoco, (shear, normal, bend)_planner)})`` [N, N, N m]. MuJoCo's
     are its lip slides x (k_t, k_t, k_n) and its b1/b2 hinges x the rim's k_n r²/2; the planner's the hold's cup
     wrenches (|(f_t1, f_t2)|, -f_n, |(τ_t1, τ_t2)|)."""
     pytest.importorskip("mujoco")
     from graspopt._units import G0
     from graspopt.kinematics.model import stu_model
-    from graspopt.mechanics.stu.formed_state import plan_reach, reference_statics
+    from graspopt.mechanics.stu.formed_state import plan_reach, plan_skin_mu, reference_statics
     from graspopt.mechanics.stu.hold import nonlinear_hold
     from graspopt.validation.mujoco.stu import _settle, hand_state_from_plan
     from graspopt.validation.mujoco.stu_scene import build_scene
 
-    prob = _soccer(True, 1.2)
+    prob = _soccer(True, 1.2, skin_friction=body_friction is None)
     plan = graspopt.plan(prob)
     g, obj = prob.gripper, prob.object
     model = stu_model(g)
     _, ref = reference_statics(g, obj.radius, obj.kind, plan.values["mode"], model, sheared=True,
-                               reach=plan_reach(plan))  # fmt: skip
+                               reach=plan_reach(plan), skin_mu=plan_skin_mu(plan))  # fmt: skip
     hold = nonlinear_hold(model, ref.st, ref.wrap.center, plan.si["tendon_stroke"],
                           np.array([0.0, 0.0, obj.mass * G0]), ring=True)  # fmt: skip
     w_pl = dict(zip(ref.st.names, np.asarray(hold.w), strict=True))
@@ -170,10 +170,10 @@ def test_stuck_lips_after_the_closing_agree_with_mujoco_on_the_planners_skin(set
 
 @pytest.mark.slow
 def test_stuck_lips_normal_pull_and_rim_agree_with_mujoco(settled_soccer):
-    """With the scene's skin friction, the lips' normal pull (within 0.5 N, chosen) and the rims' moments (within
-    1.5 N mm, as above) still agree with the planner's hold: the skin's friction carries the winding's shear, not
-    the pull or the bending. Measured (sets 0 / 1 / 2): pull 2.44 / 1.87 / 1.80 N, rim 0.65 / 0.28 / 3.99 N mm
-    (MuJoCo), against 2.48 / 1.59 / 1.59 N and 0.28 / 0.89 / 4.94 N mm."""
+    """With the skin's friction in the scene and in the planner (``skin_friction``), the lips' normal pull (within
+    0.5 N, chosen) and the rims' moments (within 1.5 N mm, as above) agree with the planner's hold. Measured (sets
+    0 / 1 / 2): pull 2.18 / 1.92 / 1.84 N, rim 0.14 / 0.28 / 4.06 N mm (MuJoCo), against 1.98 / 1.60 / 1.58 N and
+    0.84 / 1.11 / 4.59 N mm."""
     facts, cups = settled_soccer
     assert facts["body_contacts"] > 0
     for cup, ((_, normal_mj, bend_mj), (_, normal_pl, bend_pl)) in cups.items():
@@ -182,15 +182,11 @@ def test_stuck_lips_normal_pull_and_rim_agree_with_mujoco(settled_soccer):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(
-    strict=True,
-    reason="measured (issue 23 point 2): MuJoCo's skin has friction and carries the winding's shear; its lips "
-    "shear 0.125 / 0.065 / 0.20 N (sets 0 / 1 / 2) against the planner's hold 0.65 / 0.72 / 0.94 N, whose skin is "
-    "frictionless (with a frictionless skin MuJoCo's lips shear 0.59 / 0.71 / 0.92 N)",
-)
 def test_stuck_lips_shear_agrees_with_mujoco_with_the_skins_friction(settled_soccer):
-    """Each right cup's lip shear after the closing (MuJoCo with the skin's friction; the planner's hold) within
-    0.3 N (chosen, as above)."""
+    """Each right cup's lip shear after the closing (MuJoCo with the skin's friction; the planner's hold with
+    ``skin_friction``) within 0.3 N (chosen, as above): the skin's friction carries the winding's shear. Measured
+    (sets 0 / 1 / 2): 0.092 / 0.065 / 0.210 N (MuJoCo) against 0.097 / 0.117 / 0.297 N. It fails on the planner's
+    frictionless skin, whose hold shears the lips 0.65 / 0.72 / 0.94 N."""
     _, cups = settled_soccer
     for cup, ((shear_mj, _, _), (shear_pl, _, _)) in cups.items():
         assert abs(shear_mj - shear_pl) <= 0.3, (cup, shear_mj, shear_pl)
@@ -210,3 +206,22 @@ def test_stuck_lip_certificates_like_for_like_with_mujoco():
     assert res.skin == "frictionless" and {d.name for d in res.directions} == {"F1", "F2"}
     for d in res.directions:
         assert 0.98 <= d.first_slip_ratio <= 1.6, (d.name, d.first_slip_ratio)
+
+
+@pytest.mark.slow
+def test_certificates_with_the_skins_friction_against_mujoco():
+    """The stuck-lip soccer ball at 72 kPa with ``skin_friction`` in MuJoCo with the skin's friction (the scene's
+    default, an independent engine): first slip at >= 0.98 x the certificate in both directions and within 1.6 x of
+    it (chosen: the same skin model on both sides), and the 1 mm check (the plan claims its certificate there).
+    Measured F1 1.155 (15.84 N against 18.29 N), F2 1.315 (4.15 N against 5.46 N); the planner's frictionless skin
+    gives 8.08 / 1.79 N (first slip 2.43 / 2.93 x)."""
+    pytest.importorskip("mujoco")
+    from graspopt.validation import validate
+
+    prob = _soccer(True, 0.2, skin_friction=True, vacuum_kpa=72.0)
+    plan = graspopt.plan(prob)
+    res = validate(prob, plan)
+    assert res.skin == "friction" and {d.name for d in res.directions} == {"F1", "F2"}
+    for d in res.directions:
+        assert 0.98 <= d.first_slip_ratio <= 1.6, (d.name, d.first_slip_ratio)
+    assert res.ok

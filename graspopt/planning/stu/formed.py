@@ -258,9 +258,10 @@ def margin_first_slip(model: Any, st0: Any, center: np.ndarray, stroke: float, g
                       tension_max: float, start: Any, check: Any = None, ring_cone: str = "pooled",
                       **kw: Any) -> tuple[float, str]:  # fmt: skip
     """:func:`nonlinear_first_slip` by the cups' least cone margin (and the wires' to ``tension_max``) as a function
-    of the load: from ``t_guess`` [N] up (doubling) or down to a bracket of its sign change, then the Illinois
-    variant of regula falsi (halving where the statics have no state), to :data:`MARGIN_TOL_REL` of the load. The
-    margins are continuous in the load, so a few holds settle it where bisection from a loose bracket needs a dozen."""
+    of the load: from :data:`MARGIN_FIRST` x ``t_guess`` [N] by secants through the margins (the hold's at 0) to a
+    bracket of its sign change, then the Illinois variant of regula falsi (halving where the statics have no state),
+    to :data:`MARGIN_TOL_REL` of the load. The margins are nearly affine in the load, so a few holds settle it where
+    bisection from a loose bracket needs a dozen."""
     from graspopt.errors import Infeasible
     from graspopt.mechanics.stu.hold import cone_margin, nonlinear_hold
 
@@ -271,7 +272,8 @@ def margin_first_slip(model: Any, st0: Any, center: np.ndarray, stroke: float, g
         if check is not None:
             check(f"the nonlinear statics at {t:.4g} N")
         try:
-            h = nonlinear_hold(model, st0, center, stroke, gravity, load=t * d, start=state["h"], fallback=False, **kw)
+            h = nonlinear_hold(model, st0, center, stroke, gravity, load=t * d, start=state["h"], fallback=False,
+                               max_iter=MARGIN_HOLD_ITER, **kw)  # fmt: skip
         except Infeasible:
             return None, "no_state"
         mc = float(np.min(cone_margin(h, mu, vacuum, cup_area, ring_cone)))
@@ -280,20 +282,27 @@ def margin_first_slip(model: Any, st0: Any, center: np.ndarray, stroke: float, g
             state["h"] = h
         return (mc, "friction_cone") if mc <= mt else (mt, "tendon_max")
 
-    lo, m_lo = 0.0, None
-    hi, m_hi, why = None, None, "cap"
-    t = max(float(t_guess), 1e-3)
+    lo, hi, m_hi, why = 0.0, None, None, "cap"
+    m_lo = float(np.min(cone_margin(start, mu, vacuum, cup_area, ring_cone))) if start is not None else None
+    if m_lo is not None:
+        m_lo = min(m_lo, float(tension_max - np.max(start.lam)))
+    t = max(MARGIN_FIRST * float(t_guess), 1e-3)
     side = 0
     for _ in range(MARGIN_EVALS):
         m, w = margin(t)
         if m is not None and m >= 0.0:
+            if m_lo is not None and hi is None and m < m_lo:  # no bracket yet: the secant through the last two
+                t_next = t + (t - lo) * m / (m_lo - m)
+                lo, m_lo = t, m
+                t = min(t_next * (1.0 + MARGIN_TOL_REL), MARGIN_REACH * t)
+                continue
             lo, m_lo = t, m
             side = 1 if side >= 0 else 0
         else:
             hi, m_hi, why = t, m, w
             side = -1 if side <= 0 else 0
         if hi is None:
-            t = 2.0 * t
+            t = MARGIN_REACH * t
             continue
         if hi - lo <= MARGIN_TOL_REL * max(hi, 0.1):
             break
@@ -311,9 +320,14 @@ def margin_first_slip(model: Any, st0: Any, center: np.ndarray, stroke: float, g
     return lo, why
 
 
-#: :func:`margin_first_slip`: holds at most, and the bracket's width at which it ends (relative to the load)
+#: :func:`margin_first_slip`: holds at most, the bracket's width at which it ends (relative to the load), the first
+#: load as a fraction of the guess, the most a secant step or an unbracketed step may multiply the load by, and the
+#: iterations a probing hold may take (one that fails costs them all)
 MARGIN_EVALS = 16
 MARGIN_TOL_REL = 2e-3
+MARGIN_FIRST = 0.25
+MARGIN_REACH = 4.0
+MARGIN_HOLD_ITER = 80
 
 
 def limit_aware_certificate(model, st, wrap, maps, nl, stroke, gravity, dirs, per_dir, vacuum, mu, cup_area, t_max, kw,
