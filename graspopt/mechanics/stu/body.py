@@ -48,8 +48,14 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["BODY_STIFFNESS_N_PER_M", "SKIN_TANGENT_STIFFNESS_N_PER_M", "BodyModel", "BodyStatics", "body_model",
-           "with_friction"]
+__all__ = [
+    "BODY_STIFFNESS_N_PER_M",
+    "SKIN_TANGENT_STIFFNESS_N_PER_M",
+    "BodyModel",
+    "BodyStatics",
+    "body_model",
+    "with_friction",
+]
 
 #: the skin's contact stiffness per sample point [N/m] (chosen: a hard contact, 1 µm per newton; module docstring)
 BODY_STIFFNESS_N_PER_M = 1.0e6

@@ -30,8 +30,15 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["FormedReference", "formed_reference", "lip_preload", "plan_reach", "plan_skin_mu", "reference_statics",
-           "sheared_lips"]
+__all__ = [
+    "FormedReference",
+    "formed_reference",
+    "lip_preload",
+    "plan_reach",
+    "plan_skin_mu",
+    "reference_statics",
+    "sheared_lips",
+]
 
 
 @dataclass(frozen=True, eq=False)  # identity equality: array fields have no truth value, no hash

@@ -64,10 +64,12 @@ class HeldOutRow:
     status: str
 
 
-def held_out_problems(root: str = ".", lip_shear: bool | None = None) -> list[tuple[str, Any]]:
+def held_out_problems(
+    root: str = ".", lip_shear: bool | None = None, skin_friction: bool | None = None
+) -> list[tuple[str, Any]]:
     """``(name, Problem)`` of the held-out objects (module docstring), parsed from the shipped soccer ball and
-    fountain pen files under ``root`` with the object replaced; ``lip_shear`` sets the tasks' key of that name
-    (``None``: the files' own)."""
+    fountain pen files under ``root`` with the object replaced; ``lip_shear`` and ``skin_friction`` set the tasks'
+    keys of those names (``None``: the files' own)."""
     import graspopt
     from graspopt.io.problem import parse_problem
     from graspopt.mechanics.stu import geometry as stu
@@ -78,9 +80,10 @@ def held_out_problems(root: str = ".", lip_shear: bool | None = None) -> list[tu
 
     out = []
     soccer, pen = base("stu_soccer_ball"), base("stu_fountain_pen")
-    if lip_shear is not None:
-        for b in (soccer, pen):
-            b["task"]["lip_shear"] = bool(lip_shear)
+    for key, value in (("lip_shear", lip_shear), ("skin_friction", skin_friction)):
+        if value is not None:
+            for b in (soccer, pen):
+                b["task"][key] = bool(value)
     for name, r_mm, m_g, mu in HELD_OUT:
         data = copy.deepcopy(soccer)
         data["name"] = name
@@ -165,8 +168,10 @@ if __name__ == "__main__":  # pragma: no cover - a measurement script
     if sys.argv[1:] == ["paper"]:  # the paper's load test on held-out cylinders
         items = paper_test_problems()
     else:
-        shear = None if len(sys.argv) < 2 else sys.argv[1] != "0"  # argument 1/0: every task's lip_shear on/off
-        items = held_out_problems(lip_shear=shear)
+        # arguments 1/0: every task's lip_shear on/off, then its skin_friction
+        shear = None if len(sys.argv) < 2 else sys.argv[1] != "0"
+        skin = None if len(sys.argv) < 3 else sys.argv[2] != "0"
+        items = held_out_problems(lip_shear=shear, skin_friction=skin)
     for item in items:
         for row in run_campaign([item]):
             print(row, flush=True)
