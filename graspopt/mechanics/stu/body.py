@@ -309,37 +309,41 @@ class BodyModel:
             anchor[i] = R.T @ (A - c)
         return replace(self, anchor=anchor)
 
-    def points(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def points(self, q: np.ndarray, sel: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
         """At joint angles ``q``: the points' positions ``p`` (nb, 3) and Jacobians ``J`` (nb, 3, nq) (x: 0, the
-        chain is planar)."""
+        chain is planar); ``sel``: those points only (positions into the model's points, rows in that order)."""
         ch = self.chain
         nq, N = q.size, ch.n
         seg, xi, off = ch.body_seg, ch.body_xi, ch.offset[ch.body_seg]
         nside = seg.size
-        p = np.zeros((2 * nside, 3))
-        J = np.zeros((2 * nside, 3, nq))
-        mask = np.arange(N)[None, :] <= seg[:, None]
+        idx_all = np.arange(2 * nside) if sel is None else np.asarray(sel, dtype=int)
+        p = np.zeros((idx_all.size, 3))
+        J = np.zeros((idx_all.size, 3, nq))
         for side, sign in ((0, 1.0), (1, -1.0)):
+            rows = np.flatnonzero((idx_all >= side * nside) & (idx_all < (side + 1) * nside))
+            if not rows.size:
+                continue
+            k = idx_all[rows] - side * nside
             idx = self.joints[side]
             psi = ch.theta / 2.0 - np.cumsum(q[idx])
             sp, cp = np.sin(psi), np.cos(psi)
             oy = np.concatenate([[ch.root[0]], ch.root[0] + np.cumsum(ch.L * sp)])[:N]
             oz = np.concatenate([[ch.root[1]], ch.root[1] + np.cumsum(ch.L * cp)])[:N]
-            py = oy[seg] + xi * sp[seg] - off * cp[seg]
-            pz = oz[seg] + xi * cp[seg] + off * sp[seg]
-            rows = slice(side * nside, (side + 1) * nside)
+            sk = seg[k]
+            py = oy[sk] + xi[k] * sp[sk] - off[k] * cp[sk]
+            pz = oz[sk] + xi[k] * cp[sk] + off[k] * sp[sk]
             p[rows, 1], p[rows, 2] = sign * py, pz
+            mask = np.arange(N)[None, :] <= sk[:, None]
             ry, rz = py[:, None] - oy[None, :], pz[:, None] - oz[None, :]
-            J[rows, 1][:, idx] = mask * (sign * -rz)
-            J[rows, 2][:, idx] = mask * ry
+            J[rows[:, None], 1, idx[None, :]] = mask * (sign * -rz)
+            J[rows[:, None], 2, idx[None, :]] = mask * ry
         return p, J
 
     def _tangential(self, q, center, rot, sel, n, push) -> tuple[np.ndarray, ...]:
         """The anchored points ``sel``' tangential rows (2 per point: ``t1``, ``t2``): ``a`` (2k, nq), ``U`` (2k, 6),
         forces (2k,) and their diagonal tangent stiffness (2k,); ``n`` (k, 3) their normals, ``push`` (k,) [N] their
         normal forces (>= 0); and ``∂f/∂cap`` (2k,) (:func:`_saturate`)."""
-        p, J = self.points(q)
-        p, J = p[sel], J[sel]
+        p, J = self.points(q, sel)
         lever = self.anchor[sel]
         if rot is not None and np.any(rot):
             from graspopt.mechanics.stu.hold_eval import _rot
