@@ -189,23 +189,11 @@ def _friction_ramp(model: Any, st0: FingerStatics, center: np.ndarray, stroke: f
     return _nonlinear_hold(model, st0, center, stroke, gravity, start=h, **kw)
 
 
-def _nonlinear_hold(
-    model: Any,
-    st0: FingerStatics,
-    center: np.ndarray,
-    stroke: float,
-    gravity: np.ndarray,
-    *,
-    moment_balance: bool = True,
-    ring: bool = False,
-    start: HoldState | None = None,
-    load: np.ndarray | None = None,
-    tol: float = 1e-6,
-    max_iter: int = 200,
-    max_step: float = 0.05,
-    locked: np.ndarray | None = None,
-) -> HoldState:
-    """:func:`nonlinear_hold` in one solve from ``start``."""
+def _nonlinear_hold(model: Any, st0: FingerStatics, center: np.ndarray, stroke: float, gravity: np.ndarray, *,
+                    moment_balance: bool = True, ring: bool = False, start: HoldState | None = None,
+                    load: np.ndarray | None = None, tol: float = 1e-6, max_iter: int = 200, max_step: float = 0.05,
+                    locked: np.ndarray | None = None) -> HoldState:  # fmt: skip
+    """:func:`nonlinear_hold` in one solve from ``start`` (its arguments, its defaults)."""
     ev = _evaluator(model, st0, center, moment_balance, ring)
     f_ext = np.asarray(gravity, dtype=float) + (0.0 if load is None else np.asarray(load, dtype=float))
     if start is None:

@@ -1,0 +1,49 @@
+"""Issue 23 points 2-3 with the skin's friction in the planner (``skin_friction``, the lips stuck: ``lip_shear``).
+
+The held-out objects of :mod:`graspopt.validation.mujoco.stu_heldout` (balls of published sizes and seeded draws
+nothing was tuned to), each plan checked in MuJoCo from the open hand with the skin's friction (the scene's
+default): MuJoCo's first slip against the plan's certificate. The expected value is MuJoCo's, an independent
+engine with its own closing and its own Coulomb skin. About 13 minutes: slow.
+"""
+
+from __future__ import annotations
+
+import pytest
+
+from graspopt.validation.mujoco.stu_heldout import held_out_problems, run_campaign
+
+
+@pytest.fixture(scope="module")
+def rows():
+    out = run_campaign(held_out_problems(lip_shear=True, skin_friction=True))
+    for r in out:
+        print(r)
+    return out
+
+
+@pytest.mark.slow
+def test_first_slip_with_the_skins_friction_on_held_out_bohe_balls(rows):
+    """Every BOHE direction the planner certifies: MuJoCo's first slip within 0.98-1.6 x the certificate (1.6
+    chosen: the same skin and lips on both sides). Measured 1.116-1.252 over 7 directions with a test suite on the
+    other core (volleyball 1.116 / 1.222, size-4 1.138 / 1.252, R 76.7 mm F2 1.182, its F1 held to the cap,
+    R 101.5 mm 1.131 / 1.245; the size-3 ball, the handball, the basketball and R 118.7 mm past the planner's 8 s
+    there, within 2.5-5.1 s on an idle machine). With the planner's frictionless skin the same balls first slip at
+    1.92-5.48 x."""
+    bohe = [r for r in rows if r.ratio is not None and "sohe" not in r.problem]
+    assert len(bohe) >= 6
+    off = [(r.problem, r.direction, r.ratio) for r in bohe if not 0.98 <= r.ratio <= 1.6]
+    assert not off, off
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(
+    strict=True,
+    reason="measured (issue 23 point 3): with the skin's friction the seeded SOHE cylinder R 7.9 mm (26 g, mu 0.42) "
+    "first slips in F1 at 0.978 x its certificate (5.07 N against 5.19 N); R 5.7 mm at 0.991; F2 1.47 / 1.53. With "
+    "the frictionless skin F1 was 1.020 / 1.018",
+)
+def test_first_slip_with_the_skins_friction_on_held_out_sohe_objects(rows):
+    sohe = [r for r in rows if r.ratio is not None and "sohe" in r.problem]
+    assert len(sohe) >= 4
+    low = [(r.problem, r.direction, r.ratio) for r in sohe if r.ratio < 0.98]
+    assert not low, low
