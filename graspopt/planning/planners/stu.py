@@ -87,6 +87,8 @@ SLIP_M = 1e-3
 FORMATION_ROUNDS = 3
 #: raises of the vacuum where the certificate with the joints' limits kept falls short of the requirement
 VACUUM_RAISES = 4
+#: with the skin's friction, the least vacuum of the nonlinear statics is certified this much higher (chosen: 1 %)
+SKIN_VACUUM_MARGIN = 0.01
 
 
 @register_planner("stu-hand", "half-enveloping")
@@ -298,62 +300,87 @@ def _plan_stu(problem: Problem, left_out: frozenset[str], budget, reach: float) 
             f"{stroke * 1e3:.4g} mm drags the cups along the object unless the vacuum is {p_path / 1e3:.4g} kPa",
             group="hold",
         )
-    for _ in range(VACUUM_RAISES + 1):  # the certificate with the joints' limits kept, more vacuum where it falls short
-        budget.check(f"the certificate at {vacuum / 1e3:.4g} kPa")
-        cert = StaticsSOCP.for_problem(StaticsProblem(maps, vacuum=vacuum, stroke=stroke, **common)).solve()
-        if task.vacuum is not None and cert.t < sf * req * (1 - 1e-6):
+
+    def certify(vacuum: float) -> tuple:
+        """The certificate at ``vacuum`` [Pa] with the joints' limits kept, more vacuum where it falls short (least
+        vacuum): ``(cert, one, per_dir, cert_method, slip, first, vacuum)``, or :class:`Infeasible`."""
+        for _ in range(
+            VACUUM_RAISES + 1
+        ):  # the certificate with the joints' limits kept, more vacuum where it falls short
+            budget.check(f"the certificate at {vacuum / 1e3:.4g} kPa")
+            cert = StaticsSOCP.for_problem(StaticsProblem(maps, vacuum=vacuum, stroke=stroke, **common)).solve()
+            if task.vacuum is not None and cert.t < sf * req * (1 - 1e-6) and not task.skin_friction:
+                raise Infeasible(
+                    f"{problem.name}: at vacuum {vacuum / 1e3:g} kPa the grasp resists {cert.t:.4g} N in its worst direction "
+                    f"({', '.join(names[k] for k in cert.worst)}), less than safety_factor x required = {sf * req:.4g} N",
+                    group="required_force",
+                )
+            one = [
+                solved("one", StaticsProblem(maps, vacuum=vacuum, stroke=stroke, states=(k,), **common))
+                for k in range(len(names))
+            ]
+            per_dir = [x.t for x in one]
+            # a direction whose linear certificate puts a joint past its limit (the maps keep the hold's free joints free) is
+            # certified by the nonlinear statics instead, the limits and wires as active sets (graspopt.planning.stu.formed)
+            per_dir, cert_method = _limit_aware(model, st, wrap, maps, nl, stroke, gravity, dirs, per_dir, vacuum, mu,
+                                                cup_area, params.tension_max, kw, check=budget.check,
+                                                ring_cone=task.ring_cone, skin=task.skin_friction)  # fmt: skip
+            # beyond the first slip: the load the grasp carries until a cup has slid SLIP_M (saturated cups sliding on
+            # their cones); the first-slip force per_dir[k] stays the certificate (with the hold's joints at their limits
+            # kept there); the same event-driven analysis, which releases a joint the load lifts off its limit, must
+            # reach the required force before its own first slip too
+            slip = []
+            for k in range(len(names)):
+                budget.check(f"the slip analysis along {names[k]}")
+                slip.append(slip_with_body(maps, stroke, vacuum, mu, cup_area, k, 5.0 * max(per_dir[k], 1.0), slip=SLIP_M,
+                                           ring_cone=task.ring_cone))  # fmt: skip
+            first = [min(slip[k].first_slip, slip[k].force) for k in range(len(names))]
+            # the certificate: no state past a joint limit (the nonlinear statics above) and none that needs a limit to pull
+            # (the event-driven analysis releases such a joint): the smaller of the two per direction
+            # (with the skin's friction the nonlinear statics certify every direction, the limits and wires as active sets;
+            # the linear analysis keeps the skin's hold state, its points neither sliding further nor sticking again)
+            if not task.skin_friction:
+                per_dir = [min(per_dir[k], first[k]) for k in range(len(names))]
+            worst_t = min(per_dir)
+            cert = replace(cert, t=worst_t, worst=tuple(k for k, t in enumerate(per_dir) if t <= worst_t * (1 + 1e-9)))
+            if cert.t >= sf * req * (1 - 1e-6):
+                break
+            # the state was chosen on the linear maps and a limit event comes first: more vacuum (the forces grow about
+            # in proportion to it), at the same stroke
+            if task.vacuum is None and vacuum < grip.vacuum_max * (1 - 1e-9):
+                vacuum = min(grip.vacuum_max, vacuum * 1.02 * sf * req / max(cert.t, 1e-3 * sf * req))
+                continue
             raise Infeasible(
                 f"{problem.name}: at vacuum {vacuum / 1e3:g} kPa the grasp resists {cert.t:.4g} N in its worst direction "
-                f"({', '.join(names[k] for k in cert.worst)}), less than safety_factor x required = {sf * req:.4g} N",
+                f"({', '.join(names[k] for k in cert.worst)}) with the joints' limits kept, less than safety_factor x "
+                f"required = {sf * req:.4g} N",
                 group="required_force",
             )
-        one = [
-            solved("one", StaticsProblem(maps, vacuum=vacuum, stroke=stroke, states=(k,), **common))
-            for k in range(len(names))
-        ]
-        per_dir = [x.t for x in one]
-        # a direction whose linear certificate puts a joint past its limit (the maps keep the hold's free joints free) is
-        # certified by the nonlinear statics instead, the limits and wires as active sets (graspopt.planning.stu.formed)
-        per_dir, cert_method = _limit_aware(model, st, wrap, maps, nl, stroke, gravity, dirs, per_dir, vacuum, mu,
-                                            cup_area, params.tension_max, kw, check=budget.check,
-                                            ring_cone=task.ring_cone, skin=task.skin_friction)  # fmt: skip
-        # beyond the first slip: the load the grasp carries until a cup has slid SLIP_M (saturated cups sliding on
-        # their cones); the first-slip force per_dir[k] stays the certificate (with the hold's joints at their limits
-        # kept there); the same event-driven analysis, which releases a joint the load lifts off its limit, must
-        # reach the required force before its own first slip too
-        slip = []
-        for k in range(len(names)):
-            budget.check(f"the slip analysis along {names[k]}")
-            slip.append(slip_with_body(maps, stroke, vacuum, mu, cup_area, k, 5.0 * max(per_dir[k], 1.0), slip=SLIP_M,
-                                       ring_cone=task.ring_cone))  # fmt: skip
-        first = [min(slip[k].first_slip, slip[k].force) for k in range(len(names))]
-        # the certificate: no state past a joint limit (the nonlinear statics above) and none that needs a limit to pull
-        # (the event-driven analysis releases such a joint): the smaller of the two per direction
-        # (with the skin's friction the nonlinear statics certify every direction, the limits and wires as active sets;
-        # the linear analysis keeps the skin's hold state, its points neither sliding further nor sticking again)
-        if not task.skin_friction:
-            per_dir = [min(per_dir[k], first[k]) for k in range(len(names))]
-        worst_t = min(per_dir)
-        cert = replace(cert, t=worst_t, worst=tuple(k for k, t in enumerate(per_dir) if t <= worst_t * (1 + 1e-9)))
-        if cert.t >= sf * req * (1 - 1e-6):
-            break
-        # the state was chosen on the linear maps and a limit event comes first: more vacuum (the forces grow about
-        # in proportion to it), at the same stroke
-        if task.vacuum is None and vacuum < grip.vacuum_max * (1 - 1e-9):
-            vacuum = min(grip.vacuum_max, vacuum * 1.02 * sf * req / max(cert.t, 1e-3 * sf * req))
-            continue
-        raise Infeasible(
-            f"{problem.name}: at vacuum {vacuum / 1e3:g} kPa the grasp resists {cert.t:.4g} N in its worst direction "
-            f"({', '.join(names[k] for k in cert.worst)}) with the joints' limits kept, less than safety_factor x "
-            f"required = {sf * req:.4g} N",
-            group="required_force",
-        )
-    else:
-        raise Infeasible(
-            f"{problem.name}: at vacuum {vacuum / 1e3:g} kPa the grasp resists {cert.t:.4g} N in its worst direction "
-            f"with the joints' limits kept, less than safety_factor x required = {sf * req:.4g} N",
-            group="required_force",
-        )
+        else:
+            raise Infeasible(
+                f"{problem.name}: at vacuum {vacuum / 1e3:g} kPa the grasp resists {cert.t:.4g} N in its worst direction "
+                f"with the joints' limits kept, less than safety_factor x required = {sf * req:.4g} N",
+                group="required_force",
+            )
+        return cert, one, per_dir, cert_method, slip, first, vacuum
+
+    cert, one, per_dir, cert_method, slip, first, vacuum = certify(vacuum)
+    if task.skin_friction and task.vacuum is None and cert.t > sf * req * (1 + 1e-3):
+        # the state was chosen on the linearised statics, whose skin is not the hand's: the least vacuum at which the
+        # nonlinear statics hold the required load in every direction (their holds do not depend on the vacuum, only
+        # the cups' cones do), certified again there
+        from graspopt.planning.stu.formed import skin_least_vacuum
+
+        budget.check("the least vacuum with the skin's friction")
+        need = skin_least_vacuum(model, st, wrap, nl, stroke, gravity, dirs, sf * req, cup_area, mu, task.ring_cone,
+                                 kw, check=budget.check)  # fmt: skip
+        v_try = max(need * (1.0 + SKIN_VACUUM_MARGIN), p_path)
+        if v_try < vacuum * (1.0 - 1e-3):
+            try:
+                cert, one, per_dir, cert_method, slip, first, vacuum = certify(v_try)
+            except Infeasible as e:  # (kept: the certificate at the higher vacuum)
+                if e.group != "required_force":
+                    raise
     printed, consistent, (f1s, f2s), shape = paper_references(
         geo_wrap, hand, choice.mode, mu, task.normal_force, vacuum, cup_area, grip.vacuum_max
     )

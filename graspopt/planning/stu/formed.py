@@ -330,6 +330,35 @@ MARGIN_REACH = 4.0
 MARGIN_HOLD_ITER = 80
 
 
+def skin_least_vacuum(model: Any, st: Any, wrap: Any, nl: Any, stroke: float, gravity: np.ndarray, dirs: np.ndarray,
+                      load: float, cup_area: float, mu: float, ring_cone: str, kw: dict, check: Any = None) -> float:  # fmt: skip
+    """The least vacuum [Pa] at which the nonlinear statics at ``stroke`` (the skin re-anchored at its hold, as
+    :func:`limit_aware_certificate` takes it) keep every cup inside its cone in the hold and at ``load`` / 2 and
+    ``load`` [N] along each direction of ``dirs`` (the holds do not depend on the vacuum; the cones' radii do:
+    :func:`~graspopt.mechanics.stu.cone.vacuum_to_hold`). ``inf`` where a hold has no state."""
+    from dataclasses import replace
+
+    from graspopt.errors import Infeasible
+    from graspopt.mechanics.stu.cone import cone_modes, vacuum_to_hold
+    from graspopt.mechanics.stu.hold import nonlinear_hold
+
+    h0 = nonlinear_hold(model, st, wrap.center, stroke, gravity, start=nl, **kw)
+    st_c = replace(st, body_model=st.body_model.reanchored(h0.q, wrap.center + h0.u[:3], h0.u[3:]))
+    modes = cone_modes(h0.w.shape[1], st.cup_radius, mu, ring_cone)
+    need = vacuum_to_hold(h0.w, cup_area, modes)
+    for d in np.asarray(dirs, dtype=float):
+        h = h0
+        for f in (0.5, 1.0):
+            if check is not None:
+                check(f"the nonlinear statics at {f * load:.4g} N")
+            try:
+                h = nonlinear_hold(model, st_c, wrap.center, stroke, gravity, load=f * load * d, start=h, **kw)
+            except Infeasible:
+                return np.inf
+            need = max(need, vacuum_to_hold(h.w, cup_area, modes))
+    return float(need)
+
+
 def limit_aware_certificate(model, st, wrap, maps, nl, stroke, gravity, dirs, per_dir, vacuum, mu, cup_area, t_max, kw,
                             check=None, ring_cone="pooled", skin=False):  # fmt: skip
     """Per direction the certificate with the joints' limits kept: the linear one where its state keeps every joint
