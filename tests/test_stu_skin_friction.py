@@ -196,3 +196,34 @@ def test_skin_friction_must_be_a_boolean():
         _soccer(skin_friction="yes")
     assert "skin_friction" in str(e.value)
     assert replace  # (dataclasses.replace: used by the slow tests' problems)
+
+
+def test_the_least_vacuum_with_the_skins_friction_meets_its_certificate():
+    """The stuck-lip soccer ball at 1.2 N x 1.5 with ``skin_friction`` plans below the pump's vacuum, and its least
+    vacuum is consistent with the certificate's own search (a second computation on the same statics: the cones'
+    radii from the holds at the required load, :func:`~graspopt.planning.stu.formed.skin_least_vacuum`, against the
+    first slip found by secants through the margins at that vacuum): the worst direction's first slip there is the
+    required load within 1 %."""
+    from dataclasses import replace as _replace
+
+    from graspopt.mechanics.stu.hold import nonlinear_hold
+    from graspopt.planning.stu import formed
+    from graspopt.planning.stu.slip_plan import plan_statics
+
+    prob = _soccer(required_force_n=1.2, lip_shear=True, skin_friction=True)
+    plan = graspopt.plan(prob)
+    assert plan.values["vacuum_kpa"] < prob.gripper.vacuum_max / 1e3
+    assert plan.values["resistible_force_n"] >= 1.8 * (1 - 1e-6)
+    ps = plan_statics(prob, plan)
+    stroke, area, mu = plan.si["tendon_stroke"], plan.details["cup_area_m2"], prob.object.friction
+    need = formed.skin_least_vacuum(ps["model"], ps["st"], ps["wrap"], ps["hold"], stroke, ps["gravity"],
+                                    ps["directions"], 1.8, area, mu, "pooled", ps["kw"])  # fmt: skip
+    h0 = nonlinear_hold(ps["model"], ps["st"], ps["wrap"].center, stroke, ps["gravity"], start=ps["hold"], **ps["kw"])
+    st_c = _replace(ps["st"], body_model=ps["st"].body_model.reanchored(h0.q, ps["wrap"].center + h0.u[:3], h0.u[3:]))
+    worst = min(
+        formed.margin_first_slip(ps["model"], st_c, ps["wrap"].center, stroke, ps["gravity"], d, 1.8, mu=mu,
+                                 vacuum=need, cup_area=area, tension_max=prob.gripper.tendon_tension_max, start=h0,
+                                 **ps["kw"])[0]  # fmt: skip
+        for d in ps["directions"]
+    )
+    assert worst == pytest.approx(1.8, rel=1e-2)
