@@ -172,7 +172,7 @@ def test_stuck_lips_after_the_closing_agree_with_mujoco_on_the_planners_skin(set
 def test_stuck_lips_normal_pull_and_rim_agree_with_mujoco(settled_soccer):
     """With the skin's friction in the scene and in the planner (``skin_friction``), the lips' normal pull (within
     0.5 N, chosen) and the rims' moments (within 1.5 N mm, as above) agree with the planner's hold. Measured (sets
-    0 / 1 / 2): pull 2.18 / 1.92 / 1.84 N, rim 0.14 / 0.28 / 4.06 N mm (MuJoCo), against 1.98 / 1.60 / 1.58 N and
+    0 / 1 / 2): pull 2.01 / 1.75 / 1.68 N, rim 0.14 / 0.29 / 4.05 N mm (MuJoCo), against 1.98 / 1.60 / 1.58 N and
     0.84 / 1.11 / 4.59 N mm."""
     facts, cups = settled_soccer
     assert facts["body_contacts"] > 0
@@ -185,7 +185,7 @@ def test_stuck_lips_normal_pull_and_rim_agree_with_mujoco(settled_soccer):
 def test_stuck_lips_shear_agrees_with_mujoco_with_the_skins_friction(settled_soccer):
     """Each right cup's lip shear after the closing (MuJoCo with the skin's friction; the planner's hold with
     ``skin_friction``) within 0.3 N (chosen, as above): the skin's friction carries the winding's shear. Measured
-    (sets 0 / 1 / 2): 0.092 / 0.065 / 0.210 N (MuJoCo) against 0.097 / 0.117 / 0.297 N. It fails on the planner's
+    (sets 0 / 1 / 2): 0.090 / 0.062 / 0.209 N (MuJoCo) against 0.097 / 0.117 / 0.297 N. It fails on the planner's
     frictionless skin, whose hold shears the lips 0.65 / 0.72 / 0.94 N."""
     _, cups = settled_soccer
     for cup, ((shear_mj, _, _), (shear_pl, _, _)) in cups.items():

@@ -24,12 +24,11 @@ def rows():
 @pytest.mark.slow
 def test_first_slip_with_the_skins_friction_on_held_out_bohe_balls(rows):
     """Every BOHE direction the planner certifies: MuJoCo's first slip at >= 0.98 x the certificate, and within 2 x
-    of it (chosen: the same skin and lips on both sides). Measured on an idle machine, all 8 balls planned, 15
-    directions (R 76.7 mm's F1 held to the cap): 1.068-1.284 and R 118.7 mm's F2 1.947 (volleyball 1.116 / 1.222,
-    size-4 1.138 / 1.252, size-3 1.095 / 1.155, handball 1.108 / 1.148, basketball 1.084 / 1.284, R 76.7 mm F2 1.182,
-    R 118.7 mm 1.069 / 1.947, R 101.5 mm 1.132 / 1.245). With a test suite on the other core some plans pass the
-    planner's 8 s (7 directions were compared). With the planner's frictionless skin the same balls first slip at
-    1.92-5.48 x."""
+    of it (chosen: the same skin and lips on both sides). Measured at the plans' least vacuum (41.6-67 kPa), 12
+    directions: 1.12-1.93 (volleyball 1.50 / 1.56, size-4 1.41 / 1.65, handball F2 1.93, basketball 1.44 / 1.55,
+    R 118.7 mm 1.12 / 1.35, R 101.5 mm 1.46 / 1.73; the handball's F1 and R 76.7 mm held to the cap; the size-3 ball
+    past the planner's 8 s with another job on the other core). At the pump's 80 kPa the 15 directions gave
+    1.068-1.284 and R 118.7 mm's F2 1.947. With the planner's frictionless skin the balls first slip at 1.92-5.48 x."""
     bohe = [r for r in rows if r.ratio is not None and "sohe" not in r.problem]
     assert len(bohe) >= 6
     off = [(r.problem, r.direction, r.ratio) for r in bohe if not 0.98 <= r.ratio <= 2.0]
@@ -40,7 +39,7 @@ def test_first_slip_with_the_skins_friction_on_held_out_bohe_balls(rows):
 @pytest.mark.xfail(
     strict=True,
     reason="measured (issue 23 point 3): with the skin's friction the seeded SOHE cylinder R 7.9 mm (26 g, mu 0.42) "
-    "first slips in F1 at 0.978 x its certificate (5.07 N against 5.19 N); R 5.7 mm at 0.991; F2 1.47 / 1.53. With "
+    "first slips in F1 at 0.978 x its certificate (5.03 N against 5.14 N); R 5.7 mm at 0.991; F2 1.47 / 1.53. With "
     "the frictionless skin F1 was 1.020 / 1.018",
 )
 def test_first_slip_with_the_skins_friction_on_held_out_sohe_objects(rows):
