@@ -221,9 +221,21 @@ def test_the_least_vacuum_with_the_skins_friction_meets_its_certificate():
     h0 = nonlinear_hold(ps["model"], ps["st"], ps["wrap"].center, stroke, ps["gravity"], start=ps["hold"], **ps["kw"])
     st_c = _replace(ps["st"], body_model=ps["st"].body_model.reanchored(h0.q, ps["wrap"].center + h0.u[:3], h0.u[3:]))
     worst = min(
-        formed.margin_first_slip(ps["model"], st_c, ps["wrap"].center, stroke, ps["gravity"], d, 1.8, mu=mu,
-                                 vacuum=need, cup_area=area, tension_max=prob.gripper.tendon_tension_max, start=h0,
-                                 **ps["kw"])[0]  # fmt: skip
+        formed.margin_first_slip(
+            ps["model"],
+            st_c,
+            ps["wrap"].center,
+            stroke,
+            ps["gravity"],
+            d,
+            1.8,
+            mu=mu,
+            vacuum=need,
+            cup_area=area,
+            tension_max=prob.gripper.tendon_tension_max,
+            start=h0,
+            **ps["kw"],
+        )[0]  # fmt: skip
         for d in ps["directions"]
     )
     assert worst == pytest.approx(1.8, rel=1e-2)
