@@ -1,0 +1,59 @@
+"""Speed of an STU plan with the skin's friction in the statics (``skin_friction``), same run.
+
+``stu_plan.skin_friction.soccer_ball``: the shipped soccer ball at 1.2 N x 1.5 with its lips stuck where they sealed
+(``lip_shear``) and the skin's friction (the nonlinear certificate of :mod:`graspopt.planning.stu.formed`, the
+least vacuum of the nonlinear statics), against the same plan with the frictionless skin (the linear certificate).
+``ratio`` < 1: the skin's friction costs that factor. ``extra`` holds both plans' vacuum and certificate. The plan's
+own bound is 10 s (``plan_time_limit_s``); the target is that bound.
+"""
+
+from __future__ import annotations
+
+import tomllib
+from pathlib import Path
+
+from graspopt.bench import BenchRow, median_time
+
+NAME = "stu_plan"
+
+
+def _problem(skin: bool):
+    from graspopt.io.problem import parse_problem
+
+    path = Path(__file__).resolve().parents[2] / "problems" / "stu_soccer_ball.toml"
+    with open(path, "rb") as fh:
+        data = tomllib.load(fh)
+    data["task"].update(lip_shear=True, skin_friction=skin, required_force_n=1.2)  # (the frictionless one refuses 2 N)
+    return parse_problem(data, name="stu soccer ball")
+
+
+def run(quick: bool = False) -> list[BenchRow]:
+    """One row: see the module docstring."""
+    import graspopt
+
+    with_skin, plain = _problem(True), _problem(False)
+    repeat, warmup = (1, 0) if quick else (3, 1)
+    t_skin = median_time(lambda: graspopt.plan(with_skin), repeat=repeat, warmup=warmup)
+    t_plain = median_time(lambda: graspopt.plan(plain), repeat=repeat, warmup=warmup)
+    a, b = graspopt.plan(with_skin), graspopt.plan(plain)
+    extra = {
+        "vacuum_kpa": {"skin_friction": a.values["vacuum_kpa"], "frictionless": b.values["vacuum_kpa"]},
+        "resistible_force_n": {
+            "skin_friction": a.values["resistible_force_n"],
+            "frictionless": b.values["resistible_force_n"],
+        },  # fmt: skip
+    }
+    return [
+        BenchRow(
+            NAME,
+            "STU plan, stu_soccer_ball, lips stuck, the skin's friction",
+            t_skin,
+            "s",
+            "the same plan, frictionless skin",
+            t_plain,
+            t_plain / t_skin,
+            "<= 10 s (the plan's bound)",
+            extra,
+            key="stu_plan.skin_friction.soccer_ball",
+        )
+    ]
