@@ -54,6 +54,8 @@ __all__ = [
     "BodyModel",
     "BodyStatics",
     "body_model",
+    "surface_point",
+    "tangent_basis",
     "with_friction",
 ]
 
@@ -92,11 +94,8 @@ class BodyStatics:
     #: grows with the push: a saturated point's friction follows it; 0 for the normal rows), or ``None``
     couple: np.ndarray | None = None
 
-    def _pairs(self) -> tuple[np.ndarray, np.ndarray]:
-        return self._pair_rows
-
     @cached_property
-    def _pair_rows(self) -> tuple[np.ndarray, np.ndarray]:
+    def pairs(self) -> tuple[np.ndarray, np.ndarray]:
         """The coupled rows and the positions of their points' normal rows (those present in this set)."""
         if self.couple is None:
             return np.zeros(0, dtype=int), np.zeros(0, dtype=int)
@@ -116,7 +115,7 @@ class BodyStatics:
         disp = self.a @ dq - self.U[:, :nu] @ u
         k = self.k if disp.ndim == 1 else self.k[:, None]
         out = k * disp
-        rows, nrm = self._pairs()
+        rows, nrm = self.pairs
         if rows.size:
             c = self.couple[rows] if disp.ndim == 1 else self.couple[rows, None]
             out[rows] += c * disp[nrm]
@@ -301,10 +300,8 @@ class BodyModel:
             r = min(mag / cap, 1.0 - 1e-9)
             p_ = SATURATION_EXPONENT
             x = r / (1.0 - r**p_) ** (1.0 / p_)  # φ(x)/cap = x / (1 + x^p)^(1/p) = r
-            t1 = np.array([0.0, -n[i, 2], n[i, 1]])
-            t1 /= np.linalg.norm(t1)
-            t2 = np.cross(n[i], t1)
-            d = (x * cap / self.kt) * (f[0] * t1 + f[1] * t2) / max(mag, 1e-300)
+            t1, t2 = tangent_basis(n[i : i + 1])
+            d = (x * cap / self.kt) * (f[0] * t1[0] + f[1] * t2[0]) / max(mag, 1e-300)
             A = p[i] - d  # the anchor's point (its normal offset does not enter)
             anchor[i] = R.T @ (A - c)
         return replace(self, anchor=anchor)
@@ -351,9 +348,7 @@ class BodyModel:
             lever = lever @ _rot(np.asarray(rot, dtype=float)).T
         rA = lever  # the anchors' levers about the displaced centre (they move and turn with the object)
         A = center + rA
-        t1 = np.stack([np.zeros(len(sel)), -n[:, 2], n[:, 1]], axis=1)
-        t1 /= np.linalg.norm(t1, axis=1, keepdims=True)
-        t2 = np.cross(n, t1)
+        t1, t2 = tangent_basis(n)
         d = p - A
         dt = np.stack([np.einsum("bi,bi->b", t1, d), np.einsum("bi,bi->b", t2, d)], axis=1)  # (k, 2)
         f, kd, dcap = _saturate(dt, self.kt, self.mu * np.maximum(push, 0.0))
@@ -387,11 +382,24 @@ def with_friction(bm: BodyModel, q: np.ndarray, mu: float, kt: float = SKIN_TANG
     """``bm`` with the skin's friction ``mu``: each point anchored at the object's surface point nearest it at ``q``
     (the formed reference, the object at ``bm.center0``; module docstring)."""
     p, _ = bm.points(np.asarray(q, dtype=float))
-    d = p - bm.center0
-    if not bm.sphere:
-        d[:, 0] = 0.0
-    anchor = p - bm.center0 - d + bm.radius * d / np.linalg.norm(d, axis=1, keepdims=True)
+    anchor = surface_point(p, bm.center0, bm.radius, bm.sphere) - bm.center0
     return replace(bm, mu=float(mu), kt=float(kt), anchor=anchor)
+
+
+def surface_point(p: np.ndarray, center: np.ndarray, radius: float, sphere: bool) -> np.ndarray:
+    """The object's surface points (k, 3) nearest the points ``p`` (k, 3): a sphere, or a cylinder along x."""
+    d = np.asarray(p, dtype=float) - center
+    if not sphere:
+        d[:, 0] = 0.0
+    return np.asarray(p, dtype=float) - d + radius * d / np.linalg.norm(d, axis=1, keepdims=True)
+
+
+def tangent_basis(n: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The skin's tangential directions (k, 3) at the outward normals ``n`` (k, 3): ``t1 = e_x × n`` normalised
+    (in the finger plane), ``t2 = n × t1``."""
+    t1 = np.stack([np.zeros(len(n)), -n[:, 2], n[:, 1]], axis=1)
+    t1 /= np.linalg.norm(t1, axis=1, keepdims=True)
+    return t1, np.cross(n, t1)
 
 
 def body_model(spec: Any, model: Any, q_wrap: np.ndarray, center: np.ndarray, radius: float, *, sphere: bool,

@@ -128,14 +128,6 @@ def formed_reference(
     return FormedReference(st=st_f, wrap=wrap_f, formation=f, stroke=s_ref, unsealed=unsealed)
 
 
-def _surface_point(p: np.ndarray, center: np.ndarray, radius: float, sphere: bool) -> np.ndarray:
-    """The object's surface points (k, 3) nearest the points ``p`` (k, 3): a sphere, or a cylinder along x."""
-    d = np.asarray(p, dtype=float) - center
-    if not sphere:
-        d[:, 0] = 0.0
-    return np.asarray(p, dtype=float) - d + radius * d / np.linalg.norm(d, axis=1, keepdims=True)
-
-
 def lip_preload(st: Any, p: np.ndarray, R: np.ndarray, anchors: np.ndarray, anchor_rot: np.ndarray) -> np.ndarray:
     """(m, 6) the lips' wrenches on the object in the contact frames ``st.frames`` with the cups at ``p`` (m, 3)
     turned by ``R`` (m, 3, 3), their lips stuck at ``anchors`` (m, 3) with the cups' rotations ``anchor_rot``
@@ -167,6 +159,8 @@ def sheared_lips(
     finger back before the reference stroke; the finger's response to the preloads is the nonlinear hold's at
     the reference stroke), and the seal stroke is the first of the closing's steps at which the gap is within the
     reach."""
+    from graspopt.mechanics.stu.body import surface_point
+
     c = np.asarray(center, dtype=float)
     ids = [model.frame_id(n) for n in keep]
     p_f, R_f, _ = model.frame_kinematics(q, ids)
@@ -178,7 +172,7 @@ def sheared_lips(
             p, R = p_f[i : i + 1], R_f[i : i + 1]
         else:
             p, R, _ = model.frame_kinematics(expand(qs), [ids[i]])
-        anchors[i] = _surface_point(p, c, radius, sphere)[0]
+        anchors[i] = surface_point(p, c, radius, sphere)[0]
         arot[i] = R[0]
     w = lip_preload(st, p_f, R_f, anchors, arot)
     return replace(st, anchors=anchors, anchor_rot=arot, r=anchors - c, w_ref=w)

@@ -379,7 +379,7 @@ def _add_body(M: np.ndarray, body: Any, nq: int, nu: int) -> None:
     M[nq : nq + nu, cols] += uq
     M[cols, nq : nq + nu] -= uq.T
     M[nq : nq + nu, nq : nq + nu] -= U.T @ (body.k[:, None] * U)
-    rows, nrm = body._pairs() if hasattr(body, "_pairs") else ((), ())
+    rows, nrm = body.pairs
     if len(rows):  # the skin's friction following its push: a tangential row's rate on its point's normal motion
         c = body.couple[rows][:, None]
         al, Ul, ar, Ur = body.a[rows], body.U[rows, :nu], c * body.a[nrm], c * body.U[nrm, :nu]
