@@ -39,5 +39,12 @@ setup(
             depends=["graspopt/_socp_c/buf.h"],
             extra_compile_args=["-O3", "-std=c99", "-fno-math-errno"],
         ),
+        # the STU skin's rows in the statics matrix (graspopt.mechanics.stu.body_statics): the chain's suffix sums
+        Extension(
+            "graspopt._socp_c._body",
+            sources=["graspopt/_socp_c/body_kernels.c"],
+            depends=["graspopt/_socp_c/buf.h"],
+            extra_compile_args=["-O3", "-std=c99", "-fno-math-errno"],
+        ),
     ]
 )

@@ -41,7 +41,8 @@ def test_body_gaps_are_the_formations_and_their_jacobian_the_finite_differences(
     rng = np.random.default_rng(4)
     q = ref.st.q + rng.normal(0.0, 0.005, ref.st.q.size)
     c = ref.wrap.center + np.array([0.0, 4e-4, -7e-4])
-    g, n, r, a = bm.kinematics(q, c)
+    g, n, r = bm.kinematics(q, c)
+    a = bm.normal_jacobian(q, c)
     ns = g.size // 2
     for side, sign in ((0, 1.0), (1, -1.0)):
         ref_g = _gaps(bm.chain, q[bm.joints[side]], np.array([sign * c[1], c[2]]), prob.object.radius, False, False)[0]

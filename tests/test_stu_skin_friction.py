@@ -239,3 +239,61 @@ def test_the_least_vacuum_with_the_skins_friction_meets_its_certificate():
         for d in ps["directions"]
     )
     assert worst == pytest.approx(1.8, rel=1e-2)
+
+
+def test_skin_rows_statics_terms_against_the_dense_products(reference):
+    """The skin's rows' terms of the statics matrix by the chain's suffix sums (the compiled kernel and its NumPy
+    form, :meth:`BodyStatics.add_to`) against the dense products ``aᵀ K a``, ``Uᵀ K a``, ``Uᵀ K U`` and the coupled rows'
+    ``aᵀ C a_n`` written out here, on a perturbed state with stuck and sliding points (1e-12 of the largest entry);
+    ``aᵀ w`` and ``a δq`` likewise; the dense rows ``a`` against central differences of the rows' displacements."""
+    prob, model, ref = reference
+    bm = ref.st.body_model
+    rng = np.random.default_rng(1)
+    q = ref.st.q + rng.normal(0.0, 0.02, ref.st.q.size)
+    c = ref.wrap.center + np.array([0.0, 0.0, -3e-4])
+    b = bm.linear(q, c, np.array([0.001, 0.002, -0.001]))
+    ep = b.elastoplastic(bm.mu, bm.kt)
+    assert b.nb > 100 and b.pairs[0].size > 50 and np.any(ep.k == 0.0)  # both kinds of point
+    nq, nu = q.size, 6
+    n = nq + nu + 2
+    for be in (b, ep):
+        a, U, k = be.a, be.U[:, :nu], be.k
+        r, m = be.pairs
+        cr = be.couple[r][:, None]
+        D = np.zeros((n, n))
+        D[:nq, :nq] = a.T @ (k[:, None] * a) + a[r].T @ (cr * a[m])
+        D[nq : nq + nu, :nq] = U.T @ (k[:, None] * a) + U[r].T @ (cr * a[m])
+        D[:nq, nq : nq + nu] = -(a.T @ (k[:, None] * U)) - a[r].T @ (cr * U[m])
+        D[nq : nq + nu, nq : nq + nu] = -(U.T @ (k[:, None] * U)) - U[r].T @ (cr * U[m])
+        scale = np.abs(D).max()
+        for compiled in (True, False):
+            M = np.zeros((n, n))
+            be.add_to(M, nq, nu, compiled=compiled)
+            assert np.abs(M - D).max() <= 1e-12 * scale
+        w, dq = rng.normal(size=(be.nb, 2)), rng.normal(size=(nq, 3))
+        assert np.abs(be.a_T(w) - a.T @ w).max() <= 1e-12 * np.abs(a.T @ w).max()
+        assert np.abs(be.a_dot(dq) - a @ dq).max() <= 1e-12 * np.abs(a @ dq).max()
+    # the rows' joint coefficients: each row's direction times its point's velocity per joint, by central differences
+    h = 1e-7
+    for j in rng.choice(nq, 6, replace=False):
+        dq = np.zeros(nq)
+        dq[j] = h
+        dp = (bm.points(q + dq) - bm.points(q - dq)) / (2 * h)
+        normal = np.flatnonzero(b.comp == 0)
+        v = dp[b.index[normal]]
+        nrm = bm.kinematics(q, c)[1][b.index[normal]]
+        np.testing.assert_allclose(b.a[normal, j], (v * nrm).sum(axis=1), atol=1e-8)
+
+
+def test_the_fountain_pen_plans_with_the_lips_stuck_and_the_skins_friction():
+    """The shipped pen's winding with the skin's friction: its hold at 10.234 mm stalls under full Newton steps
+    (residual 0.006 after 200) and is found with backtracked ones; the plan then certifies the pen's 1.5 x 2 N in both
+    directions (the file's requirement)."""
+    with open(ROOT / "problems" / "stu_fountain_pen.toml", "rb") as fh:
+        data = tomllib.load(fh)
+    data["task"].update(lip_shear=True, skin_friction=True)
+    prob = parse_problem(data, name="pen")
+    plan = graspopt.plan(prob)
+    need = prob.task.safety_factor * prob.task.required_force
+    assert plan.values["resistible_force_n"] >= need * (1.0 - 1e-9)
+    assert all(d["first_slip_force_n"] >= need * (1.0 - 1e-9) for d in plan.details["directions"])

@@ -48,8 +48,11 @@ from typing import Any
 
 import numpy as np
 
+from graspopt.mechanics.stu.body_statics import SLIDE_RATIO, BodyStatics, chain_coefficients
+
 __all__ = [
     "BODY_STIFFNESS_N_PER_M",
+    "SLIDE_RATIO",
     "SKIN_TANGENT_STIFFNESS_N_PER_M",
     "BodyModel",
     "BodyStatics",
@@ -71,111 +74,6 @@ SKIN_TANGENT_STIFFNESS_N_PER_M = 1.0e6
 #: spring would reach it, 0.89 at twice that slip; chosen: at ``k_t`` the knee spans a few µm of slip, and the hold
 #: with the lips stuck does not converge with a sharper knee, 4 or 8, on the soccer ball)
 SATURATION_EXPONENT = 2.0
-#: a skin point whose tangential force is this close to its cone in a hold slides there in the linearised statics
-#: (:meth:`BodyStatics.elastoplastic`; chosen: the smooth law reaches 0.95 at three times the elastic slip)
-SLIDE_RATIO = 0.95
-
-
-@dataclass(frozen=True, eq=False)  # identity equality: array fields have no truth value, no hash
-class BodyStatics:
-    """The active body points at a linearisation point: ``a`` (nb, nq) ``n_bᵀ J_b``, ``U`` (nb, 6), ``k`` (nb,) [N/m]
-    their tangent stiffness,
-    ``w_ref`` (nb,) their forces there (``<= 0``: compressive), ``index`` (nb,) the points' indices in the
-    :class:`BodyModel`."""
-
-    a: np.ndarray
-    U: np.ndarray
-    k: np.ndarray
-    w_ref: np.ndarray
-    index: np.ndarray
-    #: (nb,) each row's component: 0 the normal, 1 and 2 the skin's tangential springs (``None``: all normal)
-    comp: np.ndarray | None = None
-    #: (nb,) a tangential row's rate per unit of its point's normal displacement [N/m] (the Coulomb cap ``μ |w_b|``
-    #: grows with the push: a saturated point's friction follows it; 0 for the normal rows), or ``None``
-    couple: np.ndarray | None = None
-
-    @cached_property
-    def pairs(self) -> tuple[np.ndarray, np.ndarray]:
-        """The coupled rows and the positions of their points' normal rows (those present in this set)."""
-        if self.couple is None:
-            return np.zeros(0, dtype=int), np.zeros(0, dtype=int)
-        rows = np.flatnonzero(self.couple != 0.0)
-        pos = {int(i): j for j, i in enumerate(self.index) if self.comp[j] == 0}
-        keep = [(r, pos[int(self.index[r])]) for r in rows if int(self.index[r]) in pos]
-        if not keep:
-            return np.zeros(0, dtype=int), np.zeros(0, dtype=int)
-        r, n = zip(*keep, strict=True)
-        return np.array(r, dtype=int), np.array(n, dtype=int)
-
-    def rate(self, dq: np.ndarray, u: np.ndarray) -> np.ndarray:
-        """The rows' force changes (nb,) or (nb, c) for joint and object displacements ``dq`` (nq,) or (nq, c) and
-        ``u`` (nu,) or (nu, c): ``k (a dq - U u)``, and a coupled row's ``couple`` times its point's normal
-        displacement."""
-        nu = u.shape[0]
-        disp = self.a @ dq - self.U[:, :nu] @ u
-        k = self.k if disp.ndim == 1 else self.k[:, None]
-        out = k * disp
-        rows, nrm = self.pairs
-        if rows.size:
-            c = self.couple[rows] if disp.ndim == 1 else self.couple[rows, None]
-            out[rows] += c * disp[nrm]
-        return out
-
-    @property
-    def nb(self) -> int:
-        return int(self.w_ref.size)
-
-    @property
-    def normal(self) -> np.ndarray:
-        """(nb,) bool: the normal rows (the unilateral contacts)."""
-        return np.ones(self.nb, dtype=bool) if self.comp is None else self.comp == 0
-
-    def rows_of(self, pos: int) -> np.ndarray:
-        """The rows of the point whose normal row is at position ``pos`` (its tangential rows with it)."""
-        if self.comp is None:
-            return np.array([pos])
-        return np.flatnonzero(self.index == self.index[pos])
-
-    def elastoplastic(self, mu: float, kt: float) -> BodyStatics:
-        """These rows as the linearised statics take them at a hold (the hold's own rows are the smooth law's tangent,
-        for its Newton iteration): a point within :data:`SLIDE_RATIO` of its cone **sticks**, its tangential springs
-        ``k_t`` elastic from its force there; one on it **slides** along its force's direction ``ê``: its rows turned
-        to ``(ê, ê⊥)``, the first with its friction following its push (stiffness 0, ``couple`` ``-μ k_b``), the
-        second elastic (``k_t``, force 0: the slip's direction turns with the motion across it)."""
-        if self.comp is None or mu <= 0.0:
-            return self
-        a, U, k, w = self.a.copy(), self.U.copy(), self.k.copy(), self.w_ref.copy()
-        c = np.zeros(self.nb) if self.couple is None else self.couple.copy()
-        for n in np.flatnonzero(self.comp == 0):
-            rows = self.rows_of(int(n))
-            r = rows[self.comp[rows] != 0]
-            if r.size != 2:
-                continue
-            f, push = w[r], max(-float(w[n]), 0.0)
-            mag = float(np.hypot(f[0], f[1]))
-            k[r], c[r] = kt, 0.0
-            if push > 0.0 and mag >= SLIDE_RATIO * mu * push:
-                e = f / mag
-                R = np.array([[e[0], e[1]], [-e[1], e[0]]])  # rows: ê, ê⊥ in the (t1, t2) basis
-                a[r], U[r] = R @ a[r], R @ U[r]
-                k[r[0]], c[r[0]] = 0.0, -mu * self.k[n]
-                w[r] = (mag, 0.0)
-        return replace(self, a=a, U=U, k=k, w_ref=w, couple=c)
-
-    def subset(self, idx: Any) -> BodyStatics:
-        """The rows ``idx`` (positions in this set)."""
-        i = np.asarray(idx, dtype=int)
-        return BodyStatics(a=self.a[i], U=self.U[i], k=self.k[i], w_ref=self.w_ref[i], index=self.index[i],
-                           comp=None if self.comp is None else self.comp[i],
-                           couple=None if self.couple is None else self.couple[i])  # fmt: skip
-
-    def matrix(self, n: int, nq: int, nu: int) -> np.ndarray:
-        """These points' terms (n, n) of the statics matrix (:func:`~graspopt.mechanics.stu.statics.tangent_system`)."""
-        from graspopt.mechanics.stu.statics import _add_body
-
-        M = np.zeros((n, n))
-        _add_body(M, self, nq, nu)
-        return M
 
 
 @dataclass(frozen=True, eq=False)
@@ -199,48 +97,63 @@ class BodyModel:
     def count(self) -> int:
         return int(self.g0.size)
 
-    def kinematics(
-        self, q: np.ndarray, center: np.ndarray, active: bool = False
-    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """At joint angles ``q`` (nq,) and the object centre ``center`` (3,): the points' gaps ``g`` (nb,) [m], outward
-        normals ``n`` (nb, 3), lever arms ``r = p - center`` (nb, 3) and ``a = n_bᵀ J_b`` (nb, nq); ``active``: the
-        Jacobian rows ``a`` of the points in contact only (the others zero).
-
-        The planar chain's points as :meth:`~graspopt.mechanics.stu.formation.FingerChain.points` gives them (one pass
-        per finger: the segments' directions, the joints, the points; the Jacobian ``∂p/∂q_j = e_x × (p - o_j)`` for
-        the joints proximal to each point)."""
+    def _chain(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """One pass over both fingers' chains at joint angles ``q``: every point's right-finger image ``(py, pz)``
+        (nb,), its finger's sign (nb,) (+1 right, -1 left: the mirror ``y -> -y``) and the joints' origins
+        ``(1, o_y, o_z)`` (2, N, 3) per finger, in the image (the chain as
+        :meth:`~graspopt.mechanics.stu.formation.FingerChain.points` gives it)."""
         ch = self.chain
-        nq, N = q.size, ch.n
+        N = ch.n
         seg, xi, off = ch.body_seg, ch.body_xi, ch.offset[ch.body_seg]
         nside = seg.size
-        g = np.empty(2 * nside)
-        n = np.zeros((2 * nside, 3))
-        r = np.zeros((2 * nside, 3))
-        a = np.zeros((2 * nside, nq))
-        for side, sign in ((0, 1.0), (1, -1.0)):
-            idx = self.joints[side]
-            psi = ch.theta / 2.0 - np.cumsum(q[idx])
+        py, pz = np.empty(2 * nside), np.empty(2 * nside)
+        O = np.ones((2, N, 3))
+        for side in (0, 1):
+            psi = ch.theta / 2.0 - np.cumsum(q[self.joints[side]])
             sp, cp = np.sin(psi), np.cos(psi)
             oy = np.concatenate([[ch.root[0]], ch.root[0] + np.cumsum(ch.L * sp)])[:N]
             oz = np.concatenate([[ch.root[1]], ch.root[1] + np.cumsum(ch.L * cp)])[:N]
-            py = oy[seg] + xi * sp[seg] - off * cp[seg]
-            pz = oz[seg] + xi * cp[seg] + off * sp[seg]
-            dy, dz = sign * py - center[1], pz - center[2]
-            dx = -center[0] if self.sphere else 0.0
-            dist = np.sqrt(dx * dx + dy * dy + dz * dz)
             rows = slice(side * nside, (side + 1) * nside)
-            g[rows] = dist - self.radius
-            n[rows, 0], n[rows, 1], n[rows, 2] = dx / dist, dy / dist, dz / dist
-            r[rows, 0], r[rows, 1], r[rows, 2] = -center[0], dy, dz
-            sel = np.flatnonzero(g[rows] < self.g0[rows]) if active else np.arange(nside)
-            if sel.size:
-                # the right finger's image: dp/dq_j = (-(p_z - o_z,j), p_y - o_y,j) for j <= seg; then y -> sign y
-                ry = py[sel, None] - oy[None, :]
-                rz = pz[sel, None] - oz[None, :]
-                mask = np.arange(N)[None, :] <= seg[sel, None]
-                ny, nz = n[rows][sel, 1], n[rows][sel, 2]
-                a[side * nside + sel[:, None], idx[None, :]] = mask * (sign * ny[:, None] * -rz + nz[:, None] * ry)
-        return g, n, r, a
+            py[rows] = oy[seg] + xi * sp[seg] - off * cp[seg]
+            pz[rows] = oz[seg] + xi * cp[seg] + off * sp[seg]
+            O[side, :, 1], O[side, :, 2] = oy, oz
+        return py, pz, np.repeat([1.0, -1.0], nside), O
+
+    def kinematics(self, q: np.ndarray, center: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """At joint angles ``q`` (nq,) and the object centre ``center`` (3,): the points' gaps ``g`` (nb,) [m], outward
+        normals ``n`` (nb, 3) and lever arms ``r = p - center`` (nb, 3)."""
+        return self._geometry(q, center)[:3]
+
+    def normal_jacobian(self, q: np.ndarray, center: np.ndarray) -> np.ndarray:
+        """Every point's ``a_b = n_bᵀ J_b`` (nb, nq) at ``(q, center)``: its gap's rate per joint angle."""
+        q = np.asarray(q, dtype=float)
+        g, n, r, py, pz, sign, O = self._geometry(q, np.asarray(center, dtype=float))
+        every = np.arange(g.size)
+        return self._rows(every, n, py, pz, sign, O, q.size, U=np.zeros((g.size, 6)), k=np.zeros(g.size),
+                          w_ref=np.zeros(g.size), index=every).a  # fmt: skip
+
+    def _geometry(self, q: np.ndarray, center: np.ndarray) -> tuple[np.ndarray, ...]:
+        """:meth:`kinematics`' ``g, n, r`` and :meth:`_chain`'s ``py, pz, sign, O``."""
+        py, pz, sign, O = self._chain(q)
+        dy, dz = sign * py - center[1], pz - center[2]
+        dx = np.full(py.size, -center[0] if self.sphere else 0.0)
+        dist = np.sqrt(dx * dx + dy * dy + dz * dz)
+        n = np.stack([dx / dist, dy / dist, dz / dist], axis=1)
+        r = np.stack([np.full(py.size, -center[0]), dy, dz], axis=1)
+        return dist - self.radius, n, r, py, pz, sign, O
+
+    def _rows(self, sel: np.ndarray, v: np.ndarray, py, pz, sign, O, nq: int, **rows: Any) -> BodyStatics:
+        """The :class:`BodyStatics` of rows along ``v`` (k, 3) at the points ``sel`` (k,) (``rows``: its other
+        fields)."""
+        nside = self.chain.body_seg.size
+        seg = self.chain.body_seg[np.where(sel < nside, sel, sel - nside)]
+        return BodyStatics(coef=chain_coefficients(v, py[sel], pz[sel], sign[sel]), seg=seg,
+                           side=(sel >= nside).astype(int), origins=O, joints=self._joint_table, nq=nq,
+                           **rows)  # fmt: skip
+
+    @cached_property
+    def _joint_table(self) -> np.ndarray:
+        return np.stack([np.asarray(j, dtype=int) for j in self.joints])
 
     def forces(self, g: np.ndarray, index: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
         """``w_b`` (nb,) [N] and ``dw_b/dg`` (nb,) [N/m] at the gaps ``g``: ``k min(δ, 0)``, ``δ = g - g0``, its kink
@@ -254,23 +167,26 @@ class BodyModel:
         """The active points at ``(q, center)`` (the object turned by the rotation vector ``rot`` from the
         reference, for the anchors) as :class:`BodyStatics` (their forces as ``w_ref``, their tangent stiffness as
         ``k``; with friction, each anchored point's two tangential rows after the normal rows)."""
-        g, n, r, a = self.kinematics(q, center, active=True)
+        q = np.asarray(q, dtype=float)
+        center = np.asarray(center, dtype=float)
+        g, n, r, py, pz, sign, O = self._geometry(q, center)
         act = np.flatnonzero(g < self.g0)
-        U = np.concatenate([n[act], np.cross(r[act], n[act])], axis=1)
+        U = np.concatenate([n[act], _cross(r[act], n[act])], axis=1)
         w, kt = self.forces(g[act], act)
-        if self.mu <= 0.0 or self.anchor is None or not act.size:
-            return BodyStatics(a=a[act], U=U, k=kt, w_ref=w, index=act)
-        stick = np.isfinite(self.anchor[act, 0])
+        geo = (py, pz, sign, O, q.size)
+        stick = np.isfinite(self.anchor[act, 0]) if self.mu > 0.0 and self.anchor is not None else act[:0] > 0
         sel = act[stick]
         if not sel.size:
-            return BodyStatics(a=a[act], U=U, k=kt, w_ref=w, index=act)
-        at, Ut, wt, kk, dcap = self._tangential(q, np.asarray(center, dtype=float), rot, sel, n[sel], -w[stick])
+            return self._rows(act, n[act], *geo, U=U, k=kt, w_ref=w, index=act)
+        p = np.stack([np.zeros(sel.size), sign[sel] * py[sel], pz[sel]], axis=1)
+        T, Ut, wt, kk, dcap = self._tangential(p, center, rot, sel, n[sel], -w[stick])
         comp = np.concatenate([np.zeros(act.size, dtype=int), np.tile([1, 2], sel.size)])
         # d(cap)/d(normal displacement) = -μ dw_b/dg (the push grows as the gap closes)
         couple = np.concatenate([np.zeros(act.size), dcap * np.repeat(-self.mu * kt[stick], 2)])
-        return BodyStatics(a=np.concatenate([a[act], at]), U=np.concatenate([U, Ut]), k=np.concatenate([kt, kk]),
-                           w_ref=np.concatenate([w, wt]), index=np.concatenate([act, np.repeat(sel, 2)]),
-                           comp=comp, couple=couple)  # fmt: skip
+        both = np.concatenate([act, np.repeat(sel, 2)])
+        return self._rows(both, np.concatenate([n[act], T]), *geo, U=np.concatenate([U, Ut]),
+                          k=np.concatenate([kt, kk]), w_ref=np.concatenate([w, wt]), index=both, comp=comp,
+                          couple=couple)  # fmt: skip
 
     def reanchored(self, q: np.ndarray, center: np.ndarray, rot: np.ndarray | None = None) -> BodyModel:
         """This model with each anchored point in contact at ``(q, center, rot)`` re-anchored on the object so that
@@ -287,8 +203,8 @@ class BodyModel:
         from graspopt.mechanics.stu.hold_eval import _rot
 
         R = np.eye(3) if rot is None or not np.any(rot) else _rot(np.asarray(rot, dtype=float))
-        p, _ = self.points(q)
-        g, n, _, _ = self.kinematics(q, c)
+        p = self.points(q)
+        g, n, _ = self.kinematics(q, c)
         anchor = self.anchor.copy()
         push = {int(i): -w for i, w, k in zip(b.index, b.w_ref, b.comp, strict=True) if k == 0}
         for i in np.unique(b.index[b.comp != 0]):
@@ -306,56 +222,32 @@ class BodyModel:
             anchor[i] = R.T @ (A - c)
         return replace(self, anchor=anchor)
 
-    def points(self, q: np.ndarray, sel: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
-        """At joint angles ``q``: the points' positions ``p`` (nb, 3) and Jacobians ``J`` (nb, 3, nq) (x: 0, the
-        chain is planar); ``sel``: those points only (positions into the model's points, rows in that order)."""
-        ch = self.chain
-        nq, N = q.size, ch.n
-        seg, xi, off = ch.body_seg, ch.body_xi, ch.offset[ch.body_seg]
-        nside = seg.size
-        idx_all = np.arange(2 * nside) if sel is None else np.asarray(sel, dtype=int)
-        p = np.zeros((idx_all.size, 3))
-        J = np.zeros((idx_all.size, 3, nq))
-        for side, sign in ((0, 1.0), (1, -1.0)):
-            rows = np.flatnonzero((idx_all >= side * nside) & (idx_all < (side + 1) * nside))
-            if not rows.size:
-                continue
-            k = idx_all[rows] - side * nside
-            idx = self.joints[side]
-            psi = ch.theta / 2.0 - np.cumsum(q[idx])
-            sp, cp = np.sin(psi), np.cos(psi)
-            oy = np.concatenate([[ch.root[0]], ch.root[0] + np.cumsum(ch.L * sp)])[:N]
-            oz = np.concatenate([[ch.root[1]], ch.root[1] + np.cumsum(ch.L * cp)])[:N]
-            sk = seg[k]
-            py = oy[sk] + xi[k] * sp[sk] - off[k] * cp[sk]
-            pz = oz[sk] + xi[k] * cp[sk] + off[k] * sp[sk]
-            p[rows, 1], p[rows, 2] = sign * py, pz
-            mask = np.arange(N)[None, :] <= sk[:, None]
-            ry, rz = py[:, None] - oy[None, :], pz[:, None] - oz[None, :]
-            J[rows[:, None], 1, idx[None, :]] = mask * (sign * -rz)
-            J[rows[:, None], 2, idx[None, :]] = mask * ry
-        return p, J
+    def points(self, q: np.ndarray) -> np.ndarray:
+        """At joint angles ``q``: the points' positions ``p`` (nb, 3) (x: 0, the chain is planar)."""
+        py, pz, sign, _ = self._chain(np.asarray(q, dtype=float))
+        return np.stack([np.zeros(py.size), sign * py, pz], axis=1)
 
-    def _tangential(self, q, center, rot, sel, n, push) -> tuple[np.ndarray, ...]:
-        """The anchored points ``sel``' tangential rows (2 per point: ``t1``, ``t2``): ``a`` (2k, nq), ``U`` (2k, 6),
-        forces (2k,) and their diagonal tangent stiffness (2k,); ``n`` (k, 3) their normals, ``push`` (k,) [N] their
-        normal forces (>= 0); and ``∂f/∂cap`` (2k,) (:func:`_saturate`)."""
-        p, J = self.points(q, sel)
+    def _tangential(self, p, center, rot, sel, n, push) -> tuple[np.ndarray, ...]:
+        """The anchored points ``sel``' tangential rows (2 per point: ``t1``, ``t2``) at their positions ``p`` (k, 3):
+        their directions (2k, 3), ``U`` (2k, 6), forces (2k,) and their diagonal tangent stiffness (2k,); ``n`` (k, 3)
+        their normals, ``push`` (k,) [N] their normal forces (>= 0); and ``∂f/∂cap`` (2k,) (:func:`_saturate`)."""
         lever = self.anchor[sel]
         if rot is not None and np.any(rot):
             from graspopt.mechanics.stu.hold_eval import _rot
 
             lever = lever @ _rot(np.asarray(rot, dtype=float)).T
         rA = lever  # the anchors' levers about the displaced centre (they move and turn with the object)
-        A = center + rA
         t1, t2 = tangent_basis(n)
-        d = p - A
-        dt = np.stack([np.einsum("bi,bi->b", t1, d), np.einsum("bi,bi->b", t2, d)], axis=1)  # (k, 2)
+        d = p - (center + rA)
+        dt = np.empty((len(sel), 2))
+        dt[:, 0], dt[:, 1] = (t1 * d).sum(axis=1), (t2 * d).sum(axis=1)
         f, kd, dcap = _saturate(dt, self.kt, self.mu * np.maximum(push, 0.0))
         T = np.stack([t1, t2], axis=1)  # (k, 2, 3)
-        a = np.einsum("bci,bij->bcj", T, J).reshape(2 * len(sel), -1)
-        U = np.concatenate([T, np.cross(rA[:, None, :], T)], axis=2).reshape(2 * len(sel), 6)
-        return a, U, f.reshape(-1), kd.reshape(-1), dcap.reshape(-1)
+        U = np.empty((len(sel), 2, 6))
+        U[:, :, :3] = T
+        U[:, 0, 3:], U[:, 1, 3:] = _cross(rA, t1), _cross(rA, t2)
+        U = U.reshape(2 * len(sel), 6)
+        return T.reshape(2 * len(sel), 3), U, f.reshape(-1), kd.reshape(-1), dcap.reshape(-1)
 
 
 def _saturate(d: np.ndarray, k: float, cap: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -381,7 +273,7 @@ def _saturate(d: np.ndarray, k: float, cap: np.ndarray) -> tuple[np.ndarray, np.
 def with_friction(bm: BodyModel, q: np.ndarray, mu: float, kt: float = SKIN_TANGENT_STIFFNESS_N_PER_M) -> BodyModel:
     """``bm`` with the skin's friction ``mu``: each point anchored at the object's surface point nearest it at ``q``
     (the formed reference, the object at ``bm.center0``; module docstring)."""
-    p, _ = bm.points(np.asarray(q, dtype=float))
+    p = bm.points(np.asarray(q, dtype=float))
     anchor = surface_point(p, bm.center0, bm.radius, bm.sphere) - bm.center0
     return replace(bm, mu=float(mu), kt=float(kt), anchor=anchor)
 
@@ -397,9 +289,19 @@ def surface_point(p: np.ndarray, center: np.ndarray, radius: float, sphere: bool
 def tangent_basis(n: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The skin's tangential directions (k, 3) at the outward normals ``n`` (k, 3): ``t1 = e_x × n`` normalised
     (in the finger plane), ``t2 = n × t1``."""
-    t1 = np.stack([np.zeros(len(n)), -n[:, 2], n[:, 1]], axis=1)
-    t1 /= np.linalg.norm(t1, axis=1, keepdims=True)
-    return t1, np.cross(n, t1)
+    t1 = np.zeros((len(n), 3))
+    t1[:, 1], t1[:, 2] = -n[:, 2], n[:, 1]
+    t1 /= np.sqrt(t1[:, 1] ** 2 + t1[:, 2] ** 2)[:, None]
+    return t1, _cross(n, t1)
+
+
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """The rows' cross products ``a × b`` (k, 3) of ``a``, ``b`` (k, 3) (NumPy's ``cross``, without its overhead)."""
+    out = np.empty((len(a), 3))
+    out[:, 0] = a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1]
+    out[:, 1] = a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2]
+    out[:, 2] = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+    return out
 
 
 def body_model(spec: Any, model: Any, q_wrap: np.ndarray, center: np.ndarray, radius: float, *, sphere: bool,

@@ -94,6 +94,15 @@ QUASI_MAX_ITER = 40
 CONTINUATION_MIN_M = 20e-6
 #: ... and one that does not converge near its start's stroke is solved with the friction raised in this many steps
 FRICTION_RAMP = 4
+#: where the quasi-Newton and then Newton's iteration fail, Newton's again from the same start, each step backtracked:
+#: halved until the residual falls by the Armijo fraction ``1e-4 t`` of its norm, at most LINE_SEARCH_HALVINGS times
+#: (chosen; the shortest step is then taken anyway). The skin's saturating springs and the contacts' rounded kinks give
+#: a tangent whose full step can overshoot and cycle: the fountain pen's winding with the skin's friction stalled at a
+#: residual of 0.006 in 200 full steps, and converges in 8 backtracked ones. Only as the last resort: with the skin's
+#: friction the statics can have more than one state near a start (a saturated spring's slip), and the backtracked
+#: steps need not reach the one the full steps reach where those converge (the melon's +-y certificates 6.70 against
+#: 8.89 N, the R_min silica-gel cylinder's 22.3 against 14.2 N, had every Newton solve been backtracked)
+LINE_SEARCH_HALVINGS = 10
 
 
 @dataclass(frozen=True, eq=False)  # identity equality: array fields have no truth value, no hash
@@ -225,6 +234,10 @@ def _nonlinear_hold(model: Any, st0: FingerStatics, center: np.ndarray, stroke: 
         if not out[-1]:
             it += out[5]
             out = _iterate(ev, q, u, lam, stroke, f_ext, slack, locked, quasi=False, max_iter=max_iter, **kw)
+        if not out[-1]:  # Newton's step backtracked, from the same start (LINE_SEARCH_HALVINGS)
+            it += out[5]
+            out = _iterate(ev, q, u, lam, stroke, f_ext, slack, locked, quasi=False, max_iter=max_iter,
+                           line_search=True, **kw)  # fmt: skip
         q, u, lam, norm, (st, w, reaction), n_it, ok = out
         it += n_it
         if not ok:
@@ -250,13 +263,31 @@ def _nonlinear_hold(model: Any, st0: FingerStatics, center: np.ndarray, stroke: 
     )
 
 
-def _iterate(ev, q, u, lam, stroke, f_ext, slack, locked, *, quasi, max_iter, moment_balance, ring, tol, max_step):
+def _iterate(
+    ev,
+    q,
+    u,
+    lam,
+    stroke,
+    f_ext,
+    slack,
+    locked,
+    *,
+    quasi,
+    max_iter,
+    moment_balance,
+    ring,
+    tol,
+    max_step,
+    line_search=False,
+):
     """Iterate on the statics residual from ``(q, u, λ)`` with the wires ``slack`` fixed (λ = 0 there) and the
     joints ``locked`` at their lower limit (q = 0 there; their finger row's residual is the limit's reaction).
 
     ``quasi``: the tangent at the first iterate, Broyden's updates after each step, the tangent again where
     a step leaves more than ``REFRESH_RATIO`` of the residual (at most every ``REFRESH_AFTER + 1``
-    iterations); else Newton with the tangent at every iterate. Returns ``(q, u, λ, residual, (statics,
+    iterations); else Newton with the tangent at every iterate (``line_search``: its step backtracked,
+    :data:`LINE_SEARCH_HALVINGS`). Returns ``(q, u, λ, residual, (statics,
     cup wrenches), iterations, converged)``."""
     st0 = ev.st0
     nq, nu = st0.nq, (6 if moment_balance else 3)
@@ -269,7 +300,8 @@ def _iterate(ev, q, u, lam, stroke, f_ext, slack, locked, *, quasi, max_iter, mo
     # the rows of B that are e_i (locked joints, slack wires; Broyden's updates keep them so): dx_i = -res_i
     fixed = np.concatenate([ilk, nq + nu + isl])
     layout = None  # BlockInverse's (the fixed rows do not change in here)
-    for k in range(1, max_iter + 1):
+
+    def evaluate(q, u, lam):
         res, data, w = ev(q, u, lam, stroke, f_ext, lk)
         reaction = np.zeros(nq)  # the limit's torque on a locked joint (>= 0 to hold it)
         if ilk.size:
@@ -277,7 +309,12 @@ def _iterate(ev, q, u, lam, stroke, f_ext, slack, locked, *, quasi, max_iter, mo
             res[ilk] = q[ilk]  # locked: q_j = 0 (tangent_system's row e_j)
         if isl.size:
             res[nq + nu + isl] = lam[isl]
-        norm = _scaled_norm(res, ev.scale)
+        return res, data, w, reaction, _scaled_norm(res, ev.scale)
+
+    trial = None  # Newton's line search: the accepted point's evaluation
+    for k in range(1, max_iter + 1):
+        res, data, w, reaction, norm = evaluate(q, u, lam) if trial is None else trial
+        trial = None
         if norm <= tol:
             return q, u, lam, norm, (ev.statics(data), w, reaction), k, True
         if not math.isfinite(norm):
@@ -309,9 +346,24 @@ def _iterate(ev, q, u, lam, stroke, f_ext, slack, locked, *, quasi, max_iter, mo
         big = float(np.abs(dx[:nq]).max())
         if big > max_step:
             dx *= max_step / big
+        if line_search and not quasi:  # backtracking (LINE_SEARCH_HALVINGS)
+            t = 1.0
+            for _ in range(LINE_SEARCH_HALVINGS + 1):
+                qt, ut, lt = q + t * dx[:nq], u.copy(), lam + t * dx[nq + nu :]
+                ut[:nu] += t * dx[nq : nq + nu]
+                trial = evaluate(qt, ut, lt)
+                if trial[-1] <= (1.0 - 1e-4 * t) * norm:
+                    break
+                t *= 0.5
+            q, u, lam = qt, ut, lt
+            continue
         q = q + dx[:nq]
         u[:nu] += dx[nq : nq + nu]
         lam = lam + dx[nq + nu :]
+    if trial is not None:  # the last step's point, evaluated by the line search
+        res, data, w, reaction, norm = trial
+        if norm <= tol:
+            return q, u, lam, norm, (ev.statics(data), w, reaction), max_iter, True
     return q, u, lam, norm, (None if data is None else ev.statics(data), w, reaction), max_iter, False
 
 

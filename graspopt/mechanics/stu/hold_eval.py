@@ -125,7 +125,7 @@ class HoldEvaluator:
             body = self.body.linear(q, self.c0 + u[:3], u[3:6] if u.size >= 6 else None)
             if body.nb:
                 nq, nu = self.st0.nq, (6 if self.mb else 3)
-                res[:nq] += body.a.T @ body.w_ref
+                res[:nq] += body.a_T(body.w_ref)
                 res[nq : nq + nu] += body.U[:, :nu].T @ body.w_ref
         return res, (q, J, frames, r, w, locked, body), w
 

@@ -163,7 +163,7 @@ class StaticsMaps:
         con = float(np.max(np.abs(w - wref - kc * rel)))
         if "wb" in x:  # the body points: their force on the finger rows and the object
             b, wb = st.body, x["wb"]
-            fin += b.a.T @ wb
+            fin += b.a_T(wb)
             obj += b.U.T @ wb
             con = max(con, float(np.max(np.abs(wb - b.w_ref - b.rate(dq, u)), initial=0.0)))
         if k is not None:
@@ -230,7 +230,7 @@ def statics_maps(
     rhs[nq + nu :, 0] = -st.D.T @ st.q
     body = st.body if st.body is not None and st.body.nb else None
     if body is not None:  # the body points' forces at the linearisation point
-        rhs[:nq, 0] -= body.a.T @ body.w_ref
+        rhs[:nq, 0] -= body.a_T(body.w_ref)
         rhs[nq : nq + nu, 0] -= body.U[:, :nu].T @ body.w_ref
     rhs[nq + nu :, 1] = 1.0
     rhs[nq : nq + 3, 2:] = -dirs.T
@@ -354,39 +354,9 @@ def _tangent(
 
 def _add_body(M: np.ndarray, body: Any, nq: int, nu: int) -> None:
     """In place: the active body points' terms of ``M`` (one-component contacts ``w_b = k_b (a_b δq - U_b u)``, the
-    cups' form: :mod:`graspopt.mechanics.stu.body`). Each point sits on one finger, so the ``q q`` block stays
-    block-diagonal per finger."""
-    nz = body.a != 0.0
-    cols = np.flatnonzero(np.any(nz, axis=0))  # the joints proximal to the points in contact
-    a, U = body.a[:, cols], body.U[:, :nu]
-    ka = body.k[:, None] * a
-    # (einsum, not BLAS: a small product that OpenBLAS's threads, dispatched from inside the hold's iteration, make
-    # 50 times slower.) The q q block per finger (the joints' order: one finger's, then the other's; a point acts on
-    # its own finger's joints only, so the blocks between the fingers are sums of zeros): each block's einsum over
-    # every point, so each entry sums the same terms in the same order as one product over both fingers' joints (the
-    # same numbers, to the bit), in half its work
-    half = nq // 2
-    split = int(np.searchsorted(cols, half))
-    both = np.any(nz[:, :half], axis=1) & np.any(nz[:, half:], axis=1)
-    if 0 < split < cols.size and not np.any(both):
-        for sl in (slice(0, split), slice(split, cols.size)):
-            c = cols[sl]
-            blk = slice(int(c[0]), int(c[-1]) + 1) if c[-1] - c[0] + 1 == c.size else np.ix_(c, c)
-            M[blk if isinstance(blk, tuple) else (blk, blk)] += np.einsum("bi,bj->ij", a[:, sl], ka[:, sl])
-    else:
-        M[np.ix_(cols, cols)] += np.einsum("bi,bj->ij", a, ka)
-    uq = np.einsum("bi,bj->ij", U, ka)
-    M[nq : nq + nu, cols] += uq
-    M[cols, nq : nq + nu] -= uq.T
-    M[nq : nq + nu, nq : nq + nu] -= U.T @ (body.k[:, None] * U)
-    rows, nrm = body.pairs
-    if len(rows):  # the skin's friction following its push: a tangential row's rate on its point's normal motion
-        c = body.couple[rows][:, None]
-        al, Ul, ar, Ur = body.a[rows], body.U[rows, :nu], c * body.a[nrm], c * body.U[nrm, :nu]
-        M[:nq, :nq] += al.T @ ar
-        M[nq : nq + nu, :nq] += Ul.T @ ar
-        M[:nq, nq : nq + nu] -= al.T @ Ur
-        M[nq : nq + nu, nq : nq + nu] -= Ul.T @ Ur
+    cups' form: :mod:`graspopt.mechanics.stu.body`), by :meth:`~graspopt.mechanics.stu.body_statics.BodyStatics.add_to`
+    (the chain's suffix sums)."""
+    body.add_to(M, nq, nu)
 
 
 def _lock_rows(st: FingerStatics, M: np.ndarray) -> None:

@@ -78,7 +78,7 @@ class Complementarity:
         R0 = st.k * (st.q + X[:nq, 0]) - DX[:, 0] + WA[0]
         R1 = st.k * X[:nq, 1] - DX[:, 1] + WA[1]
         if self.body is not None:  # the body's contacts push on the finger rows too (a released point on nothing)
-            BA = self.body.a.T @ np.where(self.off()[:, None], 0.0, self.body_forces(X))
+            BA = self.body.a_T(np.where(self.off()[:, None], 0.0, self.body_forces(X)))
             R0, R1 = R0 + BA[:, 0], R1 + BA[:, 1]
         return R0, R1
 

@@ -142,7 +142,7 @@ def force_at_slip(
     rhs0[nq : nq + nu] -= Au.T @ wref
     body = st.body if st.body is not None and st.body.nb else None
     if body is not None:  # the body's contacts at the hold (graspopt.mechanics.stu.body)
-        rhs0[:nq] -= body.a.T @ body.w_ref
+        rhs0[:nq] -= body.a_T(body.w_ref)
         rhs0[nq : nq + nu] -= body.U[:, :nu].T @ body.w_ref
     rhs0[nq + nu :] = stroke - st.D.T @ st.q
     rhs1 = np.zeros(n0)
