@@ -169,9 +169,17 @@ class ClarabelBackend(_Backend):
         return ConicResult(status, np.asarray(sol.x), np.asarray(sol.z), int(sol.iterations), self.name, dt)
 
 
+#: where the compiled method stops without an answer at its tolerance, with and without refinement, it is run once more
+#: to a tolerance this many times looser before Clarabel (chosen: an answer within 1e-7 of the data's scale; the STU
+#: peak stroke's SOCP with the skin's friction rows ends in NumericalError at its 8th iterate at 1e-8 and is solved in
+#: 7 at 1e-7, to Clarabel's answer within 1e-8)
+LOOSE_FACTOR = 10.0
+
+
 class IPMBackend(_Backend):
     """The compiled interior-point method. If it stops without an answer, the same method with iterative
-    refinement of every KKT solve tries again (slower, robust to badly scaled data), then Clarabel."""
+    refinement of every KKT solve tries again (slower, robust to badly scaled data), then the method to a looser
+    tolerance (:data:`LOOSE_FACTOR`), then Clarabel."""
 
     name = "ipm"
 
@@ -190,8 +198,10 @@ class IPMBackend(_Backend):
         )
         self._fallback: ClarabelBackend | None = None
         self._refined: Any = None
+        self._loose: Any = None
         self.n_fallbacks = 0
         self.n_refined = 0
+        self.n_loose = 0
 
     def raw_solve(self) -> Any:
         return self.ipm.solve(self.data, self.b, self.q)
@@ -220,6 +230,17 @@ class IPMBackend(_Backend):
             self.n_refined += 1
             dt = time.perf_counter() - t0
             return ConicResult(r2.status, r2.x, r2.z, it + r2.iterations, self.name + "-refined", dt)
+        if self._loose is None:  # the same method to a tolerance LOOSE_FACTOR x looser (module constant's note)
+            from graspopt._socp_c import ConicIPM
+
+            tol = float(self.settings.get("tol", 1e-8)) * LOOSE_FACTOR
+            self._loose = ConicIPM(self.n, self.indptr, self.indices, self.cones, tol=tol,
+                                   max_iter=int(self.settings.get("max_iter", 60)))  # fmt: skip
+        r3 = self._loose.solve(self.data, self.b, self.q)
+        if r3.status in ("Solved", "PrimalInfeasible", "DualInfeasible"):
+            self.n_loose += 1
+            dt = time.perf_counter() - t0
+            return ConicResult(r3.status, r3.x, r3.z, it + r3.iterations, self.name + "-loose", dt)
         self.n_fallbacks += 1
         log.debug("ipm stopped with %s after %d iterations: re-solving with Clarabel", _STATUS[code], it)
         if self._fallback is None:

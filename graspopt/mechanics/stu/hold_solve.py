@@ -12,6 +12,8 @@ dense solve of the about 80 free unknowns costs more than the finger inverses).
 :class:`BroydenInverse` carries Broyden's rank-one updates of ``B`` (``B += (y - B dx) dxᵀ / dxᵀdx``) as
 Sherman-Morrison corrections of that inverse instead of updating and solving the dense matrix: the same
 matrices, so the same steps up to rounding.
+
+:func:`_iterate` is the iteration itself, on the hold's residual with its active set fixed.
 """
 
 from __future__ import annotations
@@ -22,6 +24,129 @@ from typing import Any
 import numpy as np
 
 __all__ = ["BlockInverse", "BroydenInverse", "finger_blocks"]
+
+#: the hold's solver evaluates the tangent again where a step leaves more than this fraction of the residual
+REFRESH_RATIO = 0.25
+#: ... but at most every REFRESH_AFTER + 1 iterations (Broyden's updates in between)
+REFRESH_AFTER = 2
+#: where the quasi-Newton and then Newton's iteration fail, Newton's again from the same start, each step backtracked:
+#: halved until the residual falls by the Armijo fraction ``1e-4 t`` of its norm, at most LINE_SEARCH_HALVINGS times
+#: (chosen; the shortest step is then taken anyway). The skin's saturating springs and the contacts' rounded kinks give
+#: a tangent whose full step can overshoot and cycle: the fountain pen's winding with the skin's friction stalled at a
+#: residual of 0.006 in 200 full steps, and converges in 8 backtracked ones. Only as the last resort: with the skin's
+#: friction the statics can have more than one state near a start (a saturated spring's slip), and the backtracked
+#: steps need not reach the one the full steps reach where those converge (the melon's +-y certificates 6.70 against
+#: 8.89 N, the R_min silica-gel cylinder's 22.3 against 14.2 N, had every Newton solve been backtracked)
+LINE_SEARCH_HALVINGS = 10
+
+
+def _scaled_norm(res: np.ndarray, scale: np.ndarray) -> float:
+    """The residual's largest component, moments per ``_LEVER`` and tendon lengths in mm (``scale``)."""
+    return float(np.abs(res * scale).max())
+
+
+def _iterate(
+    ev,
+    q,
+    u,
+    lam,
+    stroke,
+    f_ext,
+    slack,
+    locked,
+    *,
+    quasi,
+    max_iter,
+    moment_balance,
+    ring,
+    tol,
+    max_step,
+    line_search=False,
+):
+    """Iterate on the statics residual from ``(q, u, λ)`` with the wires ``slack`` fixed (λ = 0 there) and the
+    joints ``locked`` at their lower limit (q = 0 there; their finger row's residual is the limit's reaction).
+
+    ``quasi``: the tangent at the first iterate, Broyden's updates after each step, the tangent again where
+    a step leaves more than ``REFRESH_RATIO`` of the residual (at most every ``REFRESH_AFTER + 1``
+    iterations); else Newton with the tangent at every iterate (``line_search``: its step backtracked,
+    :data:`LINE_SEARCH_HALVINGS`). Returns ``(q, u, λ, residual, (statics,
+    cup wrenches), iterations, converged)``."""
+    st0 = ev.st0
+    nq, nu = st0.nq, (6 if moment_balance else 3)
+    q, u, lam = q.copy(), u.copy(), lam.copy()
+    inv, prev, dx, step = None, math.inf, None, None  # B⁻¹ (with Broyden's updates), the last step (and unlimited)
+    fresh = 0  # iterations since the tangent was evaluated
+    norm, data, w, reaction = math.inf, None, None, np.zeros(nq)
+    lk = locked.copy()
+    ilk, isl = np.flatnonzero(lk), np.flatnonzero(slack)
+    # the rows of B that are e_i (locked joints, slack wires; Broyden's updates keep them so): dx_i = -res_i
+    fixed = np.concatenate([ilk, nq + nu + isl])
+    layout = None  # BlockInverse's (the fixed rows do not change in here)
+
+    def evaluate(q, u, lam):
+        res, data, w = ev(q, u, lam, stroke, f_ext, lk)
+        reaction = np.zeros(nq)  # the limit's torque on a locked joint (>= 0 to hold it)
+        if ilk.size:
+            reaction[ilk] = res[ilk]
+            res[ilk] = q[ilk]  # locked: q_j = 0 (tangent_system's row e_j)
+        if isl.size:
+            res[nq + nu + isl] = lam[isl]
+        return res, data, w, reaction, _scaled_norm(res, ev.scale)
+
+    trial = None  # Newton's line search: the accepted point's evaluation
+    for k in range(1, max_iter + 1):
+        res, data, w, reaction, norm = evaluate(q, u, lam) if trial is None else trial
+        trial = None
+        if norm <= tol:
+            return q, u, lam, norm, (ev.statics(data), w, reaction), k, True
+        if not math.isfinite(norm):
+            break
+        fresh += 1
+        try:
+            if inv is None or not quasi or (norm > REFRESH_RATIO * prev and fresh > REFRESH_AFTER):
+                fresh = 0
+                blocks = finger_blocks(data[1], st0.D)  # (its zeros checked on this J)
+                # the fixed rows (unit rows: tangent_system's locked joints, the slack wires) are not read
+                B = ev.tangent(data, blocks)
+                if blocks is None:
+                    layout = None  # the whole joint block as one
+                elif layout is None:
+                    layout = BlockInverse.layout(B.shape[0], fixed, ev.groups)
+                inv = BroydenInverse(BlockInverse(B, fixed, ev.groups if blocks else [np.arange(nq)], layout))
+                g = inv.solve(res)
+            elif dx is not None and (dd := float(dx @ dx)) > 0.0:  # Broyden: along the last step (the geometric
+                g = inv.update(inv.solve(res), step, dx, dd)  # stiffness the tangent lacks)
+            else:
+                g = inv.solve(res)
+        except np.linalg.LinAlgError:
+            break
+        if not np.isfinite(g).all():  # a tangent singular in floating point (e.g. a subnormal contact stiffness)
+            break
+        prev = norm
+        step = -g
+        dx = step.copy()
+        big = float(np.abs(dx[:nq]).max())
+        if big > max_step:
+            dx *= max_step / big
+        if line_search and not quasi:  # backtracking (LINE_SEARCH_HALVINGS)
+            t = 1.0
+            for _ in range(LINE_SEARCH_HALVINGS + 1):
+                qt, ut, lt = q + t * dx[:nq], u.copy(), lam + t * dx[nq + nu :]
+                ut[:nu] += t * dx[nq : nq + nu]
+                trial = evaluate(qt, ut, lt)
+                if trial[-1] <= (1.0 - 1e-4 * t) * norm:
+                    break
+                t *= 0.5
+            q, u, lam = qt, ut, lt
+            continue
+        q = q + dx[:nq]
+        u[:nu] += dx[nq : nq + nu]
+        lam = lam + dx[nq + nu :]
+    if trial is not None:  # the last step's point, evaluated by the line search
+        res, data, w, reaction, norm = trial
+        if norm <= tol:
+            return q, u, lam, norm, (ev.statics(data), w, reaction), max_iter, True
+    return q, u, lam, norm, (None if data is None else ev.statics(data), w, reaction), max_iter, False
 
 
 def finger_blocks(J: np.ndarray, D: np.ndarray) -> tuple[tuple[Any, Any], ...] | None:
