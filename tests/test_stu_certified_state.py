@@ -32,9 +32,23 @@ ROOT = Path(__file__).resolve().parents[1] / "problems"
 FILES = ["stu_soccer_ball", "stu_melon", "stu_fountain_pen", "stu_paper_rmin_silica_gel"]
 
 
+def _load(name: str, **task):
+    """A shipped file's problem, its task keys ``task`` replaced."""
+    import tomllib
+
+    from graspopt.io.problem import parse_problem
+
+    with open(ROOT / f"{name}.toml", "rb") as fh:
+        data = tomllib.load(fh)
+    data["task"].update(task)
+    return parse_problem(data, name=name)
+
+
 @pytest.fixture(scope="module", params=FILES)
 def case(request):
-    prob = graspopt.load_problem(ROOT / f"{request.param}.toml")
+    """The file with the linear slip analysis' model: the lips at rest and the skin frictionless (the planner's named
+    simplifications; the default's states are the nonlinear statics', below)."""
+    prob = _load(request.param, lip_shear=False, skin_friction=False)
     plan = graspopt.plan(prob)
     sp = plan_statics(prob, plan)
     return request.param, prob, plan, sp, plan_slip_forces(prob, plan)
@@ -122,3 +136,37 @@ def test_limit_check_reads_every_piece_end():
     assert not out["wire_slack_ok"] and out["wire_tension_min_n"] == pytest.approx(-0.5)
     ok = certified_limit_check(q0, np.array([1.0, 1.0]), {0: (path, 0.4)})  # (up to 0.4 N: q0 - 0.004, λ 0.4 N)
     assert ok["joint_limits_ok"] and ok["wire_slack_ok"] and ok["body_force_max_n"] is None
+
+
+@pytest.fixture(scope="module", params=FILES)
+def default_case(request):
+    """The file with the complete model: the lips stuck and the skin's friction."""
+    prob = _load(request.param, lip_shear=True, skin_friction=True)
+    return request.param, prob, graspopt.plan(prob)
+
+
+def test_default_certified_states_are_the_nonlinear_statics(default_case):
+    """The complete model's plan (the lips stuck, the skin's friction): each direction's reported wire tension and cup normal
+    forces are those of the nonlinear statics at its certified load, solved again here from the plan's hold at its
+    stroke with the skin re-anchored there (to 1e-6 N, the holds' tolerance; a mirror twin's state its own); every
+    such state and the hold keep the joints within [0, q_max] and the wires taut, as the plan says."""
+    from dataclasses import replace
+
+    name, prob, plan = default_case
+    det = plan.details
+    assert det["limit_states"] == "nonlinear", name
+    assert det["joint_limits_ok"] and det["wire_slack_ok"], name
+    sp = plan_statics(prob, plan)
+    stroke = plan.si["tendon_stroke"]
+    h0 = nonlinear_hold(sp["model"], sp["st"], sp["wrap"].center, stroke, sp["gravity"], start=sp["hold"], **sp["kw"])
+    st_c = replace(sp["st"], body_model=sp["st"].body_model.reanchored(h0.q, sp["wrap"].center + h0.u[:3], h0.u[3:]))
+    upper = sp["model"].upper_limits()
+    for k, d in enumerate(det["directions"]):
+        t = d["first_slip_force_n"]
+        h = nonlinear_hold(sp["model"], st_c, sp["wrap"].center, stroke, sp["gravity"], load=t * sp["directions"][k],
+                           start=h0, **sp["kw"])  # fmt: skip
+        assert d["tendon_tension_n"] == pytest.approx(float(np.max(h.lam)), abs=1e-5), (name, d["name"])
+        fn = [c["normal_force_n"][d["name"]] for c in det["contacts"]]
+        np.testing.assert_allclose(fn, h.w[:, 2], atol=1e-5, err_msg=f"{name} {d['name']}")
+        assert np.min(h.q) >= -1e-6 and np.max(h.q - upper) <= 1e-6, (name, d["name"])
+        assert np.min(h.lam) >= -1e-9, (name, d["name"])

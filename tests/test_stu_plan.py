@@ -175,7 +175,7 @@ def test_sohe_pen_does_better_with_a_thinner_root(monkeypatch):
     try:
         uniform = plan(1.0e-3).values
     except Infeasible as e:
-        assert "limits kept" in str(e)
+        assert e.group == "required_force", str(e)
     else:
         assert uniform["tendon_tension_n"] >= 0.999 * 40.0
         assert uniform["vacuum_kpa"] > thick["vacuum_kpa"]
@@ -190,7 +190,9 @@ def test_plan_soccer_ball_is_bohe():
     assert v["moment_balance"] is True and v["cup_model"] == "ring"  # the complete model by default
     assert 0 < v["tendon_tension_n"] <= 40.0  # N: the motor's limit (gripper default)
     assert 0 < v["vacuum_kpa"] <= 80
-    assert v["resistible_force_n"] == pytest.approx(1.5 * 2.0, rel=1e-5)  # least vacuum: the set just holds
+    # least vacuum: the set just holds (with the skin's friction certified at SKIN_VACUUM_MARGIN, 1 %, above the
+    # nonlinear statics' least vacuum: within 2 % of the requirement)
+    assert 1.5 * 2.0 <= v["resistible_force_n"] <= 1.5 * 2.0 * 1.02
     assert len(v["finger_q_rad"]) == 2 * SPEC.segments
     # the closed forms at the plan's vacuum, recomputed here from eq. (11) and (13) on the wrap's angles:
     # as printed (net push F_N - 2PS, friction mu (F_N + 2PS): the suction twice) and consistent (net push F_N)

@@ -161,7 +161,7 @@ def test_a_plan_with_the_skins_friction_is_certified_by_the_nonlinear_statics():
     from graspopt.planning.stu import formed
     from graspopt.planning.stu.slip_plan import plan_statics
 
-    plain = graspopt.plan(_soccer(required_force_n=0.2, vacuum_kpa=72.0, lip_shear=True))
+    plain = graspopt.plan(_soccer(required_force_n=0.2, vacuum_kpa=72.0, lip_shear=True, skin_friction=False))
     prob = _soccer(required_force_n=0.2, vacuum_kpa=72.0, lip_shear=True, skin_friction=True)
     plan = graspopt.plan(prob)
     assert plan.details["formation"]["skin_friction"] == pytest.approx(prob.object.friction)

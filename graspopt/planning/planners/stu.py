@@ -73,6 +73,7 @@ from graspopt.planning.stu.formed import limit_aware_certificate as _limit_aware
 from graspopt.planning.stu.inputs import check_problem as _check
 from graspopt.planning.stu.inputs import load_directions
 from graspopt.planning.stu.references import paper_references
+from graspopt.planning.stu.slip_state import SlipResult
 
 __all__ = ["plan_stu", "load_directions", "GRAVITY", "paper_references"]
 
@@ -303,7 +304,7 @@ def _plan_stu(problem: Problem, left_out: frozenset[str], budget, reach: float) 
 
     def certify(vacuum: float) -> tuple:
         """The certificate at ``vacuum`` [Pa] with the joints' limits kept, more vacuum where it falls short (least
-        vacuum): ``(cert, one, per_dir, cert_method, slip, first, vacuum)``, or :class:`Infeasible`."""
+        vacuum): ``(cert, one, per_dir, cert_method, slip, first, vacuum, nl_states)``, or :class:`Infeasible`."""
         for _ in range(
             VACUUM_RAISES + 1
         ):  # the certificate with the joints' limits kept, more vacuum where it falls short
@@ -322,15 +323,22 @@ def _plan_stu(problem: Problem, left_out: frozenset[str], budget, reach: float) 
             per_dir = [x.t for x in one]
             # a direction whose linear certificate puts a joint past its limit (the maps keep the hold's free joints free) is
             # certified by the nonlinear statics instead, the limits and wires as active sets (graspopt.planning.stu.formed)
-            per_dir, cert_method = _limit_aware(model, st, wrap, maps, nl, stroke, gravity, dirs, per_dir, vacuum, mu,
-                                                cup_area, params.tension_max, kw, check=budget.check,
-                                                ring_cone=task.ring_cone, skin=task.skin_friction)  # fmt: skip
+            per_dir, cert_method, nl_states = _limit_aware(model, st, wrap, maps, nl, stroke, gravity, dirs, per_dir,
+                                                           vacuum, mu, cup_area, params.tension_max, kw,
+                                                           check=budget.check, ring_cone=task.ring_cone,
+                                                           skin=task.skin_friction)  # fmt: skip
             # beyond the first slip: the load the grasp carries until a cup has slid SLIP_M (saturated cups sliding on
             # their cones); the first-slip force per_dir[k] stays the certificate (with the hold's joints at their limits
             # kept there); the same event-driven analysis, which releases a joint the load lifts off its limit, must
             # reach the required force before its own first slip too
             slip = []
             for k in range(len(names)):
+                if task.skin_friction:  # the nonlinear statics certify (their states are the plan's); the linear
+                    # analysis, whose skin keeps the hold's state (its points neither sliding on nor sticking again),
+                    # is no model of the hand past the hold: not run
+                    slip.append(SlipResult(force=per_dir[k], reason="skin_friction", first_slip=per_dir[k], sliding=(),
+                                           stages=0, body="unilateral"))  # fmt: skip
+                    continue
                 budget.check(f"the slip analysis along {names[k]}")
                 slip.append(slip_with_body(maps, stroke, vacuum, mu, cup_area, k, 5.0 * max(per_dir[k], 1.0), slip=SLIP_M,
                                            ring_cone=task.ring_cone))  # fmt: skip
@@ -362,9 +370,9 @@ def _plan_stu(problem: Problem, left_out: frozenset[str], budget, reach: float) 
                 f"with the joints' limits kept, less than safety_factor x required = {sf * req:.4g} N",
                 group="required_force",
             )
-        return cert, one, per_dir, cert_method, slip, first, vacuum
+        return cert, one, per_dir, cert_method, slip, first, vacuum, nl_states
 
-    cert, one, per_dir, cert_method, slip, first, vacuum = certify(vacuum)
+    cert, one, per_dir, cert_method, slip, first, vacuum, nl_states = certify(vacuum)
     if task.skin_friction and task.vacuum is None and cert.t > sf * req * (1 + 1e-3):
         # the state was chosen on the linearised statics, whose skin is not the hand's: the least vacuum at which the
         # nonlinear statics hold the required load in every direction (their holds do not depend on the vacuum, only
@@ -377,7 +385,7 @@ def _plan_stu(problem: Problem, left_out: frozenset[str], budget, reach: float) 
         v_try = max(need * (1.0 + SKIN_VACUUM_MARGIN), p_path)
         if v_try < vacuum * (1.0 - 1e-3):
             try:
-                cert, one, per_dir, cert_method, slip, first, vacuum = certify(v_try)
+                cert, one, per_dir, cert_method, slip, first, vacuum, nl_states = certify(v_try)
             except Infeasible as e:  # (kept: the certificate at the higher vacuum)
                 if e.group != "required_force":
                     raise
@@ -415,6 +423,7 @@ def _plan_stu(problem: Problem, left_out: frozenset[str], budget, reach: float) 
             first=first,
             slip=slip,
             cert_method=cert_method,
+            nl_states=nl_states,
             names=names,
             dirs=dirs,
             cup_area=cup_area,

@@ -140,6 +140,23 @@ def limit_check(maps: Any, stroke: float, loads: dict[int, float], upper: np.nda
     return _limit_report(worst, where, lam_min, body_hold, body_max)
 
 
+def nonlinear_limit_check(hold: Any, states: dict[int, Any], upper: np.ndarray) -> dict[str, Any]:
+    """:func:`limit_check` on the **nonlinear** hold states: the plan's ``hold`` and each direction's state at its
+    certificate (``states``: direction index -> :class:`~graspopt.mechanics.stu.hold.HoldState`), where the joints'
+    lower limits and the wires are the statics' own active sets and the skin's contacts unilateral (so its pull is 0
+    by construction); ``upper`` (nq,) the joints' upper limits [rad]."""
+    worst, where, lam_min = 0.0, None, np.inf
+    for k, h in [(None, hold), *states.items()]:
+        exc = float(max(np.max(-h.q), np.max(h.q - upper), 0.0))
+        if exc > worst:
+            worst, where = exc, "hold" if k is None else k
+        lam_min = min(lam_min, float(np.min(h.lam)))
+    body = hold.statics.body
+    wn = body.w_ref[body.normal] if body is not None and body.nb else np.zeros(0)
+    body_max = max([float(np.max(wn))] if wn.size else [-np.inf])
+    return _limit_report(worst, where, lam_min, float(-np.sum(wn)), body_max)
+
+
 def _limit_report(worst: float, where: Any, lam_min: float, body_hold: float, body_max: float) -> dict[str, Any]:
     """The limit report of :func:`limit_check` and :func:`certified_limit_check` from the extremes over the states."""
     return {
@@ -256,12 +273,13 @@ def nonlinear_first_slip(
 def margin_first_slip(model: Any, st0: Any, center: np.ndarray, stroke: float, gravity: np.ndarray,
                       direction: np.ndarray, t_guess: float, *, mu: float, vacuum: float, cup_area: float,
                       tension_max: float, start: Any, check: Any = None, ring_cone: str = "pooled",
-                      **kw: Any) -> tuple[float, str]:  # fmt: skip
+                      upper: np.ndarray | None = None, **kw: Any) -> tuple[float, str, Any]:  # fmt: skip
     """:func:`nonlinear_first_slip` by the cups' least cone margin (and the wires' to ``tension_max``) as a function
     of the load: from :data:`MARGIN_FIRST` x ``t_guess`` [N] by secants through the margins (the hold's at 0) to a
-    bracket of its sign change, then the Illinois variant of regula falsi (halving where the statics have no state),
-    to :data:`MARGIN_TOL_REL` of the load. The margins are nearly affine in the load, so a few holds settle it where
-    bisection from a loose bracket needs a dozen."""
+    bracket of its sign change, then the Illinois variant of regula falsi (halving where the statics have no state or
+    a joint passes its upper limit ``upper`` (nq,) [rad]), to :data:`MARGIN_TOL_REL` of the load. The margins are
+    nearly affine in the load, so a few holds settle it where bisection from a loose bracket needs a dozen. Returns
+    ``(load, what ends it, the hold state at that load)`` (``start`` where no load holds)."""
     from graspopt.errors import Infeasible
     from graspopt.mechanics.stu.hold import cone_margin, nonlinear_hold
 
@@ -276,6 +294,8 @@ def margin_first_slip(model: Any, st0: Any, center: np.ndarray, stroke: float, g
                                max_iter=MARGIN_HOLD_ITER, **kw)  # fmt: skip
         except Infeasible:
             return None, "no_state"
+        if upper is not None and float(np.max(h.q - upper)) > LIMIT_TOL_RAD:
+            return None, "joint_limit"
         mc = float(np.min(cone_margin(h, mu, vacuum, cup_area, ring_cone)))
         mt = float(tension_max - np.max(h.lam))
         if mc >= 0.0 and mt >= 0.0:
@@ -317,7 +337,7 @@ def margin_first_slip(model: Any, st0: Any, center: np.ndarray, stroke: float, g
             t = lo + (hi - lo) * a_lo / (a_lo - a_hi)
             t = min(max(t, lo + 0.01 * (hi - lo)), hi - 0.01 * (hi - lo))
         side += 1 if side > 0 else (-1 if side < 0 else 0)
-    return lo, why
+    return lo, why, state["h"]
 
 
 #: :func:`margin_first_slip`: holds at most, the bracket's width at which it ends (relative to the load), the first
@@ -367,18 +387,21 @@ def limit_aware_certificate(model, st, wrap, maps, nl, stroke, gravity, dirs, pe
     statics (:mod:`graspopt.mechanics.stu.body`): every direction by the nonlinear statics, from the hold at
     ``stroke`` with the skin re-anchored there (:meth:`~graspopt.mechanics.stu.body.BodyModel.reanchored`: the load
     meets the skin as incremental friction does), by :func:`margin_first_slip` from the linear value. Returns
-    ``(per_dir, method per direction)``."""
+    ``(per_dir, method per direction, states)``: ``states`` (``skin`` only, else empty) direction index -> the
+    nonlinear hold state at its certificate (a mirror twin's solved once more at its twin's load), and ``"hold"`` ->
+    the hold at ``stroke`` they start from."""
     from dataclasses import replace
 
     from graspopt.mechanics.stu.hold import nonlinear_hold
 
     upper = model.upper_limits()
-    out, how = list(per_dir), []
+    out, how, states = list(per_dir), [], {}
     done: dict[tuple, tuple[float, str]] = {}  # mirror twins (y -> -y: the hand is symmetric) solved once
     start, st_c = nl, st
     if skin:
         start = nonlinear_hold(model, st, wrap.center, stroke, gravity, start=nl, **kw)
         st_c = replace(st, body_model=st.body_model.reanchored(start.q, wrap.center + start.u[:3], start.u[3:]))
+        states["hold"] = start
     for k, t in enumerate(per_dir):
         if not skin and limit_check(maps, stroke, {k: t}, upper)["joint_limits_ok"]:
             how.append("linear")
@@ -387,11 +410,16 @@ def limit_aware_certificate(model, st, wrap, maps, nl, stroke, gravity, dirs, pe
         if key in done:
             out[k], why = done[key]
             how.append(f"nonlinear:{why}")
+            if skin:  # the twin's own state (its cups the mirror's), from the hold at the same load
+                if check is not None:
+                    check(f"the nonlinear statics at {out[k]:.4g} N")
+                states[k] = nonlinear_hold(model, st_c, wrap.center, stroke, gravity, load=out[k] * dirs[k],
+                                           start=start, **kw)  # fmt: skip
             continue
         if skin:
-            t_nl, why = margin_first_slip(model, st_c, wrap.center, stroke, gravity, dirs[k], t, mu=mu, vacuum=vacuum,
-                                          cup_area=cup_area, tension_max=t_max, start=start, check=check,
-                                          ring_cone=ring_cone, **kw)  # fmt: skip
+            t_nl, why, states[k] = margin_first_slip(model, st_c, wrap.center, stroke, gravity, dirs[k], t, mu=mu,
+                                                     vacuum=vacuum, cup_area=cup_area, tension_max=t_max, start=start,
+                                                     check=check, ring_cone=ring_cone, upper=upper, **kw)  # fmt: skip
         else:
             t_nl, why = nonlinear_first_slip(model, st, wrap.center, stroke, gravity, dirs[k], 3.0 * max(t, 0.1),
                                              mu=mu, vacuum=vacuum, cup_area=cup_area, tension_max=t_max, start=nl,
@@ -399,4 +427,4 @@ def limit_aware_certificate(model, st, wrap, maps, nl, stroke, gravity, dirs, pe
         out[k] = t_nl
         done[key] = (t_nl, why)
         how.append(f"nonlinear:{why}")
-    return out, how
+    return out, how, states

@@ -122,6 +122,8 @@ class Solved:
     first: Any
     slip: Any
     cert_method: Any
+    #: with the skin's friction: direction index -> the nonlinear hold state at its certificate (else empty)
+    nl_states: Any
     names: Any
     dirs: Any
     cup_area: Any
@@ -139,7 +141,13 @@ class Solved:
 
 def stu_plan(s: Solved) -> Plan:
     """The plan of the solved state ``s`` (the interface in the module docstring)."""
-    from graspopt.planning.stu.formed import certified_limit_check, formation_details, hold_clearance, limit_check
+    from graspopt.planning.stu.formed import (
+        certified_limit_check,
+        formation_details,
+        hold_clearance,
+        limit_check,
+        nonlinear_limit_check,
+    )
 
     (
         problem,
@@ -223,11 +231,17 @@ def stu_plan(s: Solved) -> Plan:
         s.solve_s,
     )
 
+    nl_states = s.nl_states or {}
+
     def certified(k: int, t: float) -> dict:
-        """The state the certificate follows along direction ``k`` at the load ``t`` [N]: the slip analysis' own
-        (joints held on their limits and skin points released where it settles them, graspopt.planning.stu.
-        slip_state), the bilateral linear maps' where the analysis solved nothing or ends before ``t`` (the skin's
-        friction: the nonlinear statics certify beyond the linear analysis' first slip)"""
+        """The state the certificate follows along direction ``k`` at the load ``t`` [N]: with the skin's friction the
+        nonlinear statics' at the certificate (graspopt.planning.stu.formed.margin_first_slip; as the maps' state:
+        joints and the object's displacement from the linearisation point), else the slip analysis' own (joints held
+        on their limits and skin points released where it settles them, graspopt.planning.stu.slip_state), the
+        bilateral linear maps' where the analysis solved nothing or ends before ``t``"""
+        if t > 0.0 and k in nl_states:
+            h = nl_states[k]
+            return {"w": h.w, "lam": h.lam, "u": h.u - nl.u, "dq": h.q - maps.statics.q}
         path = slip[k].path
         return maps.state(stroke, t, k) if path is None or t > path.t_end else path.state_at(t)
 
@@ -330,9 +344,16 @@ def stu_plan(s: Solved) -> Plan:
     clearance = hold_clearance(grip, obj, model, q_hold, wrap.center + (nl.u + hold["u"])[:3])
     # the joints' limits, the wires and the skin's contacts in the certified states: each direction's slip analysis
     # (the joint limits and skin points settled at their events) at every load from the hold to its certificate
-    if skin:  # the skin's friction: the nonlinear statics certify every direction, the joints' limits and the wires
-        # as their active sets (graspopt.planning.stu.formed.limit_aware_certificate): the hold's state reported here
-        limits = {**limit_check(maps, stroke, {}, model.upper_limits()), "limit_states": "nonlinear"}
+    if skin and all(
+        k in nl_states for k in range(len(names))
+    ):  # the skin's friction: the nonlinear statics certify every direction,
+        # the joints' lower limits and the wires their active sets (graspopt.planning.stu.formed.limit_aware_certificate):
+        # the hold and each direction's state at its certificate
+        per = {k: h for k, h in nl_states.items() if k != "hold"}
+        limits = {
+            **nonlinear_limit_check(nl_states.get("hold", nl), per, model.upper_limits()),
+            "limit_states": "nonlinear",
+        }
     elif all(slip[k].path is not None for k in range(len(names))):
         body = lin.body if lin.body is not None and lin.body.nb else None
         limits = certified_limit_check(lin.q, model.upper_limits(), {k: (slip[k].path, per_dir[k])
