@@ -146,7 +146,9 @@ def test_page_defines_every_term_and_shows_no_nonsense(tmp_path, capsys):
     assert "stopped before buckling" in text
     assert re.search(r"stopped \d+\.\d\d mm before reaching the object", text)
     assert re.search(r"required force 2 N in every direction x safety factor 1\.5 = 3\.00 N", text)
-    assert re.search(r"certificate per direction: F1 \d+\.\d\d N, F2 3\.00 N", text)
+    # the least vacuum's certificate at the requirement (the skin's 1 % vacuum margin above it: at most 3.06 N)
+    m = re.search(r"certificate per direction: F1 \d+\.\d\d N, F2 (\d\.\d\d) N", text)
+    assert m and 3.00 <= float(m.group(1)) <= 3.06
     # regulated at 1.5 x the plan's least vacuum, at most the pump's 80 kPa (the soccer ball needs 60.7 kPa)
     m = re.search(r"(\d+\.\d) kPa = (\d\.\d\d) x the plan's least vacuum (\d+\.\d) kPa", text)
     assert m and float(m.group(1)) == pytest.approx(min(1.5 * float(m.group(3)), 80.0), abs=0.1)

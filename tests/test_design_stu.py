@@ -217,6 +217,7 @@ def test_statics_holding_is_the_planners_certificate(tmp_path):
         '[gripper]\nkind = "stu-hand"\n'
         f'[object]\nkind = "cylinder"\nradius_mm = {radius * 1e3!r}\nmass_g = 0\nfriction = 0.4\n'
         '[task]\nkind = "half-enveloping"\nrequired_force_n = 0.01\nsafety_factor = 1\nvacuum_kpa = 40\n'
+        "lip_shear = false\nskin_friction = false\n"
         "gravity = false\n"
     )
     plan = graspopt.plan(graspopt.load_problem(f))

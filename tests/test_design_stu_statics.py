@@ -93,6 +93,7 @@ def test_holding_at_the_hands_r_max_is_the_planners_certificate(tmp_path):
         '[gripper]\nkind = "stu-hand"\n'
         f'[object]\nkind = "cylinder"\nradius_mm = {radius * 1e3!r}\nmass_g = 0\nfriction = 0.4\n'
         '[task]\nkind = "half-enveloping"\nrequired_force_n = 0.01\nsafety_factor = 1\nvacuum_kpa = 40\n'
+        "lip_shear = false\nskin_friction = false\n"
         "gravity = false\n"
     )
     plan = graspopt.plan(graspopt.load_problem(f))
@@ -167,6 +168,7 @@ def test_every_case_of_a_design_is_the_planners_certificate(tmp_path):
             f'[gripper]\nkind = "stu-hand"\n{hand}'
             f'[object]\nkind = "cylinder"\nradius_mm = {r * 1e3!r}\nmass_g = 0\nfriction = 0.35\n'
             '[task]\nkind = "half-enveloping"\nrequired_force_n = 0.001\nsafety_factor = 1\nvacuum_kpa = 40\n'
+            "lip_shear = false\nskin_friction = false\n"
             "gravity = false\n" + ('cup_model = "point"\n' if r < spec.cup_radius else "")
         )
         plan = graspopt.plan(graspopt.load_problem(f))
@@ -199,6 +201,7 @@ def test_the_grasp_is_formed_from_the_open_hand_as_the_planner_forms_it(tmp_path
         "root_bend_length_mm = 7\ncup_sets = 3\ncup_radius_mm = 4.5\ncup_pitch_mm = 14\n"
         f'[object]\nkind = "cylinder"\nradius_mm = {radius * 1e3!r}\nmass_g = 0\nfriction = 0.35\n'
         '[task]\nkind = "half-enveloping"\nrequired_force_n = 0.001\nsafety_factor = 1\nvacuum_kpa = 40\n'
+        "lip_shear = false\nskin_friction = false\n"
         "gravity = false\n"
     )
     # (the cups that do seal, without the tip's, cannot hold it: the pooled ring cone refuses it at the hold state)
@@ -281,6 +284,7 @@ def _plan_case(tmp_path, p: dict, i: int, radius: float, mu: float) -> float:
         f'[gripper]\nkind = "stu-hand"\n{hand}'
         f'[object]\nkind = "cylinder"\nradius_mm = {radius * 1e3!r}\nmass_g = 0\nfriction = {mu!r}\n'
         '[task]\nkind = "half-enveloping"\nrequired_force_n = 0.001\nsafety_factor = 1\nvacuum_kpa = 40\n'
+        "lip_shear = false\nskin_friction = false\n"
         "gravity = false\n" + ('cup_model = "point"\n' if radius < float(p["cup_radius"][i]) else "")
     )
     try:

@@ -12,6 +12,7 @@ import pytest
 import graspopt
 import graspopt.planning.stu.budget as budget
 from graspopt.errors import Infeasible
+from tests._stu import lips_at_rest
 
 ROOT = Path(__file__).resolve().parents[1] / "problems"
 
@@ -42,13 +43,16 @@ def test_the_task_sets_its_own_limit(monkeypatch, tmp_path):
     assert main(["plan", str(f)]) == 2  # above its 8 s
 
 
-def test_the_checks_reach_the_nonlinear_bisection(monkeypatch):
-    """A check inside the nonlinear first slip's bisection refuses there (the step that dominates the 100-segment
-    hand's time): the budget's clock is made to run out at the first hold of that bisection."""
+@pytest.mark.parametrize("search", ["nonlinear_first_slip", "margin_first_slip"])
+def test_the_checks_reach_the_nonlinear_bisection(monkeypatch, search):
+    """A check inside the nonlinear first slip's search refuses there (the step that dominates the 100-segment
+    hand's time): the budget's clock is made to run out at the first hold of that search. The bisection certifies
+    the melon's +-y with the lips at rest and the skin frictionless; the margins' secants every direction with the
+    skin's friction (the default)."""
     from graspopt.planning.stu import formed
 
     calls = []
-    real = formed.nonlinear_first_slip
+    real = getattr(formed, search)
 
     def spy(*a, check=None, **kw):
         calls.append(check)
@@ -58,8 +62,10 @@ def test_the_checks_reach_the_nonlinear_bisection(monkeypatch):
 
         return real(*a, check=stop, **kw)
 
-    monkeypatch.setattr(formed, "nonlinear_first_slip", spy)
-    prob = graspopt.load_problem(ROOT / "stu_melon.toml")  # (its +-y directions are certified by the nonlinear statics)
+    monkeypatch.setattr(formed, search, spy)
+    prob = graspopt.load_problem(ROOT / "stu_melon.toml")
+    if search == "nonlinear_first_slip":
+        prob = lips_at_rest(prob)
     with pytest.raises(Infeasible) as e:
         graspopt.plan(prob)
     assert e.value.cause == "time_bound" and "the nonlinear statics at" in str(e.value)

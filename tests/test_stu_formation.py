@@ -22,6 +22,7 @@ from graspopt.kinematics.model import stu_model
 from graspopt.kinematics.urdf import STUGeometry
 from graspopt.kinematics.wrap import wrap_bohe
 from graspopt.mechanics.stu.formation import finger_chain, formation
+from tests._stu import lips_at_rest
 
 ROOT = Path(__file__).resolve().parents[1]
 SPEC = STUHandSpec()
@@ -109,13 +110,16 @@ def test_without_lip_reach_a_sphere_grasp_does_not_form():
         graspopt.plan(prob)
 
 
-def test_certified_states_keep_the_joint_limits(melon):
+def test_certified_states_keep_the_joint_limits():
     """The melon's ±y certificate (its linear state put a free joint past its stop): the nonlinear statics at that
-    load keep every joint in [0, q_max] and the wire within [0, 40 N] with every cup in its cone, and fail 5 % above."""
+    load keep every joint in [0, q_max] and the wire within [0, 40 N] with every cup in its cone, and fail 5 % above.
+    On the wrap's statics, so with the lips at rest and the skin frictionless (the default's states:
+    tests/test_stu_certified_state.py)."""
     from graspopt.mechanics.stu.hold import cone_margin, nonlinear_hold
     from graspopt.mechanics.stu.statics import statics_at_wrap
 
-    prob, plan = melon
+    prob = lips_at_rest(graspopt.load_problem(ROOT / "problems" / "stu_melon.toml"))
+    plan = graspopt.plan(prob)
     d = {x["name"]: x for x in plan.details["directions"]}
     assert d["+y"]["certificate_method"].startswith("nonlinear")
     model = stu_model(prob.gripper)

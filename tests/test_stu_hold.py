@@ -19,6 +19,7 @@ from graspopt.errors import Infeasible
 from graspopt.kinematics.model import stu_model
 from graspopt.mechanics.stu.hold import formation_vacuum, nonlinear_hold
 from graspopt.mechanics.stu.statics import statics_at_wrap, statics_maps
+from tests._stu import lips_at_rest
 
 ROOT = Path(__file__).resolve().parents[1]
 G = 9.80665
@@ -94,6 +95,7 @@ def test_plan_hold_state_is_the_nonlinear_hold_at_its_stroke(soccer):
     from graspopt.mechanics.stu.formed_state import reference_statics
 
     prob, model, _, _ = soccer
+    prob = lips_at_rest(prob)
     plan = graspopt.plan(prob)
     _, ref = reference_statics(prob.gripper, prob.object.radius, prob.object.kind, "bohe", model)
     wrap, st = ref.wrap, ref.st

@@ -51,17 +51,12 @@ def test_planner_and_scene_close_with_the_same_lip():
     assert scene_reach(state) == pytest.approx(closed, rel=1e-9)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="measured (issue 23 points 1-2): with lip_shear = true the shipped soccer ball is refused at its 1.5 x 2 N "
-    "(F2 2.40 N at 80 kPa, against 3.96 N with the lips at rest) and the melon at 1.5 x 2 N (+-y 1.71 N at 80 kPa, "
-    "against 6.59 N). The planner's skin is frictionless; MuJoCo's, with friction, carries most of the winding's "
-    "shear (tests/test_stu_scene_open_lips.py), and MuJoCo first slips at 2.13 / 2.52 x the stuck-lip soccer "
-    "ball's F1 / F2 certificates at 1.5 x 1.5 N",
-)
 @pytest.mark.parametrize("name", ["soccer_ball", "melon"])
 def test_shipped_files_plan_with_the_lips_stuck(name):
+    """The default model (the lips stuck, the skin's friction) plans the shipped soccer ball and melon at their
+    1.5 x 2 N. With the skin frictionless the stuck lips' shear refused both (measured: F2 2.40 N at 80 kPa, +-y
+    1.71 N), and MuJoCo, whose skin has friction, first slipped at 2.13 / 2.52 x those certificates."""
     prob = graspopt.load_problem(ROOT / "problems" / f"stu_{name}.toml")
-    prob = replace(prob, task=replace(prob.task, lip_shear=True))
-    plan = graspopt.plan(prob)  # refused: Infeasible
+    assert prob.task.lip_shear and prob.task.skin_friction
+    plan = graspopt.plan(prob)
     assert plan.values["resistible_force_n"] >= prob.task.safety_factor * prob.task.required_force * (1 - 1e-6)

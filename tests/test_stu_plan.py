@@ -18,6 +18,7 @@ from graspopt.kinematics.model import stu_model
 from graspopt.kinematics.urdf import STUGeometry
 from graspopt.kinematics.wrap import wrap_bohe, wrap_sohe
 from graspopt.mechanics.stu import geometry as stu
+from tests._stu import lips_at_rest
 
 ROOT = Path(__file__).resolve().parents[1]
 SPEC = STUHandSpec()
@@ -221,8 +222,9 @@ def test_plan_contact_forces_balance_the_object():
     maps): at each direction's first slip and planned force the contact wrenches, the weight and the load
     balance (forces and moments about the centre), the finger statics hold through Pinocchio's
     Jacobians evaluated afresh, and the first slip is the direction's limit: every cup limit holds there
-    and 1 % more breaks a cone or the tendon."""
-    prob = graspopt.load_problem(ROOT / "problems" / "stu_soccer_ball.toml")
+    and 1 % more breaks a cone or the tendon. On the linear slip analysis' model (the lips at rest, the skin
+    frictionless: the default's certificates are the nonlinear statics', tests/test_stu_certified_state.py)."""
+    prob = lips_at_rest(graspopt.load_problem(ROOT / "problems" / "stu_soccer_ball.toml"))
     plan = graspopt.plan(prob)
     model, _, hold, maps, names = _hold_maps(prob, plan)
     hs = hold.statics
@@ -273,7 +275,7 @@ def test_plan_fountain_pen_is_sohe_on_the_graded_board(capsys):
     v = out
     assert v["mode"] == "sohe" and v["moment_balance"] is True and v["cup_model"] == "point"
     assert 0 < v["tendon_tension_n"] <= 40.0 and 0 < v["vacuum_kpa"] <= 80.0
-    assert v["resistible_force_n"] == pytest.approx(1.5 * 2.0, rel=1e-5)
+    assert 1.5 * 2.0 <= v["resistible_force_n"] <= 1.5 * 2.0 * 1.02  # least vacuum (with SKIN_VACUUM_MARGIN, 1 %)
     fs = out["details"]["finger_statics"]
     k = dict(zip(fs["joint_names"], fs["joint_stiffness_nm_per_rad"], strict=True))
     E, b, L = 3.0e9, 0.020, 0.100 / 50
@@ -456,10 +458,11 @@ def test_small_displacement_flag(fname):
     the hold's distance from the wrap (Newton's hold at the plan's stroke against the wrap's q, to 1e-6
     rad as the hold tests), and every state at the first slip within 0.1 rad of the hold (the linear
     maps rebuilt at the hold, the states those of the slip analysis on them: the certified states, with the joints
-    on their limits and the skin points released where it settles them, issue 23 point 5)."""
+    on their limits and the skin points released where it settles them, issue 23 point 5). On the slip analysis'
+    model (the lips at rest, the skin frictionless)."""
     from graspopt.planning.stu.slip_plan import plan_slip_forces
 
-    prob = graspopt.load_problem(ROOT / "problems" / fname)
+    prob = lips_at_rest(graspopt.load_problem(ROOT / "problems" / fname))
     plan = graspopt.plan(prob)
     _, st, hold, maps, names = _hold_maps(prob, plan)
     assert plan.details["hold_from_wrap_max_rad"] == pytest.approx(np.max(np.abs(hold.q - st.q)), abs=1e-6)
@@ -477,13 +480,17 @@ def test_no_load_is_planned_past_a_certificate_with_no_nonlinear_state_beyond():
     """The 8 mm SOHE silica-gel cylinder along F1: the nonlinear statics find no state past the certificate (the
     object is pulled out of the grasp). MuJoCo (an independent engine, from the open hand) loses it at 12.32 N,
     its first slip there; the linearised slip analysis carried it to 16.22 N. So the plan's 1 mm figure must stay
-    within ``graspopt validate``'s 0.9 x of that loss, and is the certificate itself (the plan's own bound)."""
+    within ``graspopt validate``'s 0.9 x of that loss, and is the certificate itself (the plan's own bound): with the
+    lips at rest and the skin frictionless, where the statics run out of states, and by default (the lips stuck, the
+    skin's friction), where the nonlinear statics certify every direction."""
     prob = graspopt.load_problem(ROOT / "problems" / "stu_paper_sohe8_silica_gel.toml")
-    (d,) = [d for d in graspopt.plan(prob).details["directions"] if d["name"] == "F1"]
-    assert d["certificate_method"] == "nonlinear:no_state"
-    assert d["slip_end"] == "no_state"
-    assert d["planned_force_n"] <= 12.32 / 0.9
-    assert d["planned_force_n"] == pytest.approx(d["first_slip_force_n"], rel=1e-12)
+    for p in (lips_at_rest(prob), prob):
+        (d,) = [d for d in graspopt.plan(p).details["directions"] if d["name"] == "F1"]
+        assert d["certificate_method"].startswith("nonlinear:")
+        if p is not prob:
+            assert d["certificate_method"] == "nonlinear:no_state" and d["slip_end"] == "no_state"
+        assert d["planned_force_n"] <= 12.32 / 0.9
+        assert d["planned_force_n"] == pytest.approx(d["first_slip_force_n"], rel=1e-12)
 
 
 def test_a_least_vacuum_plan_falls_back_to_the_pumps_vacuum_path():
@@ -495,7 +502,7 @@ def test_a_least_vacuum_plan_falls_back_to_the_pumps_vacuum_path():
     refused."""
     from graspopt.validation.mujoco.stu_heldout import held_out_problems
 
-    probs = {n: p for n, p in held_out_problems(str(ROOT), lip_shear=True)}
+    probs = {n: p for n, p in held_out_problems(str(ROOT), lip_shear=True, skin_friction=False)}
     ball = next(p for n, p in probs.items() if "R=76.7" in n)
     volley = next(p for n, p in probs.items() if n.startswith("volleyball"))
     need = ball.task.safety_factor * ball.task.required_force

@@ -24,6 +24,7 @@ from graspopt.mechanics.stu.formed_state import plan_reach, reference_statics
 from graspopt.mechanics.stu.hold import RELINEARISE_HOLD_TOL, nonlinear_hold
 from graspopt.mechanics.stu.statics import statics_maps, tangent_system
 from graspopt.planning.stu.slip_plan import slip_with_body
+from tests._stu import lips_at_rest
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -91,8 +92,8 @@ def test_first_slip_is_the_path_free_complementarity_solution(stem, name):
     """The event-driven first slip brackets the active-set solver's: all cones hold at 1 - 1e-4 of it, one fails
     at 1 + 1e-4. Neither state has a pulling skin point, skin points have left the object there, and with the
     linearised contacts kept bilateral the first slip would come later (the cones still hold at that load): the
-    settle step is what lowers it."""
-    prob = graspopt.load_problem(ROOT / "problems" / f"{stem}.toml")
+    settle step is what lowers it. (The slip analysis' model: the lips at rest, the skin frictionless.)"""
+    prob = lips_at_rest(graspopt.load_problem(ROOT / "problems" / f"{stem}.toml"))
     plan = graspopt.plan(prob)
     g, obj = prob.gripper, prob.object
     det, val, si = plan.details, plan.values, plan.si

@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 
 import graspopt
+from graspopt.errors import Infeasible
 from graspopt.kinematics.model import stu_model
 from graspopt.mechanics.stu.formed_state import plan_reach, reference_statics
 from graspopt.mechanics.stu.hold import nonlinear_hold
@@ -21,13 +22,15 @@ from graspopt.mechanics.stu.statics import statics_maps
 from graspopt.planning.planners.stu import load_directions
 from graspopt.planning.stu.slip_plan import plan_slip_forces
 from graspopt.planning.stu.socp import StaticsProblem, StaticsSOCP
+from tests._stu import lips_at_rest
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
 @pytest.fixture(scope="module")
 def soccer():
-    prob = graspopt.load_problem(ROOT / "problems" / "stu_soccer_ball.toml")
+    """The soccer ball on the linear slip analysis' model (the lips at rest, the skin frictionless)."""
+    prob = lips_at_rest(graspopt.load_problem(ROOT / "problems" / "stu_soccer_ball.toml"))
     return prob, graspopt.plan(prob)
 
 
@@ -152,21 +155,30 @@ def test_plan_reports_the_slip_force_as_planned_and_first_slip_as_certificate(so
         assert d["planned_force_n"] > d["first_slip_force_n"]
 
 
+#: every way a direction's analysis ends (graspopt.planning.stu.slip; "skin_friction": certified by the nonlinear statics)
+ENDS = ("slip", "lost", "let_go", "gross_slip", "cap", "limit_cycle", "stage_cap", "no_state", "skin_friction")
+
+
 @pytest.mark.parametrize("mu", [3.6, 5.0])
 def test_high_friction_plans_end(mu, tmp_path):
     """Issue 23 (bounded time): the soccer ball at friction 3.6 to 5 (the schema allows [0, 5]) used to loop in
     the slip analysis: once the first cups slid, a root joint was released and locked again at one load,
     forever. The plan must end, its certificate standing; a direction whose analysis met that chatter ends
     there ("limit_cycle"), never below its own first slip. Independent number: the required 1.5 x 2 N (the
-    task's), which the least-vacuum plan meets exactly."""
+    task's), which the least-vacuum plan meets (measured with the skin's friction: 5.89 N at mu 3.6, where the
+    hold's own cups need 44 kPa). A refusal on the time bound is an end too (point 8)."""
     import re
 
     text = (ROOT / "problems" / "stu_soccer_ball.toml").read_text()
     path = tmp_path / f"soccer_mu{mu}.toml"
     path.write_text(re.sub(r"(?m)^friction = .*$", f"friction = {mu}", text))
     prob = graspopt.load_problem(path)
-    plan = graspopt.plan(prob)
-    assert plan.values["resistible_force_n"] == pytest.approx(1.5 * 2.0, rel=1e-6)
+    try:
+        plan = graspopt.plan(prob)
+    except Infeasible as e:
+        assert e.group == "time", str(e)
+        return
+    assert plan.values["resistible_force_n"] >= 1.5 * 2.0 * (1 - 1e-6)
     for d in plan.details["directions"]:
-        assert d["slip_end"] in ("slip", "lost", "let_go", "gross_slip", "cap", "limit_cycle", "stage_cap", "no_state")
+        assert d["slip_end"] in ENDS
         assert d["planned_force_n"] >= d["first_slip_force_n"] * (1 - 1e-9)

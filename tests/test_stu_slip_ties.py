@@ -25,14 +25,16 @@ from graspopt.mechanics.stu.hold import RELINEARISE_HOLD_TOL, nonlinear_hold
 from graspopt.mechanics.stu.statics import statics_maps, tangent_system
 from graspopt.planning.stu import slip as stu_slip
 from graspopt.planning.stu.slip import force_at_slip
+from tests._stu import lips_at_rest
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
 def _inputs(name: str):
     """The arguments of force_at_slip per direction of the shipped problem ``name``'s plan (rebuilt here as
-    the planner does: the nonlinear hold at the plan's stroke, the maps linearised there)."""
-    prob = graspopt.load_problem(ROOT / "problems" / f"stu_{name}.toml")
+    the planner does: the nonlinear hold at the plan's stroke, the maps linearised there), on the linear slip
+    analysis' model: the lips at rest, the skin frictionless."""
+    prob = lips_at_rest(graspopt.load_problem(ROOT / "problems" / f"stu_{name}.toml"))
     plan = graspopt.plan(prob)
     g, obj, task = prob.gripper, prob.object, prob.task
     model = stu_model(g)
@@ -368,7 +370,7 @@ def test_plan_reports_the_tie_notes_per_direction():
     """Plumbing (the numbers are checked above): the plan's JSON carries each direction's tie notes, so a user
     sees that the pen's F1 slip force is the least of two mirror branches; the pen's F2 (no ambiguous tie) has
     none."""
-    plan = graspopt.plan(graspopt.load_problem(ROOT / "problems" / "stu_fountain_pen.toml"))
+    plan = graspopt.plan(lips_at_rest(graspopt.load_problem(ROOT / "problems" / "stu_fountain_pen.toml")))
     notes = {d["name"]: d["slip_notes"] for d in plan.to_dict()["details"]["directions"]}
     assert any("2 consistent sliding sets" in n and "the least is the result" in n for n in notes["F1"])
     assert notes["F2"] == []

@@ -20,6 +20,7 @@ from graspopt.mechanics.stu.statics import FingerParameters, statics_at_wrap, st
 from graspopt.planning.planners.stu import load_directions
 from graspopt.planning.stu.socp import StaticsProblem, StaticsSOCP
 from graspopt.planning.stu.socp_reference import CvxpyStatics
+from tests._stu import lips_at_rest
 
 ROOT = Path(__file__).resolve().parents[1]
 S = math.pi * 0.005**2
@@ -97,8 +98,8 @@ def test_suction_is_internal_to_the_contact(soccer):
 
 def test_one_state_is_never_better_than_re_squeezing(soccer):
     """The plan's certificate uses one stroke for every direction; a stroke per direction (the old
-    model's re-squeeze) can only resist more."""
-    prob = graspopt.load_problem(ROOT / "problems" / "stu_melon.toml")
+    model's re-squeeze) can only resist more. (The linear maps' model: the lips at rest, the skin frictionless.)"""
+    prob = lips_at_rest(graspopt.load_problem(ROOT / "problems" / "stu_melon.toml"))
     plan = graspopt.plan(prob)
     dirs, names = load_directions("pull-lateral", "bohe")
     maps = _maps_at_plan_hold(prob, plan, dirs, np.array([0, 0, 0.9 * 9.80665]))
@@ -167,8 +168,9 @@ def test_certificate_states_respect_the_cup_limits(soccer):
     """Every cup in every state of the soccer certificate, recomputed from the wrenches: inside MuJoCo's elliptic
     cone of a condim-6 contact with friction (mu, mu r, r/2), (f_t/mu)^2 + (tau_n/(mu r))^2 + (tau_t/(r/2))^2 <=
     (f_n + P S)^2 (the validation scene's contact), wire tension in [0, T_max]; and in the worst direction one of
-    them is active (the certificate ends at a limit)."""
-    prob, _ = soccer
+    them is active (the certificate ends at a limit). (The linear maps' model: the lips at rest, the skin
+    frictionless.)"""
+    prob = lips_at_rest(soccer[0])
     plan = graspopt.plan(prob)
     dirs, _ = load_directions("paper", "bohe")
     maps = _maps_at_plan_hold(prob, plan, dirs, np.array([0, 0, 0.42 * 9.80665]))
@@ -210,6 +212,8 @@ friction = 0.35
 kind = "half-enveloping"
 required_force_n = 0.001
 safety_factor = 1
+lip_shear = false
+skin_friction = false
 vacuum_kpa = 40
 gravity = false
 """
@@ -217,7 +221,9 @@ gravity = false
 
 def test_free_stroke_choice_is_the_full_cvxpy_statics_on_a_badly_scaled_design(tmp_path, monkeypatch):
     """Every statics SOCP the planner solves on that design answers (no SolverFailed), and each free-stroke choice
-    is cvxpy's full statics (independent: no elimination) within 1e-6 of the force and 1e-5 of the stroke."""
+    is cvxpy's full statics (independent: no elimination) within 1e-6 of the force and 1e-5 of the stroke. The file
+    keeps the lips at rest and the skin frictionless: the cvxpy rebuild's skin rows are diagonal springs, without the
+    saturated skin's coupling (graspopt.mechanics.stu.body_statics)."""
     from graspopt.errors import Infeasible
 
     seen = []

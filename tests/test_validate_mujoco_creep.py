@@ -18,6 +18,7 @@ import pytest
 
 import graspopt
 from graspopt.errors import InvalidInput
+from tests._stu import lips_at_rest
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -25,7 +26,8 @@ ROOT = Path(__file__).resolve().parents[1]
 def _creep(impratio: float) -> float:
     from graspopt.validation.mujoco.stu import hand_state_from_plan, simulate_directions
 
-    prob = graspopt.load_problem(ROOT / "problems" / "stu_fountain_pen.toml")
+    # the hold start (every cup at zero force): the plan of the model that start is, the lips at rest
+    prob = lips_at_rest(graspopt.load_problem(ROOT / "problems" / "stu_fountain_pen.toml"))
     st = hand_state_from_plan(prob, graspopt.plan(prob))
     st.extra["start"] = "hold"
     st.extra["impratio"] = impratio

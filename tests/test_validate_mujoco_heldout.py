@@ -1,7 +1,9 @@
 """Issue 23 point 3 from the open hand on held-out objects (:mod:`graspopt.validation.mujoco.stu_heldout`).
 
 The objects are balls of published sizes and seeded draws from the schema's ranges that nothing was tuned to; each
-plan (the tasks' ``lip_shear`` on: the lips stuck where they sealed) is checked in MuJoCo from the open hand, and
+plan (the tasks' ``lip_shear`` on: the lips stuck where they sealed; ``skin_friction`` off: the skin frictionless, a
+simplification, whose complete model is tests/test_validate_mujoco_heldout_skin.py) is checked in MuJoCo from the
+open hand, and
 MuJoCo's first slip must be at least 0.98 x the plan's certificate in every direction. The expected value is
 MuJoCo's (an independent engine with its own closing), never the planner's. About 10 minutes: slow.
 """
@@ -15,7 +17,7 @@ from graspopt.validation.mujoco.stu_heldout import held_out_problems, run_campai
 
 @pytest.fixture(scope="module")
 def rows():
-    out = run_campaign(held_out_problems(lip_shear=True))
+    out = run_campaign(held_out_problems(lip_shear=True, skin_friction=False))
     for r in out:
         print(r)
     return out
@@ -44,7 +46,7 @@ def test_open_start_first_slip_with_one_fixed_lip_reach():
     Expected value: MuJoCo's."""
     from dataclasses import replace
 
-    probs = [(n, p) for n, p in held_out_problems(lip_shear=True) if "sohe" not in n]
+    probs = [(n, p) for n, p in held_out_problems(lip_shear=True, skin_friction=False) if "sohe" not in n]
     probs = [(n, replace(p, gripper=replace(p.gripper, lip_reach=0.5e-3))) for n, p in probs]
     out = [r for r in run_campaign(probs) if r.ratio is not None]
     assert len(out) >= 12
@@ -75,13 +77,13 @@ def test_every_held_out_object_is_planned(rows):
 
 @pytest.mark.slow
 def test_open_start_first_slip_with_the_lips_at_rest():
-    """The default model (``lip_shear = false``) on the same held-out objects from the open hand: MuJoCo's first
+    """The simplified model (``lip_shear = false``, ``skin_friction = false``) on the same held-out objects from the open hand: MuJoCo's first
     slip >= 0.98 x the certificate in every direction (measured with the pooled ring cone, MuJoCo's, and the
     closing's hard joint limits: BOHE 1.17-3.60 over 16 directions, SOHE F1 0.983 / 1.023, F2 1.48 / 1.54, the
     1 mm slide 0.995-1.63 x plan; with the pooled cone and the soft-limit closing: BOHE 1.37-3.42; with the
     separate rim bound after the scene's lips were put on the skin surface: BOHE 1.36-3.11; before that, with
     the lips 2 mm proud of the skin, 5 F2 directions at 0.784-0.922). Expected value: MuJoCo's."""
-    out = run_campaign(held_out_problems(lip_shear=False))
+    out = run_campaign(held_out_problems(lip_shear=False, skin_friction=False))
     planned = [r for r in out if r.ratio is not None]
     assert len(planned) >= 16
     low = [(r.problem, r.direction, r.ratio) for r in planned if r.ratio < 0.98]

@@ -19,7 +19,9 @@ friction cone only enlarges the feasible set). A case that cannot hold (or whose
 holds 0 N. As the planner, the grasp is then formed from the open hand (:mod:`graspopt.mechanics.stu.formation`: the
 spool winds from ``q = 0``; a planned cup whose lip does not come within ``lip_reach`` of the object does not seal, is
 left out and the state chosen again); ``[settings] formation = "winding"`` leaves that closing out (a named
-simplification: only the winding from the wrap is checked). Not in the study (the planner's certificate has them):
+simplification: only the winding from the wrap is checked). Not in the study: the lips' shear and the skin's friction
+(the planner's defaults; the study's statics are the planner's with ``lip_shear = false`` and ``skin_friction =
+false``, its named simplifications, and its summary's ``model`` says so); and (the planner's certificate has them)
 the per-direction certificate with the joints' limits kept and the first slip once a joint leaves its limit
 (:mod:`graspopt.planning.stu.formed`, :mod:`graspopt.planning.stu.slip`); on the designs the tests compare with
 ``graspopt.plan`` they do not bind.

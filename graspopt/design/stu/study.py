@@ -41,7 +41,8 @@ log = logging.getLogger(__name__)
 #: the holding-force methods of ``[settings] method`` and what each is (reported in the study's summary)
 METHODS = {
     "statics": "the planner's model: finger statics, forces and moments, one grasp state, ring cups, the winding "
-    "inside the friction cones and the grasp formed from the open hand",
+    "inside the friction cones and the grasp formed from the open hand; with the planner's simplifications "
+    "lip_shear = false (the lips at rest at the formed reference) and skin_friction = false (a frictionless skin)",
     "paper": "screening model: the paper's forces-only closed forms (eqs. 11-18)",
     "socp": "screening model: forces-only planar contacts, exact friction cones (SOCP)",
 }

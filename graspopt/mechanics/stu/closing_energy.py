@@ -214,7 +214,7 @@ def _equilibrium(
         try:  # the step within the limits and on the stroke (q is on it: Σ dq = 0)
             dq = _box_qp(H, grad, lo_q - q, hi_q - q)
         except np.linalg.LinAlgError:
-            return q, False
+            break
         big = float(np.abs(dq).max())
         if big > STEP_MAX:
             dq *= STEP_MAX / big

@@ -84,7 +84,7 @@ LIMIT_TOL_NM = 1e-9
 #: the residual to which a pass right after a change of the active set is solved before its set is checked again
 PASS_TOL = 1e-4
 #: iterations of the quasi-Newton method before the solver falls back to Newton with the tangent at every iterate
-QUASI_MAX_ITER = 40
+QUASI_MAX_ITER = 20
 #: with the skin's friction a hold that does not converge from a start at another stroke is wound there in halves,
 #: down to strokes this far apart [m] (chosen: 20 µm, about 1/30 of the successive linearisation's longest jumps)
 CONTINUATION_MIN_M = 20e-6

@@ -137,6 +137,9 @@ def _iterate(
                 if trial[-1] <= (1.0 - 1e-4 * t) * norm:
                     break
                 t *= 0.5
+            else:  # no step along Newton's direction reduces the residual: a stationary point of it, not a state
+                trial = None
+                break
             q, u, lam = qt, ut, lt
             continue
         q = q + dx[:nq]

@@ -302,55 +302,19 @@ def _plan_stu(problem: Problem, left_out: frozenset[str], budget, reach: float) 
             group="hold",
         )
 
+    done: dict[float, tuple] = {}  # vacuum [Pa] -> its certificate (the least vacuum's search may come back to one)
+    paths: dict = {}  # the nonlinear holds of the certificates, which do not depend on the vacuum (formed.py)
+
     def certify(vacuum: float) -> tuple:
         """The certificate at ``vacuum`` [Pa] with the joints' limits kept, more vacuum where it falls short (least
         vacuum): ``(cert, one, per_dir, cert_method, slip, first, vacuum, nl_states)``, or :class:`Infeasible`."""
         for _ in range(
             VACUUM_RAISES + 1
         ):  # the certificate with the joints' limits kept, more vacuum where it falls short
-            budget.check(f"the certificate at {vacuum / 1e3:.4g} kPa")
-            cert = StaticsSOCP.for_problem(StaticsProblem(maps, vacuum=vacuum, stroke=stroke, **common)).solve()
-            if task.vacuum is not None and cert.t < sf * req * (1 - 1e-6) and not task.skin_friction:
-                raise Infeasible(
-                    f"{problem.name}: at vacuum {vacuum / 1e3:g} kPa the grasp resists {cert.t:.4g} N in its worst direction "
-                    f"({', '.join(names[k] for k in cert.worst)}), less than safety_factor x required = {sf * req:.4g} N",
-                    group="required_force",
-                )
-            one = [
-                solved("one", StaticsProblem(maps, vacuum=vacuum, stroke=stroke, states=(k,), **common))
-                for k in range(len(names))
-            ]
-            per_dir = [x.t for x in one]
-            # a direction whose linear certificate puts a joint past its limit (the maps keep the hold's free joints free) is
-            # certified by the nonlinear statics instead, the limits and wires as active sets (graspopt.planning.stu.formed)
-            per_dir, cert_method, nl_states = _limit_aware(model, st, wrap, maps, nl, stroke, gravity, dirs, per_dir,
-                                                           vacuum, mu, cup_area, params.tension_max, kw,
-                                                           check=budget.check, ring_cone=task.ring_cone,
-                                                           skin=task.skin_friction)  # fmt: skip
-            # beyond the first slip: the load the grasp carries until a cup has slid SLIP_M (saturated cups sliding on
-            # their cones); the first-slip force per_dir[k] stays the certificate (with the hold's joints at their limits
-            # kept there); the same event-driven analysis, which releases a joint the load lifts off its limit, must
-            # reach the required force before its own first slip too
-            slip = []
-            for k in range(len(names)):
-                if task.skin_friction:  # the nonlinear statics certify (their states are the plan's); the linear
-                    # analysis, whose skin keeps the hold's state (its points neither sliding on nor sticking again),
-                    # is no model of the hand past the hold: not run
-                    slip.append(SlipResult(force=per_dir[k], reason="skin_friction", first_slip=per_dir[k], sliding=(),
-                                           stages=0, body="unilateral"))  # fmt: skip
-                    continue
-                budget.check(f"the slip analysis along {names[k]}")
-                slip.append(slip_with_body(maps, stroke, vacuum, mu, cup_area, k, 5.0 * max(per_dir[k], 1.0), slip=SLIP_M,
-                                           ring_cone=task.ring_cone))  # fmt: skip
-            first = [min(slip[k].first_slip, slip[k].force) for k in range(len(names))]
-            # the certificate: no state past a joint limit (the nonlinear statics above) and none that needs a limit to pull
-            # (the event-driven analysis releases such a joint): the smaller of the two per direction
-            # (with the skin's friction the nonlinear statics certify every direction, the limits and wires as active sets;
-            # the linear analysis keeps the skin's hold state, its points neither sliding further nor sticking again)
-            if not task.skin_friction:
-                per_dir = [min(per_dir[k], first[k]) for k in range(len(names))]
-            worst_t = min(per_dir)
-            cert = replace(cert, t=worst_t, worst=tuple(k for k, t in enumerate(per_dir) if t <= worst_t * (1 + 1e-9)))
+            if vacuum in done:
+                cert, one, per_dir, cert_method, slip, first, nl_states = done[vacuum]
+            else:
+                cert, one, per_dir, cert_method, slip, first, nl_states = done[vacuum] = at(vacuum)
             if cert.t >= sf * req * (1 - 1e-6):
                 break
             # the state was chosen on the linear maps and a limit event comes first: more vacuum (the forces grow about
@@ -371,6 +335,54 @@ def _plan_stu(problem: Problem, left_out: frozenset[str], budget, reach: float) 
                 group="required_force",
             )
         return cert, one, per_dir, cert_method, slip, first, vacuum, nl_states
+
+    def at(vacuum: float) -> tuple:
+        """:func:`certify`'s certificate at ``vacuum`` [Pa] itself: ``(cert, one, per_dir, cert_method, slip, first,
+        nl_states)``."""
+        budget.check(f"the certificate at {vacuum / 1e3:.4g} kPa")
+        cert = StaticsSOCP.for_problem(StaticsProblem(maps, vacuum=vacuum, stroke=stroke, **common)).solve()
+        if task.vacuum is not None and cert.t < sf * req * (1 - 1e-6) and not task.skin_friction:
+            raise Infeasible(
+                f"{problem.name}: at vacuum {vacuum / 1e3:g} kPa the grasp resists {cert.t:.4g} N in its worst direction "
+                f"({', '.join(names[k] for k in cert.worst)}), less than safety_factor x required = {sf * req:.4g} N",
+                group="required_force",
+            )
+        one = [
+            solved("one", StaticsProblem(maps, vacuum=vacuum, stroke=stroke, states=(k,), **common))
+            for k in range(len(names))
+        ]
+        per_dir = [x.t for x in one]
+        # a direction whose linear certificate puts a joint past its limit (the maps keep the hold's free joints free) is
+        # certified by the nonlinear statics instead, the limits and wires as active sets (graspopt.planning.stu.formed)
+        per_dir, cert_method, nl_states = _limit_aware(model, st, wrap, maps, nl, stroke, gravity, dirs, per_dir,
+                                                       vacuum, mu, cup_area, params.tension_max, kw,
+                                                       check=budget.check, ring_cone=task.ring_cone,
+                                                       skin=task.skin_friction, paths=paths)  # fmt: skip
+        # beyond the first slip: the load the grasp carries until a cup has slid SLIP_M (saturated cups sliding on
+        # their cones); the first-slip force per_dir[k] stays the certificate (with the hold's joints at their limits
+        # kept there); the same event-driven analysis, which releases a joint the load lifts off its limit, must
+        # reach the required force before its own first slip too
+        slip = []
+        for k in range(len(names)):
+            if task.skin_friction:  # the nonlinear statics certify (their states are the plan's); the linear
+                # analysis, whose skin keeps the hold's state (its points neither sliding on nor sticking again),
+                # is no model of the hand past the hold: not run
+                slip.append(SlipResult(force=per_dir[k], reason="skin_friction", first_slip=per_dir[k], sliding=(),
+                                       stages=0, body="unilateral"))  # fmt: skip
+                continue
+            budget.check(f"the slip analysis along {names[k]}")
+            slip.append(slip_with_body(maps, stroke, vacuum, mu, cup_area, k, 5.0 * max(per_dir[k], 1.0), slip=SLIP_M,
+                                       ring_cone=task.ring_cone))  # fmt: skip
+        first = [min(slip[k].first_slip, slip[k].force) for k in range(len(names))]
+        # the certificate: no state past a joint limit (the nonlinear statics above) and none that needs a limit to pull
+        # (the event-driven analysis releases such a joint): the smaller of the two per direction
+        # (with the skin's friction the nonlinear statics certify every direction, the limits and wires as active sets;
+        # the linear analysis keeps the skin's hold state, its points neither sliding further nor sticking again)
+        if not task.skin_friction:
+            per_dir = [min(per_dir[k], first[k]) for k in range(len(names))]
+        worst_t = min(per_dir)
+        cert = replace(cert, t=worst_t, worst=tuple(k for k, t in enumerate(per_dir) if t <= worst_t * (1 + 1e-9)))
+        return cert, one, per_dir, cert_method, slip, first, nl_states
 
     cert, one, per_dir, cert_method, slip, first, vacuum, nl_states = certify(vacuum)
     if task.skin_friction and task.vacuum is None and cert.t > sf * req * (1 + 1e-3):

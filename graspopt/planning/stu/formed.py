@@ -273,18 +273,32 @@ def nonlinear_first_slip(
 def margin_first_slip(model: Any, st0: Any, center: np.ndarray, stroke: float, gravity: np.ndarray,
                       direction: np.ndarray, t_guess: float, *, mu: float, vacuum: float, cup_area: float,
                       tension_max: float, start: Any, check: Any = None, ring_cone: str = "pooled",
-                      upper: np.ndarray | None = None, **kw: Any) -> tuple[float, str, Any]:  # fmt: skip
+                      upper: np.ndarray | None = None, seen: list | None = None,
+                      **kw: Any) -> tuple[float, str, Any]:  # fmt: skip
     """:func:`nonlinear_first_slip` by the cups' least cone margin (and the wires' to ``tension_max``) as a function
     of the load: from :data:`MARGIN_FIRST` x ``t_guess`` [N] by secants through the margins (the hold's at 0) to a
     bracket of its sign change, then the Illinois variant of regula falsi (halving where the statics have no state or
     a joint passes its upper limit ``upper`` (nq,) [rad]), to :data:`MARGIN_TOL_REL` of the load. The margins are
     nearly affine in the load, so a few holds settle it where bisection from a loose bracket needs a dozen. Returns
-    ``(load, what ends it, the hold state at that load)`` (``start`` where no load holds)."""
+    ``(load, what ends it, the hold state at that load)`` (``start`` where no load holds).
+
+    ``seen``: the holds of earlier searches along this direction from the same ``start`` (a list of ``(load, state or
+    None where it has none)``, appended to here). The holds do not depend on the vacuum, only the margins do: the
+    search at another vacuum starts from the bracket its margins give on them."""
     from graspopt.errors import Infeasible
     from graspopt.mechanics.stu.hold import cone_margin, nonlinear_hold
 
     d = np.asarray(direction, dtype=float)
     state = {"h": start}
+    seen = [] if seen is None else seen
+
+    def value(h: Any) -> tuple[float | None, str]:
+        """The least margin of hold ``h`` (``None`` past a joint's upper limit) and what it is."""
+        if upper is not None and float(np.max(h.q - upper)) > LIMIT_TOL_RAD:
+            return None, "joint_limit"
+        mc = float(np.min(cone_margin(h, mu, vacuum, cup_area, ring_cone)))
+        mt = float(tension_max - np.max(h.lam))
+        return (mc, "friction_cone") if mc <= mt else (mt, "tendon_max")
 
     def margin(t: float) -> tuple[float | None, str]:
         if check is not None:
@@ -293,20 +307,32 @@ def margin_first_slip(model: Any, st0: Any, center: np.ndarray, stroke: float, g
             h = nonlinear_hold(model, st0, center, stroke, gravity, load=t * d, start=state["h"], fallback=False,
                                max_iter=MARGIN_HOLD_ITER, **kw)  # fmt: skip
         except Infeasible:
+            seen.append((t, None))
             return None, "no_state"
-        if upper is not None and float(np.max(h.q - upper)) > LIMIT_TOL_RAD:
-            return None, "joint_limit"
-        mc = float(np.min(cone_margin(h, mu, vacuum, cup_area, ring_cone)))
-        mt = float(tension_max - np.max(h.lam))
-        if mc >= 0.0 and mt >= 0.0:
+        seen.append((t, h))
+        m, w = value(h)
+        if m is not None and m >= 0.0:
             state["h"] = h
-        return (mc, "friction_cone") if mc <= mt else (mt, "tendon_max")
+        return m, w
 
     lo, hi, m_hi, why = 0.0, None, None, "cap"
     m_lo = float(np.min(cone_margin(start, mu, vacuum, cup_area, ring_cone))) if start is not None else None
     if m_lo is not None:
         m_lo = min(m_lo, float(tension_max - np.max(start.lam)))
     t = max(MARGIN_FIRST * float(t_guess), 1e-3)
+    for t_s, h_s in sorted(seen, key=lambda x: x[0]):  # the bracket the earlier holds give (up to the first failure)
+        m, w = (None, "no_state") if h_s is None else value(h_s)
+        if m is None or m < 0.0:
+            hi, m_hi, why = t_s, m, w
+            break
+        lo, m_lo, state["h"] = t_s, m, h_s
+    if hi is not None:
+        if hi - lo <= MARGIN_TOL_REL * max(hi, 0.1):
+            return lo, why, state["h"]
+        t = 0.5 * (lo + hi) if m_hi is None or m_lo is None else lo + (hi - lo) * m_lo / (m_lo - m_hi)
+        t = min(max(t, lo + 0.01 * (hi - lo)), hi - 0.01 * (hi - lo))
+    elif lo > 0.0:
+        t = max(t, MARGIN_REACH * lo)
     side = 0
     for _ in range(MARGIN_EVALS):
         m, w = margin(t)
@@ -380,7 +406,7 @@ def skin_least_vacuum(model: Any, st: Any, wrap: Any, nl: Any, stroke: float, gr
 
 
 def limit_aware_certificate(model, st, wrap, maps, nl, stroke, gravity, dirs, per_dir, vacuum, mu, cup_area, t_max, kw,
-                            check=None, ring_cone="pooled", skin=False):  # fmt: skip
+                            check=None, ring_cone="pooled", skin=False, paths=None):  # fmt: skip
     """Per direction the certificate with the joints' limits kept: the linear one where its state keeps every joint
     within ``[0, q_max]``, else :func:`graspopt.planning.stu.formed.nonlinear_first_slip` (up to the linear value
     x 3; ``check`` the plan's time bound, before each nonlinear hold). ``skin``: the skin's friction is in the
@@ -389,7 +415,9 @@ def limit_aware_certificate(model, st, wrap, maps, nl, stroke, gravity, dirs, pe
     meets the skin as incremental friction does), by :func:`margin_first_slip` from the linear value. Returns
     ``(per_dir, method per direction, states)``: ``states`` (``skin`` only, else empty) direction index -> the
     nonlinear hold state at its certificate (a mirror twin's solved once more at its twin's load), and ``"hold"`` ->
-    the hold at ``stroke`` they start from."""
+    the hold at ``stroke`` they start from. ``paths``: a dict the calls of one plan share (the same maps, stroke and
+    ``nl``; the vacuum may differ): the hold at ``stroke`` and each direction's holds, which do not depend on the
+    vacuum (:func:`margin_first_slip`'s ``seen``)."""
     from dataclasses import replace
 
     from graspopt.mechanics.stu.hold import nonlinear_hold
@@ -398,9 +426,13 @@ def limit_aware_certificate(model, st, wrap, maps, nl, stroke, gravity, dirs, pe
     out, how, states = list(per_dir), [], {}
     done: dict[tuple, tuple[float, str]] = {}  # mirror twins (y -> -y: the hand is symmetric) solved once
     start, st_c = nl, st
+    paths = {} if paths is None else paths
     if skin:
-        start = nonlinear_hold(model, st, wrap.center, stroke, gravity, start=nl, **kw)
-        st_c = replace(st, body_model=st.body_model.reanchored(start.q, wrap.center + start.u[:3], start.u[3:]))
+        if "start" not in paths:
+            h0 = nonlinear_hold(model, st, wrap.center, stroke, gravity, start=nl, **kw)
+            paths["start"] = (h0, replace(st, body_model=st.body_model.reanchored(h0.q, wrap.center + h0.u[:3],
+                                                                                  h0.u[3:])))  # fmt: skip
+        start, st_c = paths["start"]
         states["hold"] = start
     for k, t in enumerate(per_dir):
         if not skin and limit_check(maps, stroke, {k: t}, upper)["joint_limits_ok"]:
@@ -411,15 +443,19 @@ def limit_aware_certificate(model, st, wrap, maps, nl, stroke, gravity, dirs, pe
             out[k], why = done[key]
             how.append(f"nonlinear:{why}")
             if skin:  # the twin's own state (its cups the mirror's), from the hold at the same load
-                if check is not None:
-                    check(f"the nonlinear statics at {out[k]:.4g} N")
-                states[k] = nonlinear_hold(model, st_c, wrap.center, stroke, gravity, load=out[k] * dirs[k],
-                                           start=start, **kw)  # fmt: skip
+                twin = paths.setdefault(("twin", k), {})
+                if out[k] not in twin:
+                    if check is not None:
+                        check(f"the nonlinear statics at {out[k]:.4g} N")
+                    twin[out[k]] = nonlinear_hold(model, st_c, wrap.center, stroke, gravity, load=out[k] * dirs[k],
+                                                  start=start, **kw)  # fmt: skip
+                states[k] = twin[out[k]]
             continue
         if skin:
             t_nl, why, states[k] = margin_first_slip(model, st_c, wrap.center, stroke, gravity, dirs[k], t, mu=mu,
                                                      vacuum=vacuum, cup_area=cup_area, tension_max=t_max, start=start,
-                                                     check=check, ring_cone=ring_cone, upper=upper, **kw)  # fmt: skip
+                                                     check=check, ring_cone=ring_cone, upper=upper,
+                                                     seen=paths.setdefault(("direction", key), []), **kw)  # fmt: skip
         else:
             t_nl, why = nonlinear_first_slip(model, st, wrap.center, stroke, gravity, dirs[k], 3.0 * max(t, 0.1),
                                              mu=mu, vacuum=vacuum, cup_area=cup_area, tension_max=t_max, start=nl,
