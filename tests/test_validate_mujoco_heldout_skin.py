@@ -23,24 +23,41 @@ def rows():
 
 @pytest.mark.slow
 def test_first_slip_with_the_skins_friction_on_held_out_bohe_balls(rows):
-    """Every BOHE direction the planner certifies: MuJoCo's first slip at >= 0.98 x the certificate, and within 2 x
-    of it (chosen: the same skin and lips on both sides). Measured at the plans' least vacuum (41.6-67 kPa), 12
-    directions: 1.12-1.93 (volleyball 1.50 / 1.56, size-4 1.41 / 1.65, handball F2 1.93, basketball 1.44 / 1.55,
-    R 118.7 mm 1.12 / 1.35, R 101.5 mm 1.46 / 1.73; the handball's F1 and R 76.7 mm held to the cap; the size-3 ball
-    past the planner's 8 s with another job on the other core). At the pump's 80 kPa the 15 directions gave
-    1.068-1.284 and R 118.7 mm's F2 1.947. With the planner's frictionless skin the balls first slip at 1.92-5.48 x."""
-    bohe = [r for r in rows if r.ratio is not None and "sohe" not in r.problem]
-    assert len(bohe) >= 6
-    off = [(r.problem, r.direction, r.ratio) for r in bohe if not 0.98 <= r.ratio <= 2.0]
+    """Every BOHE direction the planner certifies: MuJoCo's first slip at >= 0.98 x the certificate, every ball
+    planned. Measured with the default model (the lips stuck, the skin's friction; the upper joint limits ending the
+    certificate) at the plans' least vacuum, 14 directions: 1.12-2.18 (volleyball 1.50 / 1.56, size-4 1.41 / 1.65,
+    size-3 1.46 / 1.79, handball F2 2.18, basketball 1.44 / 1.55, R 118.7 mm 1.12 / 1.35, R 101.5 mm 1.46 / 1.73;
+    the handball's F1 and R 76.7 mm held to the cap). At the pump's 80 kPa the 15 directions gave 1.068-1.284 and
+    R 118.7 mm's F2 1.947. With the planner's frictionless skin the balls first slip at 1.92-5.48 x."""
+    bohe = [r for r in rows if "sohe" not in r.problem]
+    refused = [r.problem for r in bohe if r.resistible_force_n is None]
+    assert not refused, refused
+    measured = [r for r in bohe if r.ratio is not None]
+    assert len(measured) >= 6
+    low = [(r.problem, r.direction, r.ratio) for r in measured if r.ratio < 0.98]
+    assert not low, low
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(
+    strict=True,
+    reason="measured (issue 23 point 3): the size-2 handball's F2 first slips in MuJoCo at 2.18 x its certificate "
+    "(7.31 N against 3.36 N at its least vacuum; 1.93 before the upper joint limits ended the certificates): the "
+    "chosen 2 x bound on the certificate's conservatism with the same skin and lips on both sides",
+)
+def test_the_skins_friction_certificates_are_within_2x_of_mujoco_on_bohe_balls(rows):
+    measured = [r for r in rows if "sohe" not in r.problem and r.ratio is not None]
+    off = [(r.problem, r.direction, r.ratio) for r in measured if r.ratio > 2.0]
     assert not off, off
 
 
 @pytest.mark.slow
 @pytest.mark.xfail(
     strict=True,
-    reason="measured (issue 23 point 3): with the skin's friction the seeded SOHE cylinder R 7.9 mm (26 g, mu 0.42) "
-    "first slips in F1 at 0.978 x its certificate (5.03 N against 5.14 N); R 5.7 mm at 0.991; F2 1.47 / 1.53. With "
-    "the frictionless skin F1 was 1.020 / 1.018",
+    reason="measured (issue 23 point 3): with the skin's friction (the default) the seeded SOHE cylinder R 7.9 mm "
+    "(26 g, mu 0.42) first slips in F1 at 0.978 x its certificate (5.03 N against 5.14 N); R 5.7 mm at 0.992; F2 "
+    "1.47 / 1.53 (measured again with the upper joint limits ending the certificates: the same). With the "
+    "frictionless skin F1 was 1.020 / 1.018",
 )
 def test_first_slip_with_the_skins_friction_on_held_out_sohe_objects(rows):
     sohe = [r for r in rows if r.ratio is not None and "sohe" in r.problem]

@@ -5,6 +5,11 @@
 least vacuum of the nonlinear statics), against the same plan with the frictionless skin (the linear certificate).
 ``ratio`` < 1: the skin's friction costs that factor. ``extra`` holds both plans' vacuum and certificate. The plan's
 own bound is 10 s (``plan_time_limit_s``); the target is that bound.
+
+``stu_plan.hold_reuse.soccer_ball``: the shipped soccer ball as shipped (the default model), against the same plan
+with each certificate's search solving its holds afresh at every vacuum (the holds of the nonlinear statics do not
+depend on the vacuum, so the planner reuses them across the least-vacuum search: ``paths`` of
+:func:`graspopt.planning.stu.formed.limit_aware_certificate`). ``ratio`` > 1: the reuse's gain.
 """
 
 from __future__ import annotations
@@ -27,12 +32,43 @@ def _problem(skin: bool):
     return parse_problem(data, name="stu soccer ball")
 
 
+def _without_reuse(plan, problem):
+    """``plan(problem)`` with every certificate's holds solved afresh (``paths`` not shared)."""
+    import graspopt.planning.planners.stu as planner
+
+    real = planner._limit_aware
+
+    def fresh(*a, paths=None, **kw):
+        return real(*a, paths=None, **kw)
+
+    planner._limit_aware = fresh
+    try:
+        return plan(problem)
+    finally:
+        planner._limit_aware = real
+
+
 def run(quick: bool = False) -> list[BenchRow]:
-    """One row: see the module docstring."""
+    """Two rows: see the module docstring."""
     import graspopt
 
+    shipped = graspopt.load_problem(Path(__file__).resolve().parents[2] / "problems" / "stu_soccer_ball.toml")
     with_skin, plain = _problem(True), _problem(False)
     repeat, warmup = (1, 0) if quick else (3, 1)
+    t_reuse = median_time(lambda: graspopt.plan(shipped), repeat=repeat, warmup=warmup)
+    t_fresh = median_time(lambda: _without_reuse(graspopt.plan, shipped), repeat=repeat, warmup=warmup)
+    reuse = BenchRow(
+        NAME,
+        "STU plan, stu_soccer_ball as shipped, the holds reused across vacuums",
+        t_reuse,
+        "s",
+        "the same plan, every certificate's holds solved afresh",
+        t_fresh,
+        t_fresh / t_reuse,
+        "<= 10 s (the plan's bound)",
+        {"resistible_force_n": graspopt.plan(shipped).values["resistible_force_n"]},
+        key="stu_plan.hold_reuse.soccer_ball",
+    )
     t_skin = median_time(lambda: graspopt.plan(with_skin), repeat=repeat, warmup=warmup)
     t_plain = median_time(lambda: graspopt.plan(plain), repeat=repeat, warmup=warmup)
     a, b = graspopt.plan(with_skin), graspopt.plan(plain)
@@ -55,5 +91,6 @@ def run(quick: bool = False) -> list[BenchRow]:
             "<= 10 s (the plan's bound)",
             extra,
             key="stu_plan.skin_friction.soccer_ball",
-        )
+        ),
+        reuse,
     ]
