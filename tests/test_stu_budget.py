@@ -12,7 +12,7 @@ import pytest
 import graspopt
 import graspopt.planning.stu.budget as budget
 from graspopt.errors import Infeasible
-from tests._stu import lips_at_rest
+from tests._stu import complete_model, lips_at_rest
 
 ROOT = Path(__file__).resolve().parents[1] / "problems"
 
@@ -47,8 +47,8 @@ def test_the_task_sets_its_own_limit(monkeypatch, tmp_path):
 def test_the_checks_reach_the_nonlinear_bisection(monkeypatch, search):
     """A check inside the nonlinear first slip's search refuses there (the step that dominates the 100-segment
     hand's time): the budget's clock is made to run out at the first hold of that search. The bisection certifies
-    the melon's +-y with the lips at rest and the skin frictionless; the margins' secants every direction with the
-    skin's friction (the default)."""
+    the melon's +-y with the lips at rest and the skin frictionless (the default); the margins' secants every
+    direction with the lips stuck and the skin's friction."""
     from graspopt.planning.stu import formed
 
     calls = []
@@ -64,8 +64,7 @@ def test_the_checks_reach_the_nonlinear_bisection(monkeypatch, search):
 
     monkeypatch.setattr(formed, search, spy)
     prob = graspopt.load_problem(ROOT / "stu_melon.toml")
-    if search == "nonlinear_first_slip":
-        prob = lips_at_rest(prob)
+    prob = lips_at_rest(prob) if search == "nonlinear_first_slip" else complete_model(prob)
     with pytest.raises(Infeasible) as e:
         graspopt.plan(prob)
     assert e.value.cause == "time_bound" and "the nonlinear statics at" in str(e.value)

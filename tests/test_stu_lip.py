@@ -15,6 +15,7 @@ import pytest
 
 import graspopt
 from graspopt.mechanics.stu.lip import CupLip, lip_reach
+from tests._stu import complete_model
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -53,10 +54,9 @@ def test_planner_and_scene_close_with_the_same_lip():
 
 @pytest.mark.parametrize("name", ["soccer_ball", "melon"])
 def test_shipped_files_plan_with_the_lips_stuck(name):
-    """The default model (the lips stuck, the skin's friction) plans the shipped soccer ball and melon at their
+    """The complete model (the lips stuck, the skin's friction) plans the shipped soccer ball and melon at their
     1.5 x 2 N. With the skin frictionless the stuck lips' shear refused both (measured: F2 2.40 N at 80 kPa, +-y
     1.71 N), and MuJoCo, whose skin has friction, first slipped at 2.13 / 2.52 x those certificates."""
-    prob = graspopt.load_problem(ROOT / "problems" / f"stu_{name}.toml")
-    assert prob.task.lip_shear and prob.task.skin_friction
+    prob = complete_model(graspopt.load_problem(ROOT / "problems" / f"stu_{name}.toml"))
     plan = graspopt.plan(prob)
     assert plan.values["resistible_force_n"] >= prob.task.safety_factor * prob.task.required_force * (1 - 1e-6)

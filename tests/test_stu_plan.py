@@ -18,7 +18,7 @@ from graspopt.kinematics.model import stu_model
 from graspopt.kinematics.urdf import STUGeometry
 from graspopt.kinematics.wrap import wrap_bohe, wrap_sohe
 from graspopt.mechanics.stu import geometry as stu
-from tests._stu import lips_at_rest
+from tests._stu import complete_model, lips_at_rest
 
 ROOT = Path(__file__).resolve().parents[1]
 SPEC = STUHandSpec()
@@ -481,13 +481,13 @@ def test_no_load_is_planned_past_a_certificate_with_no_nonlinear_state_beyond():
     object is pulled out of the grasp). MuJoCo (an independent engine, from the open hand) loses it at 12.32 N,
     its first slip there; the linearised slip analysis carried it to 16.22 N. So the plan's 1 mm figure must stay
     within ``graspopt validate``'s 0.9 x of that loss, and is the certificate itself (the plan's own bound): with the
-    lips at rest and the skin frictionless, where the statics run out of states, and by default (the lips stuck, the
-    skin's friction), where the nonlinear statics certify every direction."""
+    lips at rest and the skin frictionless (the default), where the statics run out of states, and with the lips
+    stuck and the skin's friction, where the nonlinear statics certify every direction."""
     prob = graspopt.load_problem(ROOT / "problems" / "stu_paper_sohe8_silica_gel.toml")
-    for p in (lips_at_rest(prob), prob):
+    for p in (lips_at_rest(prob), complete_model(prob)):
         (d,) = [d for d in graspopt.plan(p).details["directions"] if d["name"] == "F1"]
         assert d["certificate_method"].startswith("nonlinear:")
-        if p is not prob:
+        if not p.task.skin_friction:
             assert d["certificate_method"] == "nonlinear:no_state" and d["slip_end"] == "no_state"
         assert d["planned_force_n"] <= 12.32 / 0.9
         assert d["planned_force_n"] == pytest.approx(d["first_slip_force_n"], rel=1e-12)

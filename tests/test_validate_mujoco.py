@@ -145,7 +145,7 @@ def test_soccer_ball_lateral_holds_and_settles_at_the_planned_tension():
 def test_fountain_pen_holds_in_mujoco_and_the_papers_arc_cannot_be_formed(capsys):
     """The SOHE pen on the graded board (root 0.7 mm over l_x2, 1 mm beyond): the plan's wrap is the tendon's
     own shape, and MuJoCo, from the open hand, holds the pen in both of the paper's directions at 0.9 x the planned
-    force (measured 1 mm slide F1 1.09, F2 1.29 of it). The paper's arc wrap (root bend, straight tips, eqs. 4-5) is not a shape the board takes
+    force. The paper's arc wrap (root bend, straight tips, eqs. 4-5) is not a shape the board takes
     under its tendon: the formation check refuses it and, independently, MuJoCo loses the pen during settling
     even at the gripper's largest vacuum (80 kPa) wound to the arc's wire length + 7 mm."""
     from graspopt.errors import Infeasible
@@ -155,12 +155,13 @@ def test_fountain_pen_holds_in_mujoco_and_the_papers_arc_cannot_be_formed(capsys
     from graspopt.mechanics.stu.statics import statics_at_wrap
     from graspopt.validation.mujoco.stu import HandState, simulate_directions
 
-    rc = main(["validate", "problems/stu_fountain_pen.toml", "--json"])  # from the open hand: the lips stuck
+    rc = main(["validate", "problems/stu_fountain_pen.toml", "--json"])  # from the open hand
     out = json.loads(capsys.readouterr().out)
     assert out["engine"] == "mujoco" and rc == (0 if out["ok"] else 1)
     assert out["start"] == "open" and out["formation"] == {"cups_planned": 4, "cups_sealed": 4}
     assert {d["name"] for d in out["directions"]} == {"F1", "F2"}
-    for d in out["directions"]:  # both checks (first slip measured 0.990 / 1.287 of the certificate)
+    for d in out["directions"]:  # both checks (first slip measured 1.04 / 1.29 of the certificate; the complete
+        # model, the lips stuck and the skin's friction: 0.990 / 1.287)
         assert d["sim_slip_force_n"] >= 0.9 * d["planned_force_n"], d
         assert d["first_slip_ratio"] >= 0.98, d
         assert d["resistible_force_n"] <= d["planned_force_n"]  # the certificate never above the 1 mm figure

@@ -12,14 +12,17 @@ from pathlib import Path
 import pytest
 
 import graspopt
+from tests._stu import complete_model
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def _f1(material: str, method: str = "nonlinear"):
+def _f1(material: str, method: str = "nonlinear", complete: bool = False):
     from graspopt.validation import validate
 
     prob = graspopt.load_problem(ROOT / "problems" / f"stu_paper_sohe8_{material}.toml")
+    if complete:  # the lips stuck, the skin's friction
+        prob = complete_model(prob)
     plan = graspopt.plan(prob)
     (d,) = [d for d in plan.details["directions"] if d["name"] == "F1"]
     assert d["certificate_method"].startswith(method)  # the case this file checks
@@ -49,20 +52,23 @@ def test_sohe8_silica_gel_f1_first_slip_is_not_below_its_certificate():
 
 
 @pytest.mark.slow
+def test_sohe8_tinfoil_f1_first_slip_is_not_below_its_certificate():
+    """Tinfoil (mu 0.3), a linear certificate: measured (300 g of inertia) 9.34 N against 8.74 N (1.068 x), the
+    1 mm slide at 1.155 x the plan; with 1 g of inertia it first slipped at 0.929 x."""
+    d = _f1("tinfoil", "linear")
+    assert d.first_slip_ratio >= 0.98, d
+
+
+@pytest.mark.slow
 @pytest.mark.xfail(
     strict=True,
-    reason="measured (issue 23 point 3): with the default model (the lips stuck, the skin's friction) SOHE 8 mm "
+    reason="measured (issue 23 point 3): with the complete model (the lips stuck, the skin's friction) SOHE 8 mm "
     "tinfoil's F1 certificate is 9.523 N (the search ends where a joint reaches its upper limit) and MuJoCo first "
     "slips at 9.329 N (0.9796 x; the 1 mm figure 1.067 x). The skin's friction lifts the planner's F1 cones above "
-    "MuJoCo's at low friction: 10.03 N without the upper-limit end; with the frictionless skin the linear "
-    "certificate 8.74 N was 1.068 x. The other three SOHE 8 mm files: 1.179-1.285 x",
+    "MuJoCo's at low friction: 10.03 N without the upper-limit end. The other three SOHE 8 mm files: 1.179-1.285 x",
 )
-def test_sohe8_tinfoil_f1_first_slip_is_not_below_its_certificate():
-    """Tinfoil (mu 0.3): with the simplified model (lips at rest, frictionless skin) a linear certificate, measured
-    (300 g of inertia) 9.34 N against 8.74 N (1.068 x), the 1 mm slide at 1.155 x the plan; with 1 g of inertia it
-    first slipped at 0.929 x. The default model certifies it by the nonlinear statics (9.52 N, where a joint reaches
-    its upper limit)."""
-    d = _f1("tinfoil")
+def test_sohe8_tinfoil_f1_with_the_skins_friction_is_not_below_its_certificate():
+    d = _f1("tinfoil", complete=True)
     assert d.first_slip_ratio >= 0.98, d
 
 

@@ -6,7 +6,8 @@ least vacuum of the nonlinear statics), against the same plan with the frictionl
 ``ratio`` < 1: the skin's friction costs that factor. ``extra`` holds both plans' vacuum and certificate. The plan's
 own bound is 10 s (``plan_time_limit_s``); the target is that bound.
 
-``stu_plan.hold_reuse.soccer_ball``: the shipped soccer ball as shipped (the default model), against the same plan
+``stu_plan.hold_reuse.soccer_ball``: the shipped soccer ball at its own 2 N x 1.5 with the lips stuck and the skin's
+friction, against the same plan
 with each certificate's search solving its holds afresh at every vacuum (the holds of the nonlinear statics do not
 depend on the vacuum, so the planner reuses them across the least-vacuum search: ``paths`` of
 :func:`graspopt.planning.stu.formed.limit_aware_certificate`). ``ratio`` > 1: the reuse's gain.
@@ -22,13 +23,16 @@ from graspopt.bench import BenchRow, median_time
 NAME = "stu_plan"
 
 
-def _problem(skin: bool):
+def _problem(skin: bool, required_n: float | None = 1.2):
+    """The shipped soccer ball, its lips stuck, at ``required_n`` [N] (None: the file's)."""
     from graspopt.io.problem import parse_problem
 
     path = Path(__file__).resolve().parents[2] / "problems" / "stu_soccer_ball.toml"
     with open(path, "rb") as fh:
         data = tomllib.load(fh)
-    data["task"].update(lip_shear=True, skin_friction=skin, required_force_n=1.2)  # (the frictionless one refuses 2 N)
+    data["task"].update(lip_shear=True, skin_friction=skin)
+    if required_n is not None:  # (the frictionless skin with the lips stuck refuses the file's 2 N)
+        data["task"]["required_force_n"] = required_n
     return parse_problem(data, name="stu soccer ball")
 
 
@@ -52,14 +56,14 @@ def run(quick: bool = False) -> list[BenchRow]:
     """Two rows: see the module docstring."""
     import graspopt
 
-    shipped = graspopt.load_problem(Path(__file__).resolve().parents[2] / "problems" / "stu_soccer_ball.toml")
+    shipped = _problem(True, None)
     with_skin, plain = _problem(True), _problem(False)
     repeat, warmup = (1, 0) if quick else (3, 1)
     t_reuse = median_time(lambda: graspopt.plan(shipped), repeat=repeat, warmup=warmup)
     t_fresh = median_time(lambda: _without_reuse(graspopt.plan, shipped), repeat=repeat, warmup=warmup)
     reuse = BenchRow(
         NAME,
-        "STU plan, stu_soccer_ball as shipped, the holds reused across vacuums",
+        "STU plan, stu_soccer_ball, lips stuck, the skin's friction, the holds reused across vacuums",
         t_reuse,
         "s",
         "the same plan, every certificate's holds solved afresh",

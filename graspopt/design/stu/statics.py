@@ -20,8 +20,8 @@ holds 0 N. As the planner, the grasp is then formed from the open hand (:mod:`gr
 spool winds from ``q = 0``; a planned cup whose lip does not come within ``lip_reach`` of the object does not seal, is
 left out and the state chosen again); ``[settings] formation = "winding"`` leaves that closing out (a named
 simplification: only the winding from the wrap is checked). Not in the study: the lips' shear and the skin's friction
-(the planner's defaults; the study's statics are the planner's with ``lip_shear = false`` and ``skin_friction =
-false``, its named simplifications, and its summary's ``model`` says so); and (the planner's certificate has them)
+(the planner's options ``lip_shear`` and ``skin_friction``; the study's statics are the planner's default, with their
+named simplifications, and its summary's ``model`` says so); and (the planner's certificate has them)
 the per-direction certificate with the joints' limits kept and the first slip once a joint leaves its limit
 (:mod:`graspopt.planning.stu.formed`, :mod:`graspopt.planning.stu.slip`); on the designs the tests compare with
 ``graspopt.plan`` they do not bind.

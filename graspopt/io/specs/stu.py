@@ -116,13 +116,13 @@ class HalfEnvelopingSpec(Spec):
     )
     lip_shear: bool = flag(
         "lip_shear",
-        default=True,
+        default=False,
         doc="each cup's lip sticks where it sealed in the closing and the further winding shears it (a preload in "
         "the hold statics and the cups' bounds); false: the lips at rest at the formed reference, a simplification",
     )
     skin_friction: bool = flag(
         "skin_friction",
-        default=True,
+        default=False,
         doc="the finger's skin sticks on the object with the object's friction (tangential springs on the Coulomb "
         "cone, anchored at the formed reference); false: the skin frictionless, a simplification",
     )
