@@ -24,7 +24,7 @@ def rows():
 @pytest.mark.slow
 def test_first_slip_with_the_skins_friction_on_held_out_bohe_balls(rows):
     """Every BOHE direction the planner certifies: MuJoCo's first slip at >= 0.98 x the certificate, every ball
-    planned. Measured with the default model (the lips stuck, the skin's friction; the upper joint limits ending the
+    planned. Measured with the complete model (the lips stuck, the skin's friction; the upper joint limits ending the
     certificate) at the plans' least vacuum, 14 directions: 1.12-2.18 (volleyball 1.50 / 1.56, size-4 1.41 / 1.65,
     size-3 1.46 / 1.79, handball F2 2.18, basketball 1.44 / 1.55, R 118.7 mm 1.12 / 1.35, R 101.5 mm 1.46 / 1.73;
     the handball's F1 and R 76.7 mm held to the cap). At the pump's 80 kPa the 15 directions gave 1.068-1.284 and
@@ -54,7 +54,7 @@ def test_the_skins_friction_certificates_are_within_2x_of_mujoco_on_bohe_balls(r
 @pytest.mark.slow
 @pytest.mark.xfail(
     strict=True,
-    reason="measured (issue 23 point 3): with the skin's friction (the default) the seeded SOHE cylinder R 7.9 mm "
+    reason="measured (issue 23 point 3): with the skin's friction (the complete model) the seeded SOHE cylinder R 7.9 mm "
     "(26 g, mu 0.42) first slips in F1 at 0.978 x its certificate (5.03 N against 5.14 N); R 5.7 mm at 0.992; F2 "
     "1.47 / 1.53 (measured again with the upper joint limits ending the certificates: the same). With the "
     "frictionless skin F1 was 1.020 / 1.018",
